@@ -7,7 +7,7 @@ constant torque Q); an imbalanced rotor A on the block; the belt driven at a pre
 (*simplified* model) or by a DC motor with the friction torque fed back (*full* model, eq. 1).
 
 This module is the independent reference: eqs. (7a)-(7c) written out with the readings
-stated below, solved with scipy. The Exudyn rig (``rig.lab_stand``) builds the same machine
+stated below, solved with scipy. The Exudyn rig (``rig.lab_stand.rig``) builds the same machine
 from bodies and connectors with exact geometry; the two agree to the paper's order of
 truncation.
 

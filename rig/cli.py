@@ -91,7 +91,7 @@ def _cmd_run(args) -> int:
 
 
 def _cmd_fit(args) -> int:
-    from rig.fit import fit_file
+    from rig.lugre.fit import fit_file
 
     columns = None
     if args.columns:

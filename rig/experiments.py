@@ -19,7 +19,7 @@ from pathlib import Path
 from models.parameters import ParameterError, ParameterSet
 
 # Modules that define experiments, imported on demand (each calls ``register``).
-_MODULES = ["rig.table2", "rig.bifurcation", "rig.stern_bearing_studies", "rig.lugre_studies"]
+_MODULES = ["rig.lab_stand.cases", "rig.lab_stand.bifurcation", "rig.stern_bearing.studies", "rig.lugre.studies"]
 
 
 def progress_to_stderr(fraction: float, message: str = "") -> None:

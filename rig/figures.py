@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from rig import analysis as an  # noqa: E402
+from rig import signals as an  # noqa: E402
 
 SIGNAL_COLOR = "#1f4e79"
 OVERLAY_COLOR = "#d95f02"
@@ -52,7 +52,7 @@ def paper_figure(t, y, label: str, unit: str, title: str, high_hz: float = 1000.
         Colour range of the spectrograms below their maximum [dB]; the magnitude plots
         show twice this range.
     spectra : PaperSpectra, optional
-        Precomputed :func:`rig.analysis.paper_spectra` of ``(t, y)`` (to draw exactly what is
+        Precomputed :func:`rig.signals.paper_spectra` of ``(t, y)`` (to draw exactly what is
         recorded elsewhere); computed here if omitted.
 
     Returns

@@ -18,7 +18,7 @@ from models.friction_fit import steady_curve
 from models.friction_materials import material_set
 from rig.cli import run_experiment
 from rig.experiments import get
-from rig.fit import fit_file
+from rig.lugre.fit import fit_file
 
 if __name__ == "__main__":
     out = Path(sys.argv[1] if len(sys.argv) > 1 else "runs")

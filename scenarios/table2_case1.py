@@ -6,7 +6,7 @@ figure.png, signals.parquet and summary.json into DIR/case1 (default DIR: runs).
 """
 from _run import main
 
-from rig.table2 import Table2Case, experiment
+from rig.lab_stand.cases import Table2Case, experiment
 
 # Set-up: the angle-body pendulum J, coupled to the block by the soft springs k2 and k3, is watched by its laser;
 # the exciter on the block stays off; the stepper turns the belt pulley at a constant 7.2 deg/s.

@@ -6,7 +6,7 @@ figure.png, signals.parquet and summary.json into DIR/case2 (default DIR: runs).
 """
 from _run import main
 
-from rig.table2 import Table2Case, experiment
+from rig.lab_stand.cases import Table2Case, experiment
 
 # Set-up: the same pendulum J is watched while the imbalance rotor on the block runs near 12,000 rpm
 # (a small-amplitude 200 Hz forcing); the belt pulley turns at a constant 7.2 deg/s.

@@ -6,7 +6,7 @@ figure.png, signals.parquet and summary.json into DIR/case3 (default DIR: runs).
 """
 from _run import main
 
-from rig.table2 import Table2Case, experiment
+from rig.lab_stand.cases import Table2Case, experiment
 
 # Set-up: the self-excited block m on the belt, held by the flat springs k1 and k2, is watched by its
 # laser; the exciter stays off; the belt pulley turns at a constant 7.2 deg/s.

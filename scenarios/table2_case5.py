@@ -6,7 +6,7 @@ figure.png, signals.parquet and summary.json into DIR/case5 (default DIR: runs).
 """
 from _run import main
 
-from rig.table2 import Table2Case, experiment
+from rig.lab_stand.cases import Table2Case, experiment
 
 # Set-up: the pendulum J is watched while the stepper's square-wave frequency is swept down so that the
 # pulley speed falls linearly from 7.2 deg/s to 0 in 20 s; the exciter stays off.

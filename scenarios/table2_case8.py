@@ -6,7 +6,7 @@ figure.png, signals.parquet and summary.json into DIR/case8 (default DIR: runs).
 """
 from _run import main
 
-from rig.table2 import Table2Case, experiment
+from rig.lab_stand.cases import Table2Case, experiment
 
 # Set-up: the block m is watched during the linear sweep 7.2 deg/s -> 0 in 20 s, with the imbalance
 # rotor on the block running near 12,000 rpm (200 Hz).

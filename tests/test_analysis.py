@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy import signal as ssig
 
-from rig import analysis as an
+from rig import signals as an
 
 FS = 2000.0
 

@@ -7,7 +7,7 @@ import pytest
 
 from models.parameters import ParameterError
 from rig import experiments
-from rig.bifurcation import fig4_parameters, k1_values, study_setup
+from rig.lab_stand.bifurcation import fig4_parameters, k1_values, study_setup
 from rig.cli import run_experiment
 
 

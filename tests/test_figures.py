@@ -1,7 +1,7 @@
 """Smoke test of the paper-style figure: panels, labels, what is drawn, and the PNG."""
 import numpy as np
 
-from rig import analysis as an
+from rig import signals as an
 from rig.figures import paper_figure
 from rig.output import save_figure
 

@@ -12,8 +12,8 @@ import pytest
 from models.drive_programs import Constant
 from models.lab_stand import Programs, solve_reference, static_state, machine_driven_chain_table1
 from models.parameters import ParameterError
-from rig import analysis as an
-from rig import lab_stand as rl
+from rig import signals as an
+from rig.lab_stand import rig as rl
 
 BELT = 0.0126  # m/s, Table 2's 7.2 deg/s on the chosen pulley
 

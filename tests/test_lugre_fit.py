@@ -6,7 +6,7 @@ import pytest
 
 from models.friction_fit import NAMES, FitError, fit_stribeck, steady_curve
 from rig.cli import main
-from rig.fit import FitFileError, fit_file
+from rig.lugre.fit import FitFileError, fit_file
 
 TRUE = dict(Fc=0.061, Fs=0.1799, vs=0.3316, sigma2=0.0203)   # NBR, Table 1
 

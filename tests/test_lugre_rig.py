@@ -11,7 +11,7 @@ from models.lugre import StaticStribeck
 from models.parameters import ParameterError
 from rig.cli import main, run_experiment
 from rig.experiments import get
-from rig.lugre import Drive, Oscillator, simulate
+from rig.lugre.rig import Drive, Oscillator, simulate
 
 CANUDAS = lugre_from_set(NAMED_SETS["Canudas1995"]())
 NBR = lugre_from_set(NAMED_SETS["NBR"]())

@@ -8,7 +8,7 @@ from models import stern_bearing as sb
 from models.kbm_averaging import kbm_amplitudes
 from models.parameters import ParameterError
 from models.stern_bearing_ref import simulate as reference
-from rig import stern_bearing as rig_sb
+from rig.stern_bearing import rig as rig_sb
 from rig.cli import run_experiment
 from rig.experiments import get
 
@@ -139,7 +139,7 @@ def test_second_harmonic_correction_closes_the_pure_slip_gap():
 
 
 def test_interrupted_sweep_resumes_from_cache(tmp_path):
-    from rig.stern_bearing_runs import run_points
+    from rig.stern_bearing.runs import run_points
     task = {"params": {**STICK_SLIP, "mu": 0.2}, "t_end": 5.0, "dx0": 0.01, "h": 1e-3}
     cache = tmp_path / "cache.jsonl"
     first, t1 = run_points([task], cache, lambda f, m: None, "t")

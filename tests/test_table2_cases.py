@@ -7,7 +7,7 @@ import pytest
 
 from models.parameters import ParameterError
 from rig import cli, experiments
-from rig.table2 import CASES
+from rig.lab_stand.cases import CASES
 
 FILES = {"run.rrd", "figure.png", "signals.parquet", "summary.json"}
 

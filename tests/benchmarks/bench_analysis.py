@@ -11,7 +11,7 @@ import numpy as np
 from scipy import signal as ssig
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
-from rig import analysis as an  # noqa: E402
+from rig import signals as an  # noqa: E402
 from rig.figures import paper_figure  # noqa: E402
 from rig.output import save_figure  # noqa: E402
 

@@ -24,10 +24,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from models.lab_stand import solve_reference  # noqa: E402
 from models.numerics import SCALAR  # noqa: E402
-from rig import lab_stand as rl  # noqa: E402
+from rig.lab_stand import rig as rl  # noqa: E402
 from rig.engine import solve_explicit  # noqa: E402
-from rig.lab_stand_report import measure, write_outputs  # noqa: E402
-from rig.table2 import CASES  # noqa: E402
+from rig.lab_stand.report import measure, write_outputs  # noqa: E402
+from rig.lab_stand.cases import CASES  # noqa: E402
 
 
 def _median_time(fn, repeat):

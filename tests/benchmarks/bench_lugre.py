@@ -16,7 +16,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 warnings.simplefilter("ignore")
 
 from models.friction_materials import NAMED_SETS, lugre_from_set  # noqa: E402
-from rig.lugre import Drive, Oscillator, simulate, solve_scipy  # noqa: E402
+from rig.lugre.rig import Drive, Oscillator, simulate, solve_scipy  # noqa: E402
 
 T = 20.0
 CASES = [("Exudyn GeneralizedAlpha h=5e-4", lambda f, b, d: simulate(f, b, d, T, h=5e-4)),

@@ -41,7 +41,7 @@ def main():
     best, med = best_of(3, lambda: sb.critical_mu(**BASE, F=np.linspace(0.25, 50, 120), k_nl=5.0))
     print(f"critical curve, 120 F values: best {best:.3f} s, median {med:.3f} s")
 
-    from rig import stern_bearing as rig_sb
+    from rig.stern_bearing import rig as rig_sb
     p = dict(**BASE, v_b=0.15, F=15.0, k_nl=5.0, mu=0.43)
     best, med = best_of(3, lambda: rig_sb.simulate(p, 300.0, h=1e-3, output_step=0.01))
     print(f"Exudyn rig, 300 s stick-slip at h = 1e-3 (300k RK4 steps): best {best:.2f} s, median {med:.2f} s")
@@ -49,7 +49,7 @@ def main():
     best, med = best_of(1, lambda: reference(**p, z0=[float(eq.x) + 0.01, float(eq.y), 0, 0], t_end=300.0))
     print(f"scipy event-driven reference, same run: {best:.2f} s")
 
-    from rig.stern_bearing_runs import run_points
+    from rig.stern_bearing.runs import run_points
     tasks = [{"params": {**BASE, "v_b": 0.5, "F": f, "k_nl": 10.0, "mu": m}, "t_end": 250.0,
               "dx0": 0.01, "h": 1e-3} for f in (5.0, 15.0, 30.0, 45.0) for m in (0.3, 0.6, 0.9, 1.2)]
     with tempfile.TemporaryDirectory() as d:

@@ -14,8 +14,8 @@ from models import lab_stand as ls
 from models.drive_programs import Constant, LinearSweep, belt_speed_from_pulley
 from models.parameters import ParameterSet
 from rig import experiments
-from rig.lab_stand import LabStandRun, simulate
-from rig.lab_stand_report import measure, write_outputs
+from rig.lab_stand.rig import LabStandRun, simulate
+from rig.lab_stand.report import measure, write_outputs
 
 EXCITER_ON = 1256.6      # rad/s: the MT68 near 12,000 rpm, a 200 Hz line (REFERENCE.md)
 PAPER_EIGENFREQUENCIES_HZ = (9.87007, 14.1971)

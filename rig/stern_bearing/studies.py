@@ -25,11 +25,11 @@ from models import stern_bearing as sb  # noqa: E402
 from models.kbm_averaging import kbm_amplitudes  # noqa: E402
 from models.parameters import Parameter, ParameterSet  # noqa: E402
 from rig import recording as rec  # noqa: E402
-from rig import stern_bearing as rig_sb  # noqa: E402
-from rig.analysis import dominant_frequency, magnitude_spectrum_db  # noqa: E402
+from rig.stern_bearing import rig as rig_sb  # noqa: E402
+from rig.signals import dominant_frequency, magnitude_spectrum_db  # noqa: E402
 from rig.experiments import Experiment, RunRequest, register  # noqa: E402
 from rig.output import save_figure, write_json, write_signals_parquet  # noqa: E402
-from rig.stern_bearing_runs import run_points  # noqa: E402
+from rig.stern_bearing.runs import run_points  # noqa: E402
 
 GROUP = "stern-bearing"
 COLORS = {"num": "tab:red", "slip": "tab:blue", "stick-slip": "black", "linear": "tab:blue"}

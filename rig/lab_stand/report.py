@@ -13,10 +13,10 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from models.friction import mu_eq9_peak
-from rig import analysis as an
+from rig import signals as an
 from rig import recording as rec_
 from rig.figures import paper_figure
-from rig.lab_stand import BLOCK_HALF, LabStandRun
+from rig.lab_stand.rig import BLOCK_HALF, LabStandRun
 from rig.output import save_figure, write_signals_parquet
 
 #: Signals a case can observe, as the paper's lasers: (signal, label).
@@ -173,7 +173,7 @@ def record(run: LabStandRun, path, observed: str, title: str, spectra: an.PaperS
 
 def _animate(rec, run: LabStandRun) -> None:
     """The stand in 3D: frame, belt, block with its rotor, pendulum; motion magnified."""
-    from rig.lab_stand import geometry
+    from rig.lab_stand.rig import geometry
     geo, t, s, gain = geometry(run.params), run.time_s, run.signals, ANIMATION_GAIN
     time = [rr.TimeColumn(rec_.TIMELINE, duration=t)]
     hx, hy = BLOCK_HALF

@@ -14,7 +14,7 @@ import numpy as np
 
 from models import stern_bearing as sb
 from models.kbm_averaging import kbm_amplitudes
-from rig.analysis import envelope_slope
+from rig.signals import envelope_slope
 from rig.sweep import run_sweep
 
 WORKERS = 2
@@ -28,7 +28,7 @@ def simulate_point(task: dict) -> dict:
     (final amplitude of x over dx0), the envelope growth rate over the second half and the
     verdict ``unstable``: grown beyond 1.5 dx0, or still growing.
     """
-    from rig import stern_bearing as rig_sb
+    from rig.stern_bearing import rig as rig_sb
 
     p = task["params"]
     out = {"task": task}

@@ -28,7 +28,7 @@ from models import lab_stand as ls
 from models.drive_programs import Constant, belt_speed_from_pulley
 from models.parameters import Parameter, ParameterError, ParameterSet
 from rig import experiments
-from rig.analysis import distinct_count, longest_run, map_multiplier, poincare_section, repeat_lag
+from rig.signals import distinct_count, longest_run, map_multiplier, poincare_section, repeat_lag
 from rig.sweep import SweepResult, grid, run_sweep
 
 MODELS = {0: "simplified", 1: "full"}
@@ -111,7 +111,7 @@ def section_point(fixed: dict, point: dict) -> dict:
         ``_n_points``, ``_n_distinct``, ``_repeat_lag``; the displacement range and the
         solve's wall time.
     """
-    from rig.lab_stand import simulate
+    from rig.lab_stand.rig import simulate
 
     p = stand_parameters(fixed, point["k1"], point["full_model"])
     belt = Constant(belt_speed_from_pulley(p["omega_p"], p["r_bp"]))

@@ -25,9 +25,10 @@ from models.friction_materials import (MATERIAL_NAMES, TABLE1, UNITS_NOTE,  # no
 from models.lugre import (LuGre, PassivityWarning, StaticStribeck,  # noqa: E402
                           critical_pull_rate, unstable_speeds)
 from models.parameters import Parameter, ParameterError, ParameterSet  # noqa: E402
-from rig import analysis, recording  # noqa: E402
+from rig import recording
+from rig import signals as analysis  # noqa: E402
 from rig.experiments import Experiment, RunRequest, register  # noqa: E402
-from rig.lugre import Drive, Oscillator, Result, simulate  # noqa: E402
+from rig.lugre.rig import Drive, Oscillator, Result, simulate  # noqa: E402
 from rig.output import save_figure, write_signals_parquet  # noqa: E402
 
 PAPER = "MarineShaftLuGre2023"
@@ -90,9 +91,9 @@ def _base_summary(ps: ParameterSet, req: RunRequest) -> dict:
     return s
 
 
-# --- rig.analysis measures in this study's terms (stick threshold relative to a speed) ---
+# --- rig.signals measures in this study's terms (stick threshold relative to a speed) ---
 def stick_fraction(t, v, v_ref: float, tol: float = 0.01) -> float:
-    """Fraction of the record with |v| < tol * v_ref (``rig.analysis.stick_phases``)."""
+    """Fraction of the record with |v| < tol * v_ref (``rig.signals.stick_phases``)."""
     return analysis.stick_phases(t, v, tol * abs(v_ref)).stick_fraction
 
 

@@ -1,0 +1,22 @@
+"""Signal analysis shared by all rigs, one topic per module (as in ``scipy.signal``).
+
+Pure functions of sampled signals (numpy/scipy only); results are small frozen dataclasses.
+Sensor signals are normally sampled at 2000 Hz (Nyquist 1000 Hz), but every function takes
+any uniform time grid ``t`` in seconds. Every public name is re-exported here:
+``from rig import signals; signals.dominant_frequency(t, y, 0.5, 50.0)``.
+
+* :mod:`rig.signals.spectra`: magnitude spectra, PSDs, spectrograms, the paper's two bands;
+* :mod:`rig.signals.lines`: dominant frequencies, peaks, line levels, frequency tracks and steps;
+* :mod:`rig.signals.events`: stick phases, settling, runs of a flag;
+* :mod:`rig.signals.amplitudes`: cycle amplitudes, envelope growth;
+* :mod:`rig.signals.sections`: Poincare sections and their period measures;
+* :mod:`rig.signals._checks`: input checks, slicing and decimation for plots.
+"""
+from rig.signals.spectra import SPECTROGRAM_CELLS, Spectrum, Spectrogram, PaperSpectra, magnitude_spectrum_db, psd, default_window_s, spectrogram_db, paper_spectra
+from rig.signals.lines import FrequencySteps, LineLevel, dominant_frequency, frequency_track, frequency_steps, spectral_peaks, line_level_db
+from rig.signals.events import StickStats, stick_phases, settling_time, longest_run
+from rig.signals.amplitudes import AmplitudeStats, envelope_slope, amplitude_range
+from rig.signals.sections import poincare_section, distinct_count, repeat_lag, map_multiplier
+from rig.signals._checks import UNIFORM_RTOL, validate_signal, sampling_rate, time_slice, decimate_for_plot, summary_dict
+
+__all__ = ['SPECTROGRAM_CELLS', 'Spectrum', 'Spectrogram', 'PaperSpectra', 'magnitude_spectrum_db', 'psd', 'default_window_s', 'spectrogram_db', 'paper_spectra', 'FrequencySteps', 'LineLevel', 'dominant_frequency', 'frequency_track', 'frequency_steps', 'spectral_peaks', 'line_level_db', 'StickStats', 'stick_phases', 'settling_time', 'longest_run', 'AmplitudeStats', 'envelope_slope', 'amplitude_range', 'poincare_section', 'distinct_count', 'repeat_lag', 'map_multiplier', 'UNIFORM_RTOL', 'validate_signal', 'sampling_rate', 'time_slice', 'decimate_for_plot', 'summary_dict']
