@@ -11,10 +11,10 @@ fails early with a message that names the parameter and the allowed range.
 0.1
 >>> ps.updated(m=0.2)["m"]
 0.2
->>> ps.updated(mass=0.2)
+>>> ps.updated(mm=0.2)
 Traceback (most recent call last):
 ...
-models.parameters.ParameterError: unknown parameter 'mass' for demo; did you mean 'm'? Known: m
+models.parameters.ParameterError: unknown parameter 'mm' for demo; did you mean 'm'? Known: m
 """
 from __future__ import annotations
 
@@ -69,17 +69,20 @@ class Parameter:
         return f"{lo}{_num(self.low)}, {_num(self.high)}{hi}"
 
     def check(self, value, owner: str = "") -> float:
-        """Return ``value`` as float, or raise :class:`ParameterError` naming the range."""
+        """Return ``value`` as float, or raise :class:`ParameterError` naming the range.
+
+        Non-finite values (NaN, inf) are always refused: every range is finite or open at inf.
+        """
         where = f" of {owner}" if owner else ""
         try:
             v = float(value)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             raise ParameterError(
                 f"parameter '{self.name}'{where} must be a number in {self.range_text()} "
                 f"{self.unit}, got {value!r}") from None
         too_low = v < self.low or (self.low_open and v == self.low)
         too_high = v > self.high or (self.high_open and v == self.high)
-        if math.isnan(v) or too_low or too_high:
+        if not math.isfinite(v) or too_low or too_high:
             raise ParameterError(
                 f"parameter '{self.name}'{where} = {value!r} {self.unit} is outside the allowed "
                 f"range {self.range_text()} {self.unit}")
@@ -117,6 +120,9 @@ class ParameterSet(Mapping):
     def __getitem__(self, key: str) -> float:
         return self.parameter(key).value
 
+    def __contains__(self, key) -> bool:
+        return key in self._p
+
     def __iter__(self) -> Iterator[str]:
         return iter(self._p)
 
@@ -136,13 +142,15 @@ class ParameterSet(Mapping):
 
     def _unknown(self, key: str) -> str:
         close = difflib.get_close_matches(str(key), list(self._p), n=3, cutoff=0.5)
-        hint = f"; did you mean {' or '.join(repr(c) for c in close)}?" if close else ""
+        hint = f"; did you mean {' or '.join(repr(c) for c in close)}?" if close else "."
         return f"unknown parameter {key!r} for {self.name}{hint} Known: {', '.join(self._p)}"
 
-    def updated(self, changes: Mapping[str, object] | None = None, /, **kw) -> "ParameterSet":
+    def updated(self, changes: Mapping[str, object] | None = None, /, source: str = "set by user",
+                **kw) -> "ParameterSet":
         """A copy with some values changed; every change is validated.
 
-        Values may be numbers or numeric strings (as typed on the command line).
+        Values may be numbers or numeric strings (as typed on the command line). Only a value
+        that differs from the current one takes ``source``; an unchanged value keeps its own.
         """
         changes = {**(changes or {}), **kw}
         params = dict(self._p)
@@ -150,10 +158,16 @@ class ParameterSet(Mapping):
             if key not in params:
                 raise ParameterError(self._unknown(key))
             p = params[key]
-            params[key] = replace(p, value=p.check(value, self.name), source="set by user")
+            v = p.check(value, self.name)
+            if v != p.value:
+                params[key] = replace(p, value=v, source=source)
         new = ParameterSet.__new__(ParameterSet)
         new.name, new.note, new._p = self.name, self.note, params
         return new
+
+    def differences(self, base: "ParameterSet") -> dict[str, float]:
+        """The values of this set that differ from ``base`` (same names), in order."""
+        return {k: p.value for k, p in self._p.items() if k in base and base[k] != p.value}
 
     def as_dict(self) -> dict[str, float]:
         """Plain ``{name: value}``."""
@@ -165,12 +179,44 @@ class ParameterSet(Mapping):
                  "source": p.source, "description": p.description} for p in self._p.values()]
 
     def to_markdown(self) -> str:
-        """The set as a markdown table."""
-        rows = [f"**{self.name}**", "", "| name | value | unit | source |", "| --- | --- | --- | --- |"]
-        rows += [f"| `{p.name}` | {p.value:.6g} | {p.unit} | {p.source} |" for p in self._p.values()]
+        """The set as a markdown table (name, value, unit, range, source)."""
+        rows = [f"**{self.name}**", "", "| name | value | unit | range | source |",
+                "| --- | --- | --- | --- | --- |"]
+        rows += [f"| `{p.name}` | {p.value:.6g} | {p.unit} | {p.range_text()} | {p.source} |"
+                 for p in self._p.values()]
         if self.note:
             rows += ["", self.note]
         return "\n".join(rows)
+
+    def to_table(self) -> str:
+        """The set as a plain-text table: name, value, unit, range, source, description."""
+        head = ("name", "value", "unit", "range", "source", "description")
+        body = [(p.name, f"{p.value:.6g}", p.unit, p.range_text(), p.source, p.description)
+                for p in self._p.values()]
+        return plain_table(head, body, wrap=(0, 0, 0, 0, 44, 32))
+
+
+def plain_table(head: tuple[str, ...], rows: list[tuple[str, ...]],
+                wrap: tuple[int, ...] | None = None) -> str:
+    """Columns aligned with spaces; a cell wider than its ``wrap`` width runs on over several lines.
+
+    >>> print(plain_table(("name", "note"), [("k1", "Table 1")]))
+    name  note
+    ----  -------
+    k1    Table 1
+    """
+    import textwrap
+
+    wrap = wrap or (0,) * len(head)
+    cells = [[textwrap.wrap(c, w) or [""] if w and len(c) > w else [c] for c, w in zip(r, wrap)]
+             for r in rows]
+    widths = [max([len(head[i])] + [len(x) for r in cells for x in r[i]]) for i in range(len(head))]
+    line = lambda r: "  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip()  # noqa: E731
+    out = [line(head), line(tuple("-" * w for w in widths))]
+    for r in cells:
+        for k in range(max(len(c) for c in r)):
+            out.append(line(tuple(c[k] if k < len(c) else "" for c in r)))
+    return "\n".join(out)
 
 
 def parse_assignments(items: Iterable[str]) -> dict[str, str]:

@@ -1,10 +1,12 @@
-"""The ``rig`` command line: list, show and run experiments.
+"""The ``rig`` command line: it parses, and calls the library.
 
 Examples
 --------
-``rig list``                                   names every experiment
-``rig show case4``                             the parameters of a case, with units and sources
-``rig run case4 --set k1=400 --duration 10``   one run into ``runs/case4/``
+``rig list``                                   names every experiment (long ones marked)
+``rig show case4``                             parameters and options: value, unit, range, source
+``rig show case4 --set k1=400 --save my.toml`` writes a parameter file
+``rig run case4 --set k1=400 --duration 10``   one run into ``runs/case4/<time>-k1=400/``
+``rig run case4 --params my.toml``             the same set-up from a file
 ``rig run --all --out runs``                   every experiment, with progress; Ctrl-C keeps
                                                the folders already finished
 ``rig fit data.csv --columns v,F``             fit Fc, Fs, vs, sigma2 of the LuGre steady
@@ -14,76 +16,86 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 from pathlib import Path
 
-from models.parameters import ParameterError, parse_assignments
-from rig import experiments
-from rig.output import staged_folder, write_json
+from models.parameter_files import write_parameter_file
+from models.parameters import ParameterError, parse_assignments, plain_table
+from rig import __version__, experiments
+from rig.study import LONG_S
 
 
 def _cmd_list(args) -> int:
-    exps = experiments.all_experiments()
-    groups: dict[str, list] = {}
-    for e in exps.values():
-        groups.setdefault(e.group, []).append(e)
-    for group, items in groups.items():
+    for group, items in experiments.GROUPS.items():
         print(f"{group}:")
         for e in items:
             dur = f" [{e.default_duration:g} s]" if e.default_duration else ""
-            print(f"  {e.name:<28} {e.title}{dur}")
+            long = f"  (long: ~{e.wall_s / 60:.0f} min; --quick for a smoke run)" if e.long else ""
+            print(f"  {e.name:<28} {e.title}{dur}{long}")
+    print(f"\nlong = more than {LONG_S / 60:.0f} min at full resolution; `rig run --all` skips them "
+          "unless --with-long is given")
     return 0
 
 
 def _cmd_show(args) -> int:
     exp = experiments.get(args.name)
-    print(f"{exp.name}: {exp.title}")
-    if exp.parameters is None:
-        print("(no parameter set)")
-    else:
-        print(exp.parameters().to_markdown())
+    setup = experiments.prepare(exp, parse_assignments(args.set or []), args.params)
+    print(f"{exp.name}: {exp.title}\n")
+    print(f"parameters ({setup.params.name}):")
+    print(setup.params.to_table())
+    if setup.params.note:
+        print(f"\n{setup.params.note}")
+    if len(setup.options):
+        print("\noptions:")
+        rows = [(r["name"], r["value"], ", ".join(r["choices"]), r["description"])
+                for r in setup.options.records()]
+        print(plain_table(("name", "value", "choices", "description"), rows, wrap=(0, 0, 30, 50)))
+    if exp.default_duration:
+        print(f"\nduration: {exp.default_duration:g} s (--duration S)")
+    if args.save:
+        path = write_parameter_file(args.save, setup.params, setup.options, exp.name)
+        print(f"\nwrote {path} (load it with `rig run {exp.name} --params {path}`)")
     return 0
 
 
-def run_experiment(exp: experiments.Experiment, settings, duration, out: Path,
-                   quick: bool = False, progress=experiments.progress_to_stderr) -> dict:
-    """Run ``exp`` into ``out/<name>/`` atomically; return its summary (also in summary.json)."""
-    experiments.check_duration(duration)
-    if exp.parameters is not None:
-        exp.parameters().updated(settings)  # fail before any work on a bad --set
-    target = out / exp.name
-    t0 = time.perf_counter()
-    with staged_folder(target) as folder:
-        req = experiments.RunRequest(settings=settings, duration=duration, folder=folder,
-                                     progress=progress, quick=quick)
-        summary = dict(exp.run(req))
-        summary.setdefault("experiment", exp.name)
-        summary.setdefault("title", exp.title)
-        summary["wall_time_s"] = time.perf_counter() - t0
-        summary["quick"] = quick
-        write_json(folder / "summary.json", summary)
-    return summary
+def _chosen(args) -> list:
+    if args.all:
+        if args.names:
+            raise ParameterError("give experiment names or --all, not both")
+        groups = experiments.GROUPS
+        if args.group is not None and args.group not in groups:
+            raise ParameterError(f"unknown group {args.group!r}: one of {', '.join(groups)}")
+        chosen = [e for g, items in groups.items() if args.group in (None, g) for e in items]
+        long = [e for e in chosen if e.long and not args.quick]
+        if long and not args.with_long:
+            print(f"skipping long experiments (add --with-long to run them): "
+                  f"{', '.join(f'{e.name} (~{e.wall_s / 60:.0f} min)' for e in long)}", file=sys.stderr)
+            chosen = [e for e in chosen if e not in long]
+        return chosen
+    if not args.names:
+        raise ParameterError("name an experiment (see `rig list`) or give --all")
+    if args.group:
+        raise ParameterError("--group applies to --all only")
+    return [experiments.get(n) for n in args.names]
 
 
 def _cmd_run(args) -> int:
-    exps = experiments.all_experiments()
-    if args.all:
-        names = [n for n, e in exps.items() if args.group in (None, e.group)]
-    elif args.names:
-        names = args.names
-    else:
-        print("error: name an experiment (see `rig list`) or give --all", file=sys.stderr)
-        return 2
     settings = parse_assignments(args.set or [])
-    chosen = [experiments.get(n) for n in names]
-    out = Path(args.out)
+    chosen = _chosen(args)
+    # every set-up is validated before the first run starts
+    setups = []
+    for exp in chosen:
+        try:
+            setups.append(experiments.prepare(exp, settings, args.params, args.duration))
+        except ParameterError as e:
+            raise ParameterError(f"{exp.name}: {e}") from None
     done = []
     try:
-        for i, exp in enumerate(chosen, 1):
-            print(f"[{i}/{len(chosen)}] {exp.name}: {exp.title}", file=sys.stderr, flush=True)
-            summary = run_experiment(exp, settings, args.duration, out, quick=args.quick)
+        for i, setup in enumerate(setups, 1):
+            exp = setup.experiment
+            print(f"[{i}/{len(setups)}] {exp.name}: {exp.title}", file=sys.stderr, flush=True)
+            outcome = experiments.run_experiment(setup, args.out, quick=args.quick)
             done.append(exp.name)
-            print(f"    wrote {out / exp.name}/ in {summary['wall_time_s']:.1f} s", file=sys.stderr)
+            print(f"    wrote {outcome.folder}/ in {outcome.summary['wall_time_s']:.1f} s", file=sys.stderr)
     except KeyboardInterrupt:
         print(f"\ninterrupted; finished and kept: {', '.join(done) or 'none'}", file=sys.stderr)
         return 130
@@ -115,22 +127,32 @@ def _cmd_fit(args) -> int:
     return 0
 
 
+def _add_settings(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--set", action="append", metavar="NAME=VALUE",
+                   help="change a parameter or option, named as in the paper (repeatable)")
+    p.add_argument("--params", metavar="FILE", help="load parameters and options from a TOML file "
+                   "(`rig show NAME --save FILE` writes one); --set wins over it")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``rig`` command."""
     p = argparse.ArgumentParser(prog="rig", description="friction-rig: virtual test rig for "
                                 "friction-induced vibration")
+    p.add_argument("--version", action="version", version=f"friction-rig {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     sub.add_parser("list", help="name the experiments").set_defaults(func=_cmd_list)
-    s = sub.add_parser("show", help="parameters of an experiment")
+    s = sub.add_parser("show", help="parameters and options of an experiment")
     s.add_argument("name")
+    _add_settings(s)
+    s.add_argument("--save", metavar="FILE", help="write the parameters and options to a TOML file")
     s.set_defaults(func=_cmd_show)
-    r = sub.add_parser("run", help="run experiments, one output folder each")
+    r = sub.add_parser("run", help="run experiments, each into a new folder")
     r.add_argument("names", nargs="*", help="experiment names (see `rig list`)")
     r.add_argument("--all", action="store_true", help="run every experiment (or every one of --group)")
     r.add_argument("--group", help="with --all: only this rig (lab-stand, stern-bearing, lugre)")
-    r.add_argument("--set", action="append", metavar="NAME=VALUE",
-                   help="change a parameter, named as in the paper (repeatable)")
-    r.add_argument("--duration", type=float, help="simulated time in s")
+    r.add_argument("--with-long", action="store_true", help="with --all: include the long experiments")
+    _add_settings(r)
+    r.add_argument("--duration", type=float, help="simulated time in s (time simulations only)")
     r.add_argument("--out", default="runs", help="output directory (default: runs)")
     r.add_argument("--quick", action="store_true", help="reduced resolution, for smoke tests")
     r.set_defaults(func=_cmd_run)
@@ -150,7 +172,3 @@ def main(argv=None) -> int:
     except ParameterError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-
-
-if __name__ == "__main__":
-    sys.exit(main())

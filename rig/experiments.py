@@ -1,124 +1,134 @@
-"""The registry of experiments that ``rig list`` names and ``rig run NAME`` runs.
+"""The registry of experiments (an explicit list, rig by rig) and the runner.
 
-An experiment is a lab-stand case of Table 2, or a study of one of the other papers. Each
-rig module registers its experiments with :func:`register`; :func:`all_experiments` imports
-the modules listed in ``_MODULES`` so that the registry is complete.
-
-An experiment's ``run`` receives a :class:`RunRequest` and writes its files into
-``request.folder`` (a staging folder that the caller renames atomically when the run
-succeeds); it returns the summary dict that goes to ``summary.json``.
+``rig list`` names :func:`all_experiments`; ``rig run NAME`` calls :func:`run_experiment`,
+which prepares the parameters and options (defaults, then ``--params FILE``, then ``--set``),
+runs the experiment, and writes its result into a folder of its own
+(``runs/<name>/<time>[-quick][-changes]/``, with ``runs/<name>/latest`` pointing to it).
 """
 from __future__ import annotations
 
-import importlib
-import sys
-from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+import difflib
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 
+from models.options import Options
+from models.parameter_files import read_parameter_file
 from models.parameters import ParameterError, ParameterSet
+from rig.lab_stand.experiments import EXPERIMENTS as LAB_STAND
+from rig.lugre.experiments import EXPERIMENTS as LUGRE
+from rig.output import run_folder, run_folder_name, write_json
+from rig.stern_bearing.experiments import EXPERIMENTS as STERN_BEARING
+from rig.study import Experiment, RunRequest, check_duration, progress_to_stderr, split_settings
 
-# Modules that define experiments, imported on demand (each calls ``register``).
-_MODULES = ["rig.lab_stand.cases", "rig.lab_stand.bifurcation", "rig.stern_bearing.studies", "rig.lugre.studies"]
-
-
-def progress_to_stderr(fraction: float, message: str = "") -> None:
-    """Default progress report: one line per call on stderr."""
-    print(f"  [{100 * fraction:5.1f}%] {message}", file=sys.stderr, flush=True)
-
-
-@dataclass
-class RunRequest:
-    """What a run is asked to do.
-
-    Attributes
-    ----------
-    settings : mapping of str to str or float
-        Parameter changes (``--set NAME=VALUE``), validated by the experiment's parameter set.
-    duration : float or None
-        Simulated time in s; None takes the experiment's default.
-    folder : Path
-        Where to write the output files.
-    progress : callable(fraction, message)
-        Progress report.
-    quick : bool
-        Reduced resolution (for smoke tests); experiments say in their summary if used.
-    """
-
-    settings: Mapping[str, object]
-    duration: float | None
-    folder: Path
-    progress: Callable[[float, str], None] = progress_to_stderr
-    quick: bool = False
-
-
-@dataclass(frozen=True)
-class Experiment:
-    """A runnable experiment.
-
-    Attributes
-    ----------
-    name : str
-        Command-line name (``case1``, ``shaft-stability-map``, ...).
-    title : str
-        One line: what it reproduces (paper, figure).
-    group : str
-        Which rig (``lab-stand``, ``stern-bearing``, ``lugre``).
-    run : callable(RunRequest) -> dict
-        Writes the files, returns the summary.
-    parameters : callable() -> ParameterSet or None
-        The default parameter set (for ``--set`` checks and ``rig show``).
-    default_duration : float or None
-        Simulated seconds when the user gives none (None: not a time simulation).
-    outputs : tuple of str
-        The files the run writes.
-    """
-
-    name: str
-    title: str
-    group: str
-    run: Callable[[RunRequest], dict]
-    parameters: Callable[[], ParameterSet] | None = None
-    default_duration: float | None = None
-    outputs: tuple[str, ...] = field(default_factory=tuple)
-
-
-_REGISTRY: dict[str, Experiment] = {}
-
-
-def register(exp: Experiment) -> Experiment:
-    """Add ``exp`` to the registry (names must be unique)."""
-    if exp.name in _REGISTRY and _REGISTRY[exp.name] is not exp:
-        raise ValueError(f"experiment {exp.name!r} registered twice")
-    _REGISTRY[exp.name] = exp
-    return exp
+#: Every experiment, by rig.
+GROUPS = {"lab-stand": LAB_STAND, "stern-bearing": STERN_BEARING, "lugre": LUGRE}
 
 
 def all_experiments() -> dict[str, Experiment]:
-    """Every registered experiment, by name, in registration order."""
-    for mod in _MODULES:
-        importlib.import_module(mod)
-    return dict(_REGISTRY)
+    """Every experiment by name, rig by rig, in the order ``rig list`` shows them."""
+    return {e.name: e for group in GROUPS.values() for e in group}
 
 
 def get(name: str) -> Experiment:
-    """The experiment called ``name``; a clear error lists the known names."""
+    """The experiment called ``name``; a clear error lists the close names."""
     exps = all_experiments()
     if name not in exps:
-        import difflib
         close = difflib.get_close_matches(name, list(exps), n=3)
         hint = f" Did you mean {', '.join(close)}?" if close else ""
         raise ParameterError(f"unknown experiment {name!r}.{hint} `rig list` names them all.")
     return exps[name]
 
 
-def check_duration(duration: float | None, name: str = "duration", high: float = 3600.0) -> None:
-    """Raise a clear error unless ``duration`` is None or in (0, high] s."""
-    if duration is None:
-        return
-    try:
-        d = float(duration)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be a number of seconds in (0, {high:g}], got {duration!r}") from None
-    if not (0.0 < d <= high):
-        raise ParameterError(f"{name} = {duration!r} s is outside the allowed range (0, {high:g}] s")
+@dataclass(frozen=True)
+class Setup:
+    """An experiment with its validated parameters, options and duration."""
+
+    experiment: Experiment
+    params: ParameterSet
+    options: Options
+    duration: float | None
+
+    def changes(self) -> dict:
+        """What differs from the experiment's defaults (parameters, then options)."""
+        return {**self.params.differences(self.experiment.parameters()), **self.options.changed()}
+
+
+def prepare(exp: Experiment, settings: Mapping[str, object] | None = None,
+            params_file: str | Path | None = None, duration: float | None = None) -> Setup:
+    """Validate everything a run of ``exp`` needs, before any work.
+
+    Parameters
+    ----------
+    exp : Experiment
+    settings : mapping
+        ``--set`` items (parameter or option name to value); they win over the file.
+    params_file : path, optional
+        A parameter file (``rig show --save``, ``rig calibrate``), applied first.
+    duration : float, optional
+        Simulated seconds; refused for an experiment that is not a time simulation.
+    """
+    check_duration(duration)
+    if duration is not None and exp.default_duration is None:
+        raise ParameterError(f"{exp.name} is not a time simulation: --duration does not apply "
+                             "(its resolution is set by its parameters, see `rig show "
+                             f"{exp.name}`)")
+    params, options = exp.parameters(), exp.options()
+    if params_file is not None:
+        params, options = read_parameter_file(params_file).apply(params, options)
+    p_changes, o_changes = split_settings(settings or {}, params, options)
+    return Setup(exp, params.updated(p_changes), options.updated(o_changes), duration)
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """A finished run: where it was written and its summary."""
+
+    folder: Path
+    summary: dict
+    result: object
+
+
+def title_with_changes(title: str, changes: Mapping, quick: bool) -> str:
+    """``title`` followed by what was changed, e.g. ``... [quick; k1=400]``."""
+    parts = (["quick"] if quick else []) + [f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
+                                            for k, v in changes.items()]
+    return f"{title} [{'; '.join(parts)}]" if parts else title
+
+
+def run_experiment(setup: Setup, out: str | Path = "runs", quick: bool = False,
+                   progress=progress_to_stderr) -> Outcome:
+    """Run a prepared experiment into a new folder ``out/<name>/<time>[-quick][-changes]/``.
+
+    The folder appears complete or not at all; no earlier run is replaced;
+    ``out/<name>/latest`` points to the new one. Returns where it went and the summary
+    (also in its ``summary.json``).
+    """
+    exp, changes = setup.experiment, setup.changes()
+    parent = Path(out) / exp.name
+    req = RunRequest(setup.params, setup.options, setup.duration, quick, progress, parent / ".cache")
+    t0 = time.perf_counter()
+    with run_folder(parent, run_folder_name(changes, quick)) as folder:
+        result = exp.run(req)
+        result.title = title_with_changes(exp.title, changes, quick)
+        summary = dict(result.save(folder.stage))
+        summary.update(experiment=exp.name, title=result.title, quick=quick, changed=changes,
+                       wall_time_s=time.perf_counter() - t0)
+        write_json(folder.stage / "summary.json", summary)
+    summary["folder"] = str(folder.path)
+    return Outcome(folder.path, summary, result)
+
+
+def run(experiment: str | Experiment, settings: Mapping[str, object] | None = None, *,
+        params_file: str | Path | None = None, duration: float | None = None,
+        out: str | Path = "runs", quick: bool = False, progress=progress_to_stderr) -> Outcome:
+    """Prepare and run an experiment by name (as ``rig run``); see :func:`run_experiment`.
+
+    >>> outcome = run("case3", {"k1": 400}, duration=1.0, out=tmp, progress=None)  # doctest: +SKIP
+    >>> outcome.folder.name                                                         # doctest: +SKIP
+    '20261215-091500-k1=400'
+    """
+    exp = get(experiment) if isinstance(experiment, str) else experiment
+    setup = prepare(exp, settings, params_file, duration)
+    return run_experiment(setup, out, quick, progress or (lambda f, m: None))

@@ -1,4 +1,5 @@
-"""Paper-style figures (matplotlib, Agg): the kind of Figs. 7-14 of paper ``001``.
+"""Figures (matplotlib ``Figure`` objects, no pyplot state): :func:`new_figure` for every rig,
+and the paper-style figure of Figs. 7-14 of paper ``001``.
 
 One sensor signal per figure: its time history on top, then (a) the spectrogram of the high
 band (0-1000 Hz) with (b) the magnitude spectrum in dB beside it, and (c) the spectrogram of
@@ -10,20 +11,26 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
-
-from rig import signals as an  # noqa: E402
+from rig import signals as an
 
 SIGNAL_COLOR = "#1f4e79"
 OVERLAY_COLOR = "#d95f02"
 SPECTRUM_COLOR = "#1f4e79"
 EVENT_COLOR = "#2ca02c"
 COLORMAP = "inferno"
+
+
+def new_figure(n_rows: int = 1, n_cols: int = 1, width: float = 5.0, height: float = 3.4,
+               **subplots) -> tuple[Figure, np.ndarray]:
+    """A figure with an (n_rows, n_cols) array of axes; ``width``/``height`` are the size of
+    the whole figure in inches. It belongs to no pyplot state (no backend is chosen, notebooks
+    keep theirs); save it with :func:`rig.output.save_figure`."""
+    fig = Figure(figsize=(width, height))
+    axes = fig.subplots(n_rows, n_cols, squeeze=False, **subplots)
+    return fig, axes
 
 
 def paper_figure(t, y, label: str, unit: str, title: str, high_hz: float = 1000.0,
@@ -66,7 +73,7 @@ def paper_figure(t, y, label: str, unit: str, title: str, high_hz: float = 1000.
     high, low, spectrum = spectra.high, spectra.low, spectra.spectrum
     high_hz, low_hz = spectra.high_hz, spectra.low_hz
 
-    fig = plt.figure(figsize=(14, 10), layout="constrained")
+    fig = Figure(figsize=(14, 10), layout="constrained")
     fig.get_layout_engine().set(w_pad=0.04, h_pad=0.06, hspace=0.04, wspace=0.0)
     grid = fig.add_gridspec(3, 3, height_ratios=[1.0, 1.35, 1.35], width_ratios=[4.2, 0.07, 1.3])
     ax_time = fig.add_subplot(grid[0, 0])
@@ -87,13 +94,13 @@ def paper_figure(t, y, label: str, unit: str, title: str, high_hz: float = 1000.
                           loc="left", fontsize=10)
         ax_mag.set_title(f"({letters[1]}) magnitude 0-{band:g} Hz", loc="left", fontsize=10)
         if row == 1:
-            plt.setp(ax_spec.get_xticklabels(), visible=False)
+            ax_spec.tick_params(labelbottom=False)
         else:
             ax_spec.set_xlabel("time [s]")
         _mark_events(ax_spec, events, with_text=False, dark=True)
     _mark_events(ax_time, events, with_text=True, dark=False)
     ax_time.set_xlim(t[0], t[-1])
-    plt.setp(ax_time.get_xticklabels(), visible=False)
+    ax_time.tick_params(labelbottom=False)
 
     _write_info(ax_info, fs, t, spectrum)
     fig.suptitle(title, fontsize=13)
@@ -136,7 +143,7 @@ def _plot_magnitude(ax, spectrum: an.Spectrum, band, db_unit, span_db):
     ax.plot(level, f, color=SPECTRUM_COLOR, lw=0.6)
     ax.set_xlabel(f"magnitude [{db_unit}]")
     ax.grid(True, alpha=0.3)
-    plt.setp(ax.get_yticklabels(), visible=False)
+    ax.tick_params(labelleft=False)
     finite = level[np.isfinite(level)]
     top = float(np.max(finite))
     ax.set_xlim(max(float(np.min(finite)), top - span_db) - 5.0, top + 5.0)

@@ -100,3 +100,12 @@ def log_events(rec: rr.RecordingStream, entity: str, times_s: Sequence[float],
         rec.set_time(TIMELINE, duration=float(t))
         rec.log(entity, rr.TextLog(msg, level=level))
     rec.reset_time()
+
+
+def log_run_signals(run, rec: rr.RecordingStream) -> None:
+    """The plain recording of a :class:`rig.run.Run`: every signal as its own series, the
+    title and the parameters as documents (the views of a rig add more)."""
+    for name, y in run.signals.items():
+        log_series(rec, f"/signals/{name}", run.time_s, y, name)
+    log_markdown(rec, "/summary", f"# {run.title}")
+    log_markdown(rec, "/parameters", run.params.to_markdown())

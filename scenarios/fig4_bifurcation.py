@@ -11,7 +11,6 @@ import sys
 from pathlib import Path
 
 from rig import experiments
-from rig.cli import run_experiment
 
 # Set-up of sec. 3: k1 from 83 to 88 N/m, 40 s per value, the first 15 s dropped; a Poincaré
 # point is x1 whenever the block's acceleration crosses zero from above. Table 1 for the rest.
@@ -33,7 +32,7 @@ if __name__ == "__main__":
         settings.update(t_transient=SETTLED["t_transient"], k1_count=SETTLED["k1_count"])
         duration = SETTLED["duration_s"]
     out = Path(args[0] if args else "runs/scenarios")
-    s = run_experiment(experiments.get("fig4-bifurcation"), settings, duration, out, quick=quick)
+    s = experiments.run("fig4-bifurcation", settings, duration=duration, out=out, quick=quick).summary
     for name, m in s["models"].items():
         slip = m["slip"]
         end = slip["irregular_k1_max_n_m"]

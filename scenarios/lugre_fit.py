@@ -16,8 +16,7 @@ import numpy as np
 
 from models.friction_fit import steady_curve
 from models.friction_materials import material_set
-from rig.cli import run_experiment
-from rig.experiments import get
+from rig.experiments import run
 from rig.lugre.fit import fit_file
 
 if __name__ == "__main__":
@@ -33,6 +32,6 @@ if __name__ == "__main__":
     csv.write_text("v,mu\n" + "".join(f"{a:.6g},{b:.6g}\n" for a, b in zip(v, mu)))
     fit = fit_file(csv, out / "fit-nbr_points", columns=("v", "mu"))
     print("fitted:", {k: round(x, 5) for k, x in fit["robust"]["params"].items()})
-    run = run_experiment(get("lugre-run"), fit["robust"]["params"], 20.0, out)
+    run = run("lugre-run", fit["robust"]["params"], duration=20.0, out=out).summary
     print("pull test with the fitted lining: stuck", round(run["stick_fraction"], 3),
           "of the time")

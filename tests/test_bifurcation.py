@@ -8,7 +8,7 @@ import pytest
 from models.parameters import ParameterError
 from rig import experiments
 from rig.lab_stand.bifurcation import fig4_parameters, k1_values, study_setup
-from rig.cli import run_experiment
+from rig.experiments import run as run_experiment
 
 
 def test_k1_grid_and_bad_input():
@@ -29,15 +29,15 @@ def test_k1_grid_and_bad_input():
 def test_bad_set_leaves_no_output(tmp_path):
     exp = experiments.get("fig4-bifurcation")
     with pytest.raises(ParameterError, match="k1_count"):
-        run_experiment(exp, {"k1_count": 0}, None, tmp_path, progress=lambda f, m: None)
+        run_experiment(exp, {"k1_count": 0}, duration=None, out=tmp_path, progress=lambda f, m: None)
     assert list(tmp_path.iterdir()) == []
 
 
 def test_quick_run_writes_the_diagram(tmp_path):
     exp = experiments.get("fig4-bifurcation")
     assert exp.group == "lab-stand"
-    s = run_experiment(exp, {}, None, tmp_path, quick=True, progress=lambda f, m: None)
-    out = tmp_path / "fig4-bifurcation"
+    s = run_experiment(exp, {}, duration=None, out=tmp_path, quick=True, progress=lambda f, m: None).summary
+    out = tmp_path / "fig4-bifurcation" / "latest"
     assert s["quick"] and s["resolution"]["k1_count_per_model"] == 11
     assert s["setup"]["duration_s"] == 10.0 and s["cost"]["points"] == 22 and s["cost"]["points_per_s"] > 0
     assert json.loads((out / "summary.json").read_text())["experiment"] == "fig4-bifurcation"
@@ -61,5 +61,5 @@ def test_quick_run_writes_the_diagram(tmp_path):
     paths = {str(p) for p in RrdReader(str(out / "run.rrd")).store().schema().entity_paths()}
     assert {"/diagram/poincare/simplified", "/diagram/slip/full", "/setup"} <= paths
     # the checkpoint stays next to the folder: the same run again computes nothing
-    again = run_experiment(exp, {}, None, tmp_path, quick=True, progress=lambda f, m: None)
+    again = run_experiment(exp, {}, duration=None, out=tmp_path, quick=True, progress=lambda f, m: None).summary
     assert again["cost"]["computed"] == 0 and again["cost"]["resumed"] == 22

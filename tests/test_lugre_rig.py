@@ -9,7 +9,8 @@ from scipy.integrate import solve_ivp
 from models.friction_materials import NAMED_SETS, lugre_from_set
 from models.lugre import StaticStribeck
 from models.parameters import ParameterError
-from rig.cli import main, run_experiment
+from rig.cli import main
+from rig.experiments import run as run_experiment
 from rig.experiments import get
 from rig.lugre.rig import Drive, Oscillator, simulate
 
@@ -92,7 +93,7 @@ def test_lugre_run_cli_sets_parameters_and_writes_outputs(tmp_path):
     rc = main(["run", "lugre-run", "--set", "sigma0=2e5", "--set", "Fn=10", "--duration", "3",
                "--out", str(tmp_path)])
     assert rc == 0
-    folder = tmp_path / "lugre-run"
+    folder = tmp_path / "lugre-run" / "latest"
     for name in ("summary.json", "run.rrd", "signals.parquet", "run.png"):
         assert (folder / name).stat().st_size > 0
     s = json.loads((folder / "summary.json").read_text())
@@ -105,7 +106,7 @@ def test_bad_settings_leave_no_output(tmp_path, capsys):
     assert main(["run", "lugre-run", "--set", "sigma0=-1", "--out", str(tmp_path)]) == 2
     assert "sigma0" in capsys.readouterr().err
     with pytest.raises(ParameterError, match="Fs"):
-        run_experiment(get("lugre-run"), {"Fs": 0.01}, 1.0, tmp_path)
+        run_experiment(get("lugre-run"), {"Fs": 0.01}, duration=1.0, out=tmp_path)
     assert not any(tmp_path.iterdir())
 
 
@@ -114,8 +115,8 @@ def test_bad_settings_leave_no_output(tmp_path, capsys):
                                            ("lugre-hysteresis", 0.6),
                                            ("lugre-presliding", 0.6)])
 def test_studies_run_quick(tmp_path, name, duration):
-    s = run_experiment(get(name), {}, duration, tmp_path, quick=True, progress=lambda *a: None)
-    folder = tmp_path / name
+    s = run_experiment(get(name), {}, duration=duration, out=tmp_path, quick=True, progress=lambda *a: None).summary
+    folder = tmp_path / name / "latest"
     assert (folder / "run.rrd").stat().st_size > 1000
     for fig in s["figures"]:
         assert (folder / fig).stat().st_size > 10000

@@ -9,7 +9,7 @@ from models.kbm_averaging import kbm_amplitudes
 from models.parameters import ParameterError
 from models.stern_bearing_ref import simulate as reference
 from rig.stern_bearing import rig as rig_sb
-from rig.cli import run_experiment
+from rig.experiments import run as run_experiment
 from rig.experiments import get
 
 STICK_SLIP = dict(m=1.0, k=12.0, k1=20.0, k2=10.0, theta_deg=45.0, c1=0.1, c2=0.1, v_b=0.15,
@@ -102,9 +102,9 @@ def test_pure_slip_kbm_fails_in_stick_slip():
 
 def test_cli_quick_run_writes_outputs(tmp_path):
     exp = get("shaft-critical-curves")
-    summary = run_experiment(exp, {}, None, tmp_path, quick=True, progress=lambda f, m: None)
-    folder = tmp_path / "shaft-critical-curves"
-    for name in exp.outputs + ("summary.json",):
+    summary = run_experiment(exp, {}, duration=None, out=tmp_path, quick=True, progress=lambda f, m: None).summary
+    folder = tmp_path / "shaft-critical-curves" / "latest"
+    for name in ("critical_curves.png", "run.rrd", "summary.json"):
         assert (folder / name).stat().st_size > 0
     facts = summary["facts"]["fig6_mu_F_knl"]
     assert facts["k_nl = 0"]["min_mu"] == pytest.approx(1.0202, abs=1e-3)
@@ -113,15 +113,15 @@ def test_cli_quick_run_writes_outputs(tmp_path):
 
 def test_cli_bad_setting_leaves_no_output(tmp_path):
     with pytest.raises(ParameterError, match="theta_deg"):
-        run_experiment(get("shaft-run"), {"theta_deg": "120"}, None, tmp_path, quick=True)
+        run_experiment(get("shaft-run"), {"theta_deg": "120"}, duration=None, out=tmp_path, quick=True)
     assert not any(tmp_path.iterdir())
 
 
 def test_run_recording_is_readable(tmp_path):
     from rerun.chunk import RrdReader  # noqa: F401 - checks the API exists
     exp = get("shaft-run")
-    run_experiment(exp, {}, 20.0, tmp_path, quick=True, progress=lambda f, m: None)
-    rrd = tmp_path / "shaft-run" / "run.rrd"
+    run_experiment(exp, {}, duration=20.0, out=tmp_path, quick=True, progress=lambda f, m: None)
+    rrd = tmp_path / "shaft-run" / "latest" / "run.rrd"
     import rerun.chunk
     paths = {str(p) for p in rerun.chunk.RrdReader(str(rrd)).store().schema().entity_paths()}
     assert {"/displacement", "/velocity", "/phase/steady", "/spectrum"} <= paths

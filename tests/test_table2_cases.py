@@ -17,13 +17,13 @@ def runs(tmp_path_factory):
     """Each case for 1.5 s (about four stick-slip cycles), run once for the module."""
     out = tmp_path_factory.mktemp("runs")
     for case in CASES.values():
-        cli.run_experiment(experiments.get(case.name), {}, 1.5, out, progress=lambda f, m: None)
+        experiments.run(experiments.get(case.name), {}, duration=1.5, out=out, progress=lambda f, m: None)
     return out
 
 
 @pytest.mark.parametrize("number", sorted(CASES))
 def test_case_writes_the_four_files(runs, number):
-    folder = runs / f"case{number}"
+    folder = runs / f"case{number}" / "latest"
     assert {p.name for p in folder.iterdir()} == FILES
     s = json.loads((folder / "summary.json").read_text())
     m = s["measured"]
@@ -38,14 +38,14 @@ def test_case_writes_the_four_files(runs, number):
 
 
 def test_forcing_puts_a_200_hz_line_in_the_block(runs):
-    m_off = json.loads((runs / "case3" / "summary.json").read_text())["measured"]
-    m_on = json.loads((runs / "case4" / "summary.json").read_text())["measured"]
+    m_off = json.loads((runs / "case3" / "latest" / "summary.json").read_text())["measured"]
+    m_on = json.loads((runs / "case4" / "latest" / "summary.json").read_text())["measured"]
     assert m_on["clean_imbalance_line_hz"] == pytest.approx(200.0, abs=1.0)
     assert m_on["clean_line_200hz_above_floor_db"] > m_off["clean_line_200hz_above_floor_db"] + 10.0
 
 
 def test_synchronous_response_follows_the_imbalance_force(runs):
-    m = json.loads((runs / "case2" / "summary.json").read_text())["measured"]
+    m = json.loads((runs / "case2" / "latest" / "summary.json").read_text())["measured"]
     # block: at most F_x / (M w^2) = m_u r_un / M (a free mass at 200 Hz); the friction's steep
     # rising branch damps it while the block creeps, so it is somewhat less
     free = 1e6 * 0.14 * 1.5e-6 / 0.24
@@ -56,13 +56,13 @@ def test_synchronous_response_follows_the_imbalance_force(runs):
 
 def test_block_laser_sees_the_200_hz_line(runs):
     # the block moves ~0.9 um at 200 Hz, above the laser's 0.8 um noise once averaged
-    assert json.loads((runs / "case4" / "summary.json").read_text())["measured"][
+    assert json.loads((runs / "case4" / "latest" / "summary.json").read_text())["measured"][
         "laser_line_200hz_above_floor_db"] > 6.0
 
 
 def test_sweep_case_slows_the_belt(runs):
-    s = json.loads((runs / "case7" / "summary.json").read_text())
-    speed = pq.read_table(runs / "case7" / "signals.parquet").column("belt_speed_m_s").to_numpy()
+    s = json.loads((runs / "case7" / "latest" / "summary.json").read_text())
+    speed = pq.read_table(runs / "case7" / "latest" / "signals.parquet").column("belt_speed_m_s").to_numpy()
     assert speed[-1] == pytest.approx(speed[0] * (1 - 1.5 / 20.0), rel=1e-6)
     assert s["case"]["sweep"]
 
@@ -70,7 +70,7 @@ def test_sweep_case_slows_the_belt(runs):
 def test_recording_holds_signals_spectra_and_stand(runs):
     from rerun.chunk import RrdReader
 
-    folder = runs / "case4"
+    folder = runs / "case4" / "latest"
     store = RrdReader(str(folder / "run.rrd")).store()
     paths = set(map(str, store.schema().entity_paths()))
     for e in ("/signals/displacement", "/signals/force", "/spectrogram/high", "/spectrogram/low",
@@ -94,7 +94,7 @@ def test_recording_holds_signals_spectra_and_stand(runs):
 ])
 def test_bad_input_is_refused_and_leaves_nothing(tmp_path, settings, duration, match):
     with pytest.raises(ParameterError, match=match):
-        cli.run_experiment(experiments.get("case3"), settings, duration, tmp_path)
+        experiments.run(experiments.get("case3"), settings, duration=duration, out=tmp_path)
     assert list(tmp_path.iterdir()) == []
 
 

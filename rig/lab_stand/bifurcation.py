@@ -27,7 +27,7 @@ import numpy as np
 from models import lab_stand as ls
 from models.drive_programs import Constant, belt_speed_from_pulley
 from models.parameters import Parameter, ParameterError, ParameterSet
-from rig import experiments
+from rig import _legacy as experiments
 from rig.signals import distinct_count, longest_run, map_multiplier, poincare_section, repeat_lag
 from rig.sweep import SweepResult, grid, run_sweep
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from models import lab_stand as ls
 from models.drive_programs import Constant, LinearSweep, belt_speed_from_pulley
 from models.parameters import ParameterSet
-from rig import experiments
+from rig import _legacy as experiments
 from rig.lab_stand.rig import LabStandRun, simulate
 from rig.lab_stand.report import measure, write_outputs
 

@@ -27,7 +27,7 @@ from models.lugre import (LuGre, PassivityWarning, StaticStribeck,  # noqa: E402
 from models.parameters import Parameter, ParameterError, ParameterSet  # noqa: E402
 from rig import recording
 from rig import signals as analysis  # noqa: E402
-from rig.experiments import Experiment, RunRequest, register  # noqa: E402
+from rig._legacy import Experiment, RunRequest, register  # noqa: E402
 from rig.lugre.rig import Drive, Oscillator, Result, simulate  # noqa: E402
 from rig.output import save_figure, write_signals_parquet  # noqa: E402
 

@@ -27,7 +27,7 @@ from models.parameters import Parameter, ParameterSet  # noqa: E402
 from rig import recording as rec  # noqa: E402
 from rig.stern_bearing import rig as rig_sb  # noqa: E402
 from rig.signals import dominant_frequency, magnitude_spectrum_db  # noqa: E402
-from rig.experiments import Experiment, RunRequest, register  # noqa: E402
+from rig._legacy import Experiment, RunRequest, register  # noqa: E402
 from rig.output import save_figure, write_json, write_signals_parquet  # noqa: E402
 from rig.stern_bearing.runs import run_points  # noqa: E402
 

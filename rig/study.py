@@ -1,0 +1,221 @@
+"""What an experiment is, what it is asked, and what a study gives back.
+
+An :class:`Experiment` is a Table 2 case or a study of one of the papers: a name, a title,
+its rig, its default parameters and options, and a function ``run(request) -> result``. The
+result is a :class:`rig.run.Run` (one simulation) or a :class:`StudyResult` (many runs, maps,
+curves); both have ``summary()``, ``plot()``, ``to_rerun(path)`` and ``save(folder)``.
+The experiment computes; the runner (:func:`rig.experiments.run_experiment`) writes.
+"""
+from __future__ import annotations
+
+import os
+import sys
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from models.options import Options
+from models.parameters import ParameterError, ParameterSet
+
+
+def progress_to_stderr(fraction: float, message: str = "") -> None:
+    """Default progress report: one line per call on stderr."""
+    print(f"  [{100 * fraction:5.1f}%] {message}", file=sys.stderr, flush=True)
+
+
+@dataclass
+class RunRequest:
+    """What a run is asked to do.
+
+    Attributes
+    ----------
+    params : ParameterSet
+        The experiment's parameters, already validated (defaults, ``--params FILE``, ``--set``).
+    options : Options
+        Its categorical choices, validated.
+    duration : float or None
+        Simulated time in s; None takes the experiment's default.
+    quick : bool
+        Reduced resolution (smoke tests): the result says so in its title and summary.
+    progress : callable(fraction, message)
+        Progress report.
+    cache : Path or None
+        A folder that outlives the run, for checkpoints of long sweeps (resumed by the same
+        command after an interruption); None: keep nothing between runs.
+    """
+
+    params: ParameterSet
+    options: Options
+    duration: float | None = None
+    quick: bool = False
+    progress: Callable[[float, str], None] = progress_to_stderr
+    cache: Path | None = None
+
+    def duration_or(self, default: float, quick: float | None = None) -> float:
+        """The asked duration, else ``quick`` (with ``--quick``), else ``default`` (s)."""
+        if self.duration is not None:
+            return float(self.duration)
+        return float(quick) if self.quick and quick is not None else float(default)
+
+
+def no_options(name: str = "") -> Options:
+    """The empty option set of an experiment that has no categorical choices."""
+    return Options(name)
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """A runnable experiment.
+
+    Attributes
+    ----------
+    name : str
+        Command-line name (``case1``, ``shaft-stability-map``, ...).
+    title : str
+        One line: what it reproduces (paper, figure).
+    group : str
+        Which rig (``lab-stand``, ``stern-bearing``, ``lugre``).
+    run : callable(RunRequest) -> Run or StudyResult
+    parameters : callable() -> ParameterSet
+        The default parameter set (for ``--set`` checks and ``rig show``).
+    options : callable() -> Options
+        The default options.
+    default_duration : float or None
+        Simulated seconds when the user gives none (None: ``--duration`` is refused).
+    wall_s : float
+        Typical wall time of a full (not ``--quick``) run on 2 cores, s: ``rig list`` marks
+        experiments of more than :data:`LONG_S` as long.
+    """
+
+    name: str
+    title: str
+    group: str
+    run: Callable[[RunRequest], object]
+    parameters: Callable[[], ParameterSet]
+    options: Callable[[], Options] = no_options
+    default_duration: float | None = None
+    wall_s: float = 1.0
+
+    @property
+    def long(self) -> bool:
+        """More than :data:`LONG_S` of wall time at full resolution."""
+        return self.wall_s > LONG_S
+
+
+#: Wall time (s) above which an experiment is long: ``rig run --all`` skips it unless asked.
+LONG_S = 120.0
+
+
+def check_duration(duration: float | None, name: str = "duration", high: float = 3600.0) -> None:
+    """Raise a clear error unless ``duration`` is None or in (0, high] s."""
+    if duration is None:
+        return
+    try:
+        d = float(duration)
+    except (TypeError, ValueError, OverflowError):
+        raise ParameterError(f"{name} must be a number of seconds in (0, {high:g}], got {duration!r}") from None
+    if not (0.0 < d <= high):
+        raise ParameterError(f"{name} = {duration!r} s is outside the allowed range (0, {high:g}] s")
+
+
+@dataclass
+class StudyResult:
+    """What a study gives back: measured figures, tables, figures and a recording.
+
+    Attributes
+    ----------
+    name, title : str
+        The experiment and what it reproduces.
+    params : ParameterSet
+    options : Options
+    measured : dict
+        JSON-ready figures (the paper's value beside the rig's where the paper gives one).
+    tables : dict of str to mapping of column to array
+        Written as ``<key>.parquet``.
+    figures : dict of str to callable() -> Figure
+        Drawn on demand; written as ``<key>.png``.
+    record : callable(rec) or None
+        Logs the study into a Rerun recording stream (``run.rrd``).
+    blueprint : callable() -> rerun blueprint, or None
+        The layout the recording opens in.
+    runs : dict of str to Run
+        Single runs of the study worth keeping whole (written as ``<key>/``).
+    notes : list of str
+    """
+
+    name: str
+    title: str
+    params: ParameterSet
+    options: Options
+    measured: dict = field(default_factory=dict)
+    tables: dict = field(default_factory=dict)
+    figures: dict = field(default_factory=dict)
+    record: Callable | None = None
+    blueprint: Callable | None = None
+    runs: dict = field(default_factory=dict)
+    notes: list = field(default_factory=list)
+
+    def summary(self) -> dict:
+        """The JSON summary: title, measured figures, notes, options, parameters with sources."""
+        return {"experiment": self.name, "title": self.title, "measured": self.measured,
+                "notes": self.notes, "parameter_set": self.params.name,
+                "options": self.options.records(), "parameters": self.params.records()}
+
+    def plot(self, name: str | None = None):
+        """The figure ``name`` (default: the first) as a matplotlib ``Figure``."""
+        if not self.figures:
+            raise ParameterError(f"{self.name} draws no figure")
+        key = name or next(iter(self.figures))
+        if key not in self.figures:
+            raise ParameterError(f"{self.name} has no figure {key!r}; it has: {', '.join(self.figures)}")
+        return self.figures[key]()
+
+    def to_rerun(self, path: str | os.PathLike) -> Path:
+        """Write the study's Rerun recording to ``path``."""
+        from rig import recording
+        path = Path(path)
+        rec = recording.open_recording(path, self.blueprint() if self.blueprint else None)
+        try:
+            if self.record:
+                self.record(rec)
+            recording.log_markdown(rec, "/parameters", self.params.to_markdown())
+        finally:
+            recording.close_recording(rec)
+        return path
+
+    def save(self, folder: str | os.PathLike) -> dict:
+        """Write tables, figures, the recording and ``summary.json`` into ``folder``; return
+        the summary."""
+        from rig.output import save_figure, write_json, write_table
+        folder = Path(folder)
+        for key, columns in self.tables.items():
+            write_table(folder / f"{key}.parquet", columns)
+        for key, draw in self.figures.items():
+            save_figure(draw(), folder / f"{key}.png")
+        if self.record is not None:
+            self.to_rerun(folder / "run.rrd")
+        for key, run in self.runs.items():
+            (folder / key).mkdir()
+            run.save(folder / key)
+        summary = self.summary()
+        write_json(folder / "summary.json", summary)
+        return summary
+
+
+def split_settings(settings: Mapping[str, object], params: ParameterSet,
+                   options: Options) -> tuple[dict, dict]:
+    """``--set`` items split into parameter changes and option changes; an unknown name fails
+    with the parameters and options it could have meant."""
+    p_changes, o_changes = {}, {}
+    for k, v in settings.items():
+        if k in options:
+            o_changes[k] = v
+        elif k in params:
+            p_changes[k] = v
+        else:
+            try:
+                params.parameter(k)
+            except ParameterError as e:
+                extra = f"; options: {', '.join(options)}" if len(options) else ""
+                raise ParameterError(f"{e}{extra}") from None
+    return p_changes, o_changes
