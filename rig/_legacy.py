@@ -6,7 +6,6 @@ which an experiment writes its files into ``request.folder`` and returns its sum
 """
 from __future__ import annotations
 
-import importlib
 import sys
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -87,24 +86,6 @@ def register(exp: Experiment) -> Experiment:
         raise ValueError(f"experiment {exp.name!r} registered twice")
     _REGISTRY[exp.name] = exp
     return exp
-
-
-def all_experiments() -> dict[str, Experiment]:
-    """Every registered experiment, by name, in registration order."""
-    for mod in _MODULES:
-        importlib.import_module(mod)
-    return dict(_REGISTRY)
-
-
-def get(name: str) -> Experiment:
-    """The experiment called ``name``; a clear error lists the known names."""
-    exps = all_experiments()
-    if name not in exps:
-        import difflib
-        close = difflib.get_close_matches(name, list(exps), n=3)
-        hint = f" Did you mean {', '.join(close)}?" if close else ""
-        raise ParameterError(f"unknown experiment {name!r}.{hint} `rig list` names them all.")
-    return exps[name]
 
 
 def check_duration(duration: float | None, name: str = "duration", high: float = 3600.0) -> None:
