@@ -8,8 +8,9 @@ records itself for Rerun (``run.to_rerun(path)``) and reads itself back
 (``Run.load(folder)``).
 
 How a run is drawn and recorded depends on its rig: each rig has a *view* module with
-``figure(run) -> matplotlib Figure`` and ``record(run, rec)``; :data:`VIEWS` names them, and
-a run without one falls back to stacked time histories.
+``figure(run) -> matplotlib Figure``, ``blueprint(run) -> rerun Blueprint`` and
+``record(run, rec)`` (logs the run into a recording stream); :data:`VIEWS` names them, and a
+run without one falls back to stacked time histories and plain series.
 """
 from __future__ import annotations
 
