@@ -17,6 +17,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import optimize, stats
 
+from models.lugre import steady_friction
+
 NAMES = ("Fc", "Fs", "vs", "sigma2")
 BISQUARE_C = 4.685
 
@@ -25,13 +27,8 @@ class FitError(ValueError):
     """The data cannot be fitted (too few points, not finite, degenerate)."""
 
 
-def steady_curve(v, Fc, Fs, vs, sigma2):
-    """Eq. (5): ``(Fc + (Fs - Fc) exp(-(v/vs)^2)) sgn(v) + sigma2 v`` (units of the data)."""
-    v = np.asarray(v, dtype=float)
-    return (Fc + (Fs - Fc) * np.exp(-(v / vs) ** 2)) * np.sign(v) + sigma2 * v
-
-
 def _jacobian(v, p):
+    """d(eq. 5)/d(Fc, Fs, vs, sigma2) at the points ``v`` (:func:`models.lugre.steady_friction`)."""
     Fc, Fs, vs, _ = p
     e = np.exp(-(v / vs) ** 2)
     s = np.sign(v)
@@ -75,7 +72,7 @@ def initial_guess(v, F):
 
 def _lm(v, F, w, p0):
     sw = np.sqrt(w)
-    res = optimize.least_squares(lambda p: sw * (steady_curve(v, *p) - F), p0,
+    res = optimize.least_squares(lambda p: sw * (steady_friction(v, *p) - F), p0,
                                  jac=lambda p: sw[:, None] * _jacobian(v, p), method="lm",
                                  ftol=1e-10, xtol=1e-10, max_nfev=4000)
     p = res.x.copy()
@@ -139,7 +136,7 @@ def fit_stribeck(v, F, robust: bool = True, p0=None, max_iter: int = 50,
     iterations = 1
     if robust:
         for iterations in range(2, max_iter + 2):
-            w = _bisquare_weights(F - steady_curve(v, *p), _jacobian(v, p), w)
+            w = _bisquare_weights(F - steady_friction(v, *p), _jacobian(v, p), w)
             if np.sum(w > 0) <= n_par:
                 raise FitError("the robust weights leave too few points; the data do not follow eq. (5)")
             p_new = _lm(v, F, w, p)
@@ -147,7 +144,7 @@ def fit_stribeck(v, F, robust: bool = True, p0=None, max_iter: int = 50,
             p = p_new
             if done:
                 break
-    r = F - steady_curve(v, *p)
+    r = F - steady_friction(v, *p)
     J = _jacobian(v, p)
     dof = max(int(np.sum(w > 0)) - n_par, 1)
     s2 = float(np.sum(w * r ** 2) / dof)

@@ -14,8 +14,10 @@ the original model and reproduces the paper's own steady state eq. (5) and Dahl 
 Units. All forces here are absolute (N, N/m, N s/m). The paper's Table 1 gives friction
 *coefficients*; :mod:`models.friction_materials` multiplies them by a normal load.
 
-Every function takes an optional ``m`` (math namespace) so that the same expressions can be
-evaluated with numpy or recorded by a symbolic engine (the Exudyn rig records them once).
+Every function takes an optional array namespace ``xp`` (:mod:`models.numerics`) so that the
+same expressions are evaluated with numpy, with floats (the reference ODE,
+:mod:`models.lugre_oscillator`) or recorded by Exudyn's symbolic engine (the rig). The steady
+curve of eq. (5) is written once, in :func:`stribeck_level` and :func:`steady_friction`.
 """
 from __future__ import annotations
 
@@ -26,6 +28,28 @@ from dataclasses import dataclass
 import numpy as np
 
 from models.parameters import ParameterError
+
+
+def stribeck_level(v, Fc, Fs, vs, xp=np):
+    """Stribeck level ``Fc + (Fs - Fc) exp(-(v/vs)^2)`` (units of Fc, Fs; always > 0).
+
+    ``v`` and ``vs`` in m/s (or any one velocity unit).
+    """
+    return Fc + (Fs - Fc) * xp.exp(-(v / vs) ** 2)
+
+
+def steady_friction(v, Fc, Fs, vs, sigma2, xp=np, v_eps: float = 0.0):
+    """Eq. (5): the steady friction ``stribeck_level(v) sgn(v) + sigma2 v``.
+
+    With ``v_eps > 0`` (m/s) the sign is regularized as ``tanh(v / v_eps)``: the static
+    Stribeck law a simulation can integrate (:class:`StaticStribeck`). Forces in the units of
+    Fc, Fs; ``sigma2`` in those units per m/s.
+
+    >>> float(steady_friction(np.float64(0.2), 1.0, 1.5, 0.1, 0.4))    # 1 + 0.5 e^-4 + 0.08
+    1.0891578194443672
+    """
+    sign = xp.sign(v) if v_eps == 0.0 else xp.tanh(v / v_eps)
+    return stribeck_level(v, Fc, Fs, vs, xp) * sign + sigma2 * v
 
 
 class PassivityWarning(UserWarning):
@@ -73,27 +97,26 @@ class LuGre:
                                      f"range {rng}")
 
     # --- the model -------------------------------------------------------------------
-    def stribeck(self, v, m=np):
+    def stribeck(self, v, xp=np):
         """Stribeck level ``Fc + (Fs - Fc) exp(-(v/vs)^2)`` in N (always > 0)."""
-        return self.Fc + (self.Fs - self.Fc) * m.exp(-(v / self.vs) ** 2)
+        return stribeck_level(v, self.Fc, self.Fs, self.vs, xp)
 
-    def g(self, v, m=np):
+    def g(self, v, xp=np):
         """Velocity-dependent function g(v) in m: the steady bristle deflection."""
-        return self.stribeck(v, m) / self.sigma0
+        return self.stribeck(v, xp) / self.sigma0
 
-    def z_rate(self, z, v, m=np):
+    def z_rate(self, z, v, xp=np):
         """dz/dt in m/s for bristle deflection ``z`` (m) and sliding velocity ``v`` (m/s)."""
-        return v - m.abs(v) * z / self.g(v, m)
+        return v - xp.abs(v) * z / self.g(v, xp)
 
-    def force(self, z, v, m=np):
+    def force(self, z, v, xp=np):
         """Friction force F = sigma0 z + sigma1 dz/dt + sigma2 v in N (opposes ``v``)."""
-        return self.sigma0 * z + self.sigma1 * self.z_rate(z, v, m) + self.sigma2 * v
+        return self.sigma0 * z + self.sigma1 * self.z_rate(z, v, xp) + self.sigma2 * v
 
     # --- properties ------------------------------------------------------------------
     def steady_force(self, v):
-        """Steady-state friction force of eq. (5), N: ``stribeck(v) sgn(v) + sigma2 v``."""
-        v = np.asarray(v, dtype=float)
-        return self.stribeck(v) * np.sign(v) + self.sigma2 * v
+        """Steady-state friction force of eq. (5), N (:func:`steady_friction`)."""
+        return steady_friction(np.asarray(v, dtype=float), self.Fc, self.Fs, self.vs, self.sigma2)
 
     def steady_z(self, v):
         """Steady-state bristle deflection ``g(v) sgn(v)``, m."""
@@ -163,10 +186,9 @@ class StaticStribeck:
             raise ParameterError(f"v_eps = {v_eps!r} m/s must be > 0")
         return cls(model.Fc, model.Fs, model.vs, model.sigma2, v_eps)
 
-    def force(self, v, m=np):
-        """Friction force, N."""
-        level = self.Fc + (self.Fs - self.Fc) * m.exp(-(v / self.vs) ** 2)
-        return level * m.tanh(v / self.v_eps) + self.sigma2 * v
+    def force(self, v, xp=np):
+        """Friction force, N (:func:`steady_friction` with the sign regularized)."""
+        return steady_friction(v, self.Fc, self.Fs, self.vs, self.sigma2, xp, self.v_eps)
 
 
 def dahl(sigma0: float, Fc: float) -> LuGre:

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from models.friction_fit import steady_curve
+from models.lugre import steady_friction
 from models.friction_materials import material_set
 from rig.experiments import run
 from rig.lugre.fit import fit_file
@@ -25,13 +25,13 @@ if __name__ == "__main__":
     rng = np.random.default_rng(2023)
     v = np.concatenate([np.linspace(-1.0, -0.01, 30), np.linspace(0.01, 1.0, 30)])
     nbr = material_set("NBR")  # Table 1
-    mu = steady_curve(v, **{k: nbr[k] for k in ("Fc", "Fs", "vs", "sigma2")})
+    mu = steady_friction(v, **{k: nbr[k] for k in ("Fc", "Fs", "vs", "sigma2")})
     mu += rng.normal(0.0, 0.002, v.size)
     mu[[5, 20, 40, 50]] += [0.05, -0.06, 0.07, -0.05]
     csv = out / "nbr_points.csv"
     csv.write_text("v,mu\n" + "".join(f"{a:.6g},{b:.6g}\n" for a, b in zip(v, mu)))
     fit = fit_file(csv, out / "fit-nbr_points", columns=("v", "mu"))
     print("fitted:", {k: round(x, 5) for k, x in fit["robust"]["params"].items()})
-    run = run("lugre-run", fit["robust"]["params"], duration=20.0, out=out).summary
-    print("pull test with the fitted lining: stuck", round(run["stick_fraction"], 3),
+    summary = run("lugre-run", fit["robust"]["params"], duration=20.0, out=out).summary
+    print("pull test with the fitted lining: stuck", round(summary["measured"]["stick_fraction"], 3),
           "of the time")

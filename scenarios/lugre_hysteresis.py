@@ -2,14 +2,11 @@
 velocity v0 = v (sin(2 pi omega t / 60) + 1.5), v = 0.1, 0.2, 0.3 m/s, omega = 100, 200, 300
 rpm, NBR lining.
 
+The experiment's defaults are this set-up (Table 1 NBR, two cycles).
+
 Run: `python scenarios/lugre_hysteresis.py [--out DIR] [--quick] [--set NAME=VALUE]` (default: runs/).
 """
 from _run import main
 
-from models.friction_materials import material_set
-
-NBR = material_set("NBR").as_dict()  # Table 1, NBR lining; sec. 4: sigma0, sigma1
-SETUP = {**NBR, "cycles": 2}
-
-main("lugre-hysteresis", SETUP,
-     lambda s: f"loop widths {({k: r['loop_width_mu'] for k, r in s['runs'].items()})}")
+main("lugre-hysteresis", {},
+     lambda s: f"loop widths {({k: r['loop_width_mu'] for k, r in s['measured']['runs'].items()})}")

@@ -3,13 +3,12 @@ propeller shaft (j = 0.01 kg m^2, k_s = 0.02 N m/rad, r = 0.1 m, damping ratio 0
 the paper gives none), driven at journal speeds from 0.01 to 1 m/s: where does stick-slip
 occur, and how large is the torque swing?
 
+The experiment's defaults are this set-up.
+
 Run: `python scenarios/lugre_linings.py [--out DIR] [--quick] [--set NAME=VALUE]` (default: runs/).
 """
 from _run import main
 
-SETUP = {"sigma0": 1e5, "sigma1": 0.02, "Fn": 1.0, "j": 0.01, "k_s": 0.02, "r": 0.1,
-         "xi_s": 0.05, "Omega_min": 0.1, "Omega_max": 10.0, "n_speeds": 8}
-
-main("lugre-linings", SETUP,
+main("lugre-linings", {},
      lambda s: "\n".join(f"{mat} steady sliding unstable at {row['unstable_sliding_speeds_m_s']} m/s"
-                          for mat, row in s["linings"].items()))
+                          for mat, row in s["measured"]["linings"].items()))

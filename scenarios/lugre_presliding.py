@@ -2,14 +2,12 @@
 the NBR lining under F_u = alpha Fs sin(omega t), alpha = 0.1, 0.5, 0.9, omega = 100, 200,
 300 rpm; friction force against displacement, the last of two load cycles.
 
+The experiment's defaults are this set-up (Table 1 NBR, 1 kg, two cycles).
+
 Run: `python scenarios/lugre_presliding.py [--out DIR] [--quick] [--set NAME=VALUE]` (default: runs/).
 """
 from _run import main
 
-from models.friction_materials import material_set
-
-NBR = material_set("NBR").as_dict()  # Table 1, NBR lining; sec. 4: sigma0, sigma1
-SETUP = {**NBR, "m": 1.0, "cycles": 2}
-
-main("lugre-presliding", SETUP,
-     lambda s: f"{s['max_displacement_um_alpha0.1_100rpm']} and {s['max_displacement_um_alpha0.9_100rpm']} um (alpha 0.1, 0.9)")
+main("lugre-presliding", {},
+     lambda s: f"{s['measured']['max_displacement_um_alpha0.1_100rpm']} and "
+               f"{s['measured']['max_displacement_um_alpha0.9_100rpm']} um (alpha 0.1, 0.9)")

@@ -5,8 +5,12 @@ Run: `python scenarios/lugre_run.py [--out DIR] [--quick] [--set NAME=VALUE]` (d
 """
 from _run import main
 
-SETUP = {"sigma0": 1e5, "sigma1": 1e5 ** 0.5, "sigma2": 0.4, "Fc": 1.0, "Fs": 1.5, "vs": 0.001,
-         "Fn": 1.0, "torsional": 0, "drive": 3, "m": 1.0, "k": 2.0, "xi": 0.0, "Omega": 0.1}
+from models.friction_materials import canudas1995_set
+from rig.lugre.rig import parameters
+
+# the set-up changes the friction to Canudas' set; body (mass), drive (pull at 0.1 m/s),
+# m = 1 kg and k = 2 N/m are the experiment's defaults
+SETUP = canudas1995_set().differences(parameters())
 
 main("lugre-run", SETUP,
-     lambda s: f"{s['stick_fraction']} of the time stuck")
+     lambda s: f"{s['measured']['stick_fraction']:.3f} of the time stuck")

@@ -3,14 +3,12 @@
 The sliding velocity is imposed at v = 0.1, 0.2, 0.3 m/s from rest (z = 0): the friction
 coefficient rises to its steady value, eq. (5), and the bristle rate dz/dt decays to zero.
 
+The experiment's defaults are this set-up (Table 1 NBR).
+
 Run: `python scenarios/lugre_transient.py [--out DIR] [--quick] [--set NAME=VALUE]` (default: runs/).
 """
 from _run import main
 
-from models.friction_materials import material_set
-
-NBR = material_set("NBR").as_dict()  # Table 1, NBR lining; sec. 4: sigma0, sigma1
-SETUP = NBR
-
-main("lugre-transient", SETUP,
-     lambda s: f"{({v: round(r['settling_time_2pct_s'] * 1e6, 1) for v, r in s['speeds'].items()})} us to settle")
+main("lugre-transient", {},
+     lambda s: f"{({v: round(r['settling_time_2pct_s'] * 1e6, 1) for v, r in s['measured']['speeds'].items()})} "
+               "us to settle")

@@ -4,7 +4,8 @@ import json
 import numpy as np
 import pytest
 
-from models.friction_fit import NAMES, FitError, fit_stribeck, steady_curve
+from models.friction_fit import NAMES, FitError, fit_stribeck
+from models.lugre import steady_friction
 from rig.cli import main
 from rig.lugre.fit import FitFileError, fit_file
 
@@ -15,7 +16,7 @@ def synthetic(seed, n_outliers=5, noise=0.002):
     """80 points on v in [-1, 1] m/s, Gaussian noise, a few gross outliers (0.04-0.08)."""
     rng = np.random.default_rng(seed)
     v = np.concatenate([np.linspace(-1.0, -0.01, 40), np.linspace(0.01, 1.0, 40)])
-    F = steady_curve(v, **TRUE) + rng.normal(0.0, noise, v.size)
+    F = steady_friction(v, **TRUE) + rng.normal(0.0, noise, v.size)
     idx = rng.choice(v.size, n_outliers, replace=False)
     F[idx] += rng.choice([-1, 1], n_outliers) * rng.uniform(0.04, 0.08, n_outliers)
     return v, F
@@ -23,7 +24,7 @@ def synthetic(seed, n_outliers=5, noise=0.002):
 
 def test_exact_data_are_recovered_exactly():
     v, _ = synthetic(0)
-    r = fit_stribeck(v, steady_curve(v, **TRUE))
+    r = fit_stribeck(v, steady_friction(v, **TRUE))
     assert [r.params[k] for k in NAMES] == pytest.approx([TRUE[k] for k in NAMES], rel=1e-6)
 
 

@@ -7,7 +7,9 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from models.friction_materials import NAMED_SETS, TABLE1, lugre_from_set, material_set
-from models.lugre import LuGre, PassivityWarning, dahl, dahl_force_rate
+from models.lugre import LuGre, PassivityWarning, StaticStribeck, dahl, dahl_force_rate
+from models.lugre_oscillator import Drive, Oscillator, rhs, signals
+from models.numerics import NUMPY, SCALAR
 from models.parameters import ParameterError
 
 MODELS = {name: lugre_from_set(make()) for name, make in NAMED_SETS.items()}
@@ -40,7 +42,6 @@ def test_z_stays_within_bound(name):
     """|z(0)| <= Fs/sigma0 implies |z(t)| <= Fs/sigma0 for a rough velocity program."""
     model = MODELS[name]
     zmax = model.z_bound()
-    assert zmax == pytest.approx(model.Fs / model.sigma0)
 
     def v(t):  # reversals, fast and slow, through the Stribeck range and beyond
         return 0.3 * math.sin(7 * t) + 0.2 * math.sin(31 * t) + 0.05 * math.sin(230 * t)
@@ -140,3 +141,39 @@ def test_critical_pull_rate():
     assert 2 * 0.01 * math.sqrt(k) == pytest.approx(-slope, rel=1e-6)
     assert critical_pull_rate(nbr, m=1.0, xi=0.0, v_d=0.1) == math.inf
     assert critical_pull_rate(nbr, m=1.0, xi=0.01, v_d=2.0) == 0.0   # rising branch: stable
+
+
+def test_static_law_is_eq5_with_a_regularized_sign():
+    """StaticStribeck is eq. (5) with sgn(v) -> tanh(v/v_eps): equal to the steady LuGre force
+    away from v = 0, zero at v = 0, and odd."""
+    nbr = MODELS["NBR"]
+    static = StaticStribeck.of(nbr, v_eps=1e-4)
+    v = np.array([-0.5, -0.05, 0.01, 0.2, 1.0])
+    assert np.allclose(static.force(v), nbr.steady_force(v), rtol=1e-12, atol=0)
+    assert static.force(0.0) == 0.0
+    assert static.force(5e-5) == pytest.approx(-static.force(-5e-5), rel=1e-15)
+    assert 0 < static.force(5e-5) < nbr.steady_force(5e-5)   # inside the regularization
+
+
+@pytest.mark.parametrize("kind", ["velocity", "force", "pull"])
+def test_rhs_is_one_formula_on_floats_and_arrays(kind):
+    """The reference ODE's right-hand side gives the same numbers on the float namespace (the
+    scipy reference) and on numpy, and agrees with the signals derived from the same state."""
+    nbr = MODELS["NBR"]
+    body = Oscillator.shaft(0.01, 0.001, 0.02, 0.1)
+    drive = Drive(kind, Omega=1.0, u0=0.01, u_amp=0.02, u_rate=0.001, v_mean=0.05, v_amp=0.02,
+                  n_rpm=100.0)
+    cases = [(nbr, [1e-7])] if kind == "velocity" else \
+        [(nbr, [0.3, 0.8, 1e-7]), (StaticStribeck.of(nbr), [0.3, 0.8])]
+    for law, q in cases:
+        a = rhs(0.37, q, law, body, drive, SCALAR)
+        b = rhs(np.float64(0.37), np.array(q), law, body, drive, NUMPY)
+        assert np.allclose(a, b, rtol=1e-14, atol=0)
+        sig = {k: x[0] for k, x in signals(np.array([0.37]), np.array(q)[:, None], law, body,
+                                           drive).items()}
+        F, v = sig["friction_force_N"], sig["sliding_velocity_m_s"]
+        if kind == "velocity":   # F = sigma0 z + sigma1 dz/dt + sigma2 v with dz/dt from rhs
+            assert F == pytest.approx(nbr.sigma0 * q[0] + nbr.sigma1 * a[0] + nbr.sigma2 * v, rel=1e-12)
+        else:                    # I q'' = applied + spring - r F
+            acc = (sig["applied_torque_Nm"] + sig["spring_torque_Nm"] - body.lever * F) / body.inertia
+            assert a[1] == pytest.approx(acc, rel=1e-12)

@@ -1,6 +1,10 @@
-"""The Exudyn LuGre rigs against an independent scipy reference of the same ODE, and runs."""
+"""The Exudyn LuGre rig against an independent scipy reference of the same ODE, its options,
+and its experiments."""
 import json
 import math
+import runpy
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -8,11 +12,13 @@ from scipy.integrate import solve_ivp
 
 from models.friction_materials import NAMED_SETS, lugre_from_set
 from models.lugre import StaticStribeck
+from models.lugre_oscillator import Drive, Oscillator
 from models.parameters import ParameterError
 from rig.cli import main
-from rig.experiments import run as run_experiment
 from rig.experiments import get
-from rig.lugre.rig import Drive, Oscillator, simulate
+from rig.experiments import run as run_experiment
+from rig.lugre.rig import parameters, run_options, simulate, simulate_model, solve_scipy
+from rig.run import Run
 
 CANUDAS = lugre_from_set(NAMED_SETS["Canudas1995"]())
 NBR = lugre_from_set(NAMED_SETS["NBR"]())
@@ -35,71 +41,117 @@ def reference_pull(p, inertia, c, k, r, Omega, t, u=lambda tt: 0.0):
 
 def test_pull_test_matches_reference_canudas():
     """Mass 1 kg, k = 2 N/m dragged at 0.1 m/s (Canudas 1995): stick-slip.
-    Tolerance: 2e-5 m on x (stroke ~1 m) and 2 % of Fs on F outside the slip onsets."""
-    res = simulate(CANUDAS, Oscillator(1.0, 0.0, 2.0), Drive("pull", Omega=0.1), 12.0)
-    q, qd, z = reference_pull(CANUDAS, 1.0, 0.0, 2.0, 1.0, 0.1, res.t)
-    assert np.max(np.abs(res.q - q)) < 2e-5
-    assert np.max(np.abs(res.z - z)) < 2e-2 * CANUDAS.z_bound()
-    assert res.qd.max() > 0.15 and np.mean(np.abs(res.qd) < 1e-3) > 0.2   # it does stick-slip
+    Tolerance: 2e-5 m on x (stroke ~1 m) and 2 % of the z bound on z."""
+    res = simulate_model(CANUDAS, Oscillator(1.0, 0.0, 2.0), Drive("pull", Omega=0.1), 12.0)
+    q, qd, z = reference_pull(CANUDAS, 1.0, 0.0, 2.0, 1.0, 0.1, res.time_s)
+    assert np.max(np.abs(res["x_m"] - q)) < 2e-5
+    assert np.max(np.abs(res["z_m"] - z)) < 2e-2 * CANUDAS.z_bound()
+    xd = res["x_dot_m_s"]
+    assert xd.max() > 0.15 and np.mean(np.abs(xd) < 1e-3) > 0.2   # it does stick-slip
+    assert isinstance(res, Run) and res.rig == "lugre" and res.stats.steps == 60001
 
 
 def test_shaft_matches_reference_nbr():
     """Torsional shaft (j = 0.01, k_s = 0.02, r = 0.1) with NBR friction, end at 1 rad/s."""
     body = Oscillator.shaft(0.01, 0.0, 0.02, 0.1)
-    res = simulate(NBR, body, Drive("pull", Omega=1.0), 10.0)
-    q, qd, z = reference_pull(NBR, 0.01, 0.0, 0.02, 0.1, 1.0, res.t)
-    assert np.max(np.abs(res.q - q)) < 1e-4                  # rad, on a stroke of 10 rad
-    assert np.max(np.abs(res.v - 0.1 * qd)) < 5e-3           # m/s, peaks 0.22 m/s
+    res = simulate_model(NBR, body, Drive("pull", Omega=1.0), 10.0)
+    q, qd, z = reference_pull(NBR, 0.01, 0.0, 0.02, 0.1, 1.0, res.time_s)
+    assert np.max(np.abs(res["theta_rad"] - q)) < 1e-4             # rad, on a stroke of 10 rad
+    assert np.max(np.abs(res["sliding_velocity_m_s"] - 0.1 * qd)) < 5e-3   # m/s, peaks 0.22 m/s
 
 
 def test_shaft_under_torque_program_matches_reference():
     """Applied torque 0.03 sin(2 pi 100 t/60) N m (above r Fs = 0.018 N m): slip with
     reversals. Step 5e-5 s (the default 2e-4 s is 4x coarser: see findings_lugre.md)."""
     body = Oscillator.shaft(0.01, 0.0, 0.0, 0.1)
-    drive = Drive("force", u_amp=0.03, n_rpm=100.0)
-    res = simulate(NBR, body, drive, 3.0, h=5e-5)
-    u = lambda tt: 0.03 * math.sin(2 * math.pi * 100.0 / 60.0 * tt)
-    q, qd, z = reference_pull(NBR, 0.01, 0.0, 0.0, 0.1, 0.0, res.t, u)
+    res = simulate_model(NBR, body, Drive("force", u_amp=0.03, n_rpm=100.0), 3.0, h=5e-5)
+    u = lambda tt: 0.03 * math.sin(2 * math.pi * 100.0 / 60.0 * tt)  # noqa: E731
+    q, qd, z = reference_pull(NBR, 0.01, 0.0, 0.0, 0.1, 0.0, res.time_s, u)
     assert np.ptp(q) * 0.1 > 1000 * NBR.z_bound()            # it slides (2 mm at the journal)
-    assert np.max(np.abs(res.q - q)) < 1e-3 * np.ptp(q)
-    assert np.max(np.abs(res.z)) <= NBR.z_bound() * (1 + 1e-6)
+    assert np.max(np.abs(res["theta_rad"] - q)) < 1e-3 * np.ptp(q)
+    assert np.max(np.abs(res["z_m"])) <= NBR.z_bound() * (1 + 1e-6)
+    assert np.allclose(res["applied_torque_Nm"], [u(t) for t in res.time_s], atol=1e-12)
+
+
+def test_scipy_run_is_the_same_ode():
+    """solve_scipy integrates models.lugre_oscillator.rhs: it agrees with the rig and with the
+    equations written out above, and returns the same kind of Run."""
+    body, drive = Oscillator(1.0, 0.0, 2.0), Drive("pull", Omega=0.1)
+    ref = solve_scipy(CANUDAS, body, drive, 6.0, rtol=1e-10)
+    rig = simulate_model(CANUDAS, body, drive, 6.0)
+    q, _, _ = reference_pull(CANUDAS, 1.0, 0.0, 2.0, 1.0, 0.1, ref.time_s)
+    assert np.max(np.abs(ref["x_m"] - q)) < 2e-6
+    assert np.max(np.abs(rig["x_m"] - ref["x_m"])) < 2e-5
+    assert set(ref.signals) == set(rig.signals) and ref.options["solver"] == "LSODA"
 
 
 def test_imposed_velocity_reaches_eq5_and_z_is_exudyn_coordinate():
-    res = simulate(NBR, Oscillator(1.0, 0.0, 0.0), Drive("velocity", v_mean=0.2), 2e-4,
-                   dt_out=1e-7, h=2.5e-8)
-    assert res.F[-1] == pytest.approx(float(NBR.steady_force(0.2)), rel=1e-5)
-    assert res.info["stored_rows"] == len(res.t)             # z came from an Exudyn sensor
+    res = simulate_model(NBR, Oscillator(1.0, 0.0, 0.0), Drive("velocity", v_mean=0.2), 2e-4,
+                         dt_out=1e-7, h=2.5e-8)
+    assert res["friction_force_N"][-1] == pytest.approx(float(NBR.steady_force(0.2)), rel=1e-5)
+    assert res.context["solver_info"]["stored_rows"] == len(res.time_s)   # z from an Exudyn sensor
 
 
-def test_static_stribeck_variant_runs_and_agrees_on_period():
+def test_static_stribeck_variant_runs_and_agrees_with_lugre():
     body = Oscillator.shaft(0.01, 0.0, 0.02, 0.1)
-    lg = simulate(NBR, body, Drive("pull", Omega=1.0), 30.0)
-    st = simulate(StaticStribeck.of(NBR), body, Drive("pull", Omega=1.0), 30.0, h=1e-4)
-    assert np.max(np.abs(lg.q - st.q)) < 0.05                # rad, the models nearly agree here
+    lg = simulate_model(NBR, body, Drive("pull", Omega=1.0), 30.0)
+    st = simulate_model(StaticStribeck.of(NBR), body, Drive("pull", Omega=1.0), 30.0, h=1e-4)
+    assert np.max(np.abs(lg["theta_rad"] - st["theta_rad"])) < 0.05   # rad, nearly agree here
+    assert "z_m" not in st.signals and st.options["friction"] == "stribeck"
 
 
 def test_solvers_agree():
     drive = Drive("pull", Omega=0.1)
     body = Oscillator(1.0, 0.0, 2.0)
-    a = simulate(CANUDAS, body, drive, 10.0, solver="GeneralizedAlpha")
-    b = simulate(CANUDAS, body, drive, 10.0, solver="DOPRI5", rtol=1e-8)
-    assert np.max(np.abs(a.q - b.q)) < 2e-5
-    with pytest.raises(ParameterError, match="solver"):
-        simulate(CANUDAS, body, drive, 1.0, solver="Euler")
+    a = simulate_model(CANUDAS, body, drive, 10.0, solver="GeneralizedAlpha")
+    b = simulate_model(CANUDAS, body, drive, 10.0, solver="DOPRI5", rtol=1e-8)
+    assert np.max(np.abs(a["x_m"] - b["x_m"])) < 2e-5
+    with pytest.raises(ParameterError, match="solver 'Euler' is not one of"):
+        simulate_model(CANUDAS, body, drive, 1.0, solver="Euler")
+
+
+def test_simulate_from_parameters_and_options():
+    """simulate(params, options) builds the shaft of the parameter set: the same run as the
+    models given directly, and the Run records the set and the options."""
+    ps = parameters().updated(Omega=1.0)
+    run = simulate(ps, run_options(body="shaft"), 5.0)
+    direct = simulate_model(NBR, Oscillator.shaft(ps["j"], ps["c_s"], ps["k_s"], ps["r"]),
+                            Drive("pull", Omega=1.0), 5.0)
+    assert np.array_equal(run["theta_rad"], direct["theta_rad"])
+    assert run.params["Omega"] == 1.0 and run.options.changed() == {"body": "shaft"}
+    sliding = parameters().updated(v_mean=0.1, dt_out=1e-5, h=1e-6)
+    dahl = simulate(sliding, run_options(friction="dahl", drive="velocity"), 2e-4)
+    assert dahl["friction_force_N"][-1] == pytest.approx(NBR.Fc, rel=1e-6)   # eq. (6): F -> Fc
+
+
+def test_drive_is_a_named_choice(tmp_path, capsys):
+    """drive=2.5 (a float switch once) is refused naming the choices; drive=pull runs."""
+    assert main(["run", "lugre-run", "--set", "drive=2.5", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "drive" in err and "velocity, force, pull" in err
+    assert not any(tmp_path.iterdir())
+    assert main(["run", "lugre-run", "--set", "drive=pull", "--duration", "2",
+                 "--out", str(tmp_path)]) == 0
+    s = json.loads((tmp_path / "lugre-run" / "latest" / "summary.json").read_text())
+    assert {o["name"]: o["value"] for o in s["options"]}["drive"] == "pull"
+    assert s["context"]["drive"] == "pull"
 
 
 def test_lugre_run_cli_sets_parameters_and_writes_outputs(tmp_path):
-    rc = main(["run", "lugre-run", "--set", "sigma0=2e5", "--set", "Fn=10", "--duration", "3",
-               "--out", str(tmp_path)])
+    rc = main(["run", "lugre-run", "--set", "sigma0=2e5", "--set", "Fn=10", "--set", "body=shaft",
+               "--set", "Omega=1", "--duration", "3", "--out", str(tmp_path)])
     assert rc == 0
     folder = tmp_path / "lugre-run" / "latest"
-    for name in ("summary.json", "run.rrd", "signals.parquet", "run.png"):
+    for name in ("summary.json", "run.rrd", "signals.parquet", "figure.png"):
         assert (folder / name).stat().st_size > 0
     s = json.loads((folder / "summary.json").read_text())
-    values = {p["name"]: p["value"] for p in s["parameters"]}
-    assert values["sigma0"] == 2e5 and values["Fn"] == 10
-    assert s["max_abs_z_over_bound"] <= 1 + 1e-6
+    values = {p["name"]: p for p in s["parameters"]}
+    assert values["sigma0"]["value"] == 2e5 and values["Fn"]["value"] == 10
+    assert values["sigma0"]["source"] == "set by user" and values["m"]["source"] != "set by user"
+    assert s["measured"]["max_abs_z_over_bound"] <= 1 + 1e-6
+    assert s["changed"] == {"sigma0": 2e5, "Fn": 10.0, "Omega": 1.0, "body": "shaft"}
+    back = Run.load(folder)
+    assert back.options["body"] == "shaft" and "theta_rad" in back.signals
 
 
 def test_bad_settings_leave_no_output(tmp_path, capsys):
@@ -107,19 +159,72 @@ def test_bad_settings_leave_no_output(tmp_path, capsys):
     assert "sigma0" in capsys.readouterr().err
     with pytest.raises(ParameterError, match="Fs"):
         run_experiment(get("lugre-run"), {"Fs": 0.01}, duration=1.0, out=tmp_path)
+    with pytest.raises(ParameterError, match="solver"):
+        run_experiment(get("lugre-run"), {"solver": "3"}, duration=1.0, out=tmp_path)
     assert not any(tmp_path.iterdir())
 
 
-@pytest.mark.parametrize("name,duration", [("lugre-stribeck-curves", None),
-                                           ("lugre-transient", None),
-                                           ("lugre-hysteresis", 0.6),
-                                           ("lugre-presliding", 0.6)])
-def test_studies_run_quick(tmp_path, name, duration):
-    s = run_experiment(get(name), {}, duration=duration, out=tmp_path, quick=True, progress=lambda *a: None).summary
-    folder = tmp_path / name / "latest"
+# Every experiment in a short form: what it writes, and a measured figure that must hold.
+STUDIES = [
+    ("lugre-stribeck-curves", {}, None, "stribeck_curves",
+     lambda m: m["largest_g"] == "NBR" and m["fastest_g_drop"] == ["NU", "NBR"]),
+    ("lugre-transient", {}, None, "transient",
+     lambda m: all(abs(r["final_mu"] / r["steady_mu"] - 1) < 1e-3 for r in m["speeds"].values())
+     and m["lower_speed_higher_friction"]),
+    ("lugre-hysteresis", {}, 0.6, "hysteresis",
+     lambda m: all(r["mu_range"][1] < 0.1799 for r in m["runs"].values())),
+    ("lugre-presliding", {}, 0.6, "presliding_loops",
+     lambda m: m["larger_alpha_larger_displacement"]
+     and all(r["max_z_over_bound"] <= 1 + 1e-6 for r in m["runs"].values())),
+    ("lugre-breakaway", {"rate_min": 10.0}, None, "breakaway",
+     lambda m: all(abs(r["breakaway_force_N"] / 0.1799 - 1) < 0.01 for r in m["ramp"])),
+    ("lugre-dynamic-response", {}, 12.0, "dynamic_response",
+     lambda m: all(abs(r["psd_peak_Hz"] - r["forcing_Hz"]) < 0.2 for r in m["runs"].values())),
+    ("lugre-vs-stribeck", {}, 24.0, "lugre_vs_stribeck",
+     lambda m: abs(m["frequency_difference_pct"]) < 2.0),
+    ("lugre-linings", {}, 6.0, "linings",
+     lambda m: m["linings"]["UHMWPE"]["unstable_sliding_speeds_m_s"] is None),
+]
+
+
+@pytest.mark.parametrize("name,settings,duration,figure,holds", STUDIES, ids=[s[0] for s in STUDIES])
+def test_studies_run_quick(tmp_path, name, settings, duration, figure, holds):
+    out = run_experiment(get(name), settings, duration=duration, out=tmp_path, quick=True,
+                         progress=lambda *a: None)
+    folder = out.folder
+    assert (folder / f"{figure}.png").stat().st_size > 10000
     assert (folder / "run.rrd").stat().st_size > 1000
-    for fig in s["figures"]:
-        assert (folder / fig).stat().st_size > 10000
+    assert name == "lugre-stribeck-curves" or (folder / "signals.parquet").stat().st_size > 1000
+    assert out.summary["quick"] and "[quick" in out.summary["title"]
+    assert holds(out.summary["measured"]), out.summary["measured"]
     from rerun.chunk import RrdReader
     entities = RrdReader(str(folder / "run.rrd")).store().schema().entity_paths()
     assert "/notes" in entities and "/parameters" in entities and len(entities) >= 4
+
+
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
+# --quick; break-away with fewer slow force rates (its --quick form takes 8 s)
+SCENARIO_ARGS = {"lugre_stribeck_curves": [], "lugre_transient": [], "lugre_presliding": [],
+                 "lugre_hysteresis": [], "lugre_run": [], "lugre_breakaway": ["--set", "rate_min=30"],
+                 "lugre_dynamic_response": [], "lugre_vs_stribeck": [], "lugre_linings": []}
+
+
+def test_every_lugre_scenario_is_listed():
+    assert {p.stem for p in SCENARIOS.glob("lugre_*.py")} == set(SCENARIO_ARGS) | {"lugre_fit"}
+
+
+@pytest.mark.parametrize("script", sorted(SCENARIO_ARGS))
+def test_scenario_runs(script, tmp_path, monkeypatch, capsys):
+    monkeypatch.syspath_prepend(str(SCENARIOS))
+    monkeypatch.setattr(sys, "argv", [script, "--quick", "--out", str(tmp_path), *SCENARIO_ARGS[script]])
+    runpy.run_path(str(SCENARIOS / f"{script}.py"), run_name="__main__")
+    out = capsys.readouterr().out
+    assert f"wrote {tmp_path}" in out and (tmp_path / script.replace("_", "-")).is_dir()
+
+
+def test_fit_scenario_runs(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(sys, "argv", ["lugre_fit", str(tmp_path)])
+    runpy.run_path(str(SCENARIOS / "lugre_fit.py"), run_name="__main__")
+    out = capsys.readouterr().out
+    assert "fitted:" in out and "stuck" in out
+    assert (tmp_path / "fit-nbr_points" / "fit.png").stat().st_size > 10000

@@ -16,7 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from models.friction_fit import FitError, FitResult, fit_stribeck, steady_curve
+from models.friction_fit import FitError, FitResult, fit_stribeck
+from models.lugre import steady_friction
 from models.friction_materials import material_set
 from models.parameters import ParameterError
 from rig.output import atomic_write_bytes, save_figure, staged_folder, write_json
@@ -78,14 +79,13 @@ def read_points(path: str | os.PathLike, columns: tuple[str, str] | None = None)
     return v, F, (header[iv], header[iF])
 
 
-def _figure(v, F, robust: FitResult, plain: FitResult, names, path):
-    import matplotlib
+def _figure(v, F, robust: FitResult, plain: FitResult, names):
+    """Data, both fits with the robust parameters and intervals, and the residuals."""
+    from rig.figures import new_figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True,
+    fig, axes = new_figure(2, 1, width=8, height=6.5, sharex=True,
                            gridspec_kw={"height_ratios": [2, 1]})
+    ax = axes[:, 0]
     vv = np.linspace(v.min(), v.max(), 800)
     vv = np.where(vv == 0, np.nan, vv)
     if vv[0] < 0 < vv[-1]:  # break the line at the jump of sgn(v)
@@ -93,9 +93,9 @@ def _figure(v, F, robust: FitResult, plain: FitResult, names, path):
     zero_w = robust.weights == 0
     ax[0].plot(v[~zero_w], F[~zero_w], "o", ms=4, color="#1f77b4", label="data")
     ax[0].plot(v[zero_w], F[zero_w], "x", ms=7, color="#d62728", label="weight 0 (outlier)")
-    ax[0].plot(vv, steady_curve(vv, **robust.params), "-", color="#2ca02c",
+    ax[0].plot(vv, steady_friction(vv, **robust.params), "-", color="#2ca02c",
                label="robust LM (bisquare)")
-    ax[0].plot(vv, steady_curve(vv, **plain.params), "--", color="#ff7f0e",
+    ax[0].plot(vv, steady_friction(vv, **plain.params), "--", color="#ff7f0e",
                label="plain least squares")
     p = robust.params
     txt = "\n".join(f"{k} = {p[k]:.4g}  [{robust.ci95[k][0]:.4g}, {robust.ci95[k][1]:.4g}]"
@@ -113,7 +113,7 @@ def _figure(v, F, robust: FitResult, plain: FitResult, names, path):
     for a in ax:
         a.grid(alpha=0.3)
     fig.tight_layout()
-    save_figure(fig, path)
+    return fig
 
 
 def _rig_settings(params: dict) -> dict:
@@ -148,7 +148,7 @@ def fit_file(path: str | os.PathLike, out: str | os.PathLike,
                **_rig_settings(robust.params)}
     with staged_folder(out) as folder:
         write_json(folder / "fit.json", summary)
-        _figure(v, F, robust, plain, names, folder / "fit.png")
+        save_figure(_figure(v, F, robust, plain, names), folder / "fit.png")
         nz = v != 0
         lines = ["v,F,fit_robust,residual_robust,weight,residual_plain"]
         lines += [f"{a:.9g},{b:.9g},{c:.9g},{d:.9g},{w:.4g},{e:.9g}" for a, b, c, d, w, e in zip(

@@ -1,172 +1,129 @@
-"""Exudyn rigs with LuGre friction: a torsional shaft and a translational mass on a spring.
+"""The Exudyn LuGre rig: a torsional shaft or a mass on a spring with LuGre bearing friction.
 
-One equation covers both (``r = 1`` for the mass, ``q`` = x; for the shaft ``q`` = theta)::
+The equations, the drives and the scipy reference are in :mod:`models.lugre_oscillator`.
+Here ``[q, q', z]`` are the coordinates of one ``NodeGenericODE1`` and the equations one
+``ObjectGenericODE1`` whose right-hand side (:func:`models.lugre_oscillator.rhs`) is recorded
+once as an Exudyn symbolic user function and evaluated in C++: z is an Exudyn coordinate,
+not a hidden Python state.
 
-    I q'' + c (q' - Omega) + k (q - Omega t) = u(t) - r F(z, v),     v = r q' - vb(t)
-    z' = v - |v| z / g(v),      F = sigma0 z + sigma1 z' + sigma2 v          (models.lugre)
+Two levels, one result (:class:`rig.run.Run`):
 
-with the drives
-  * ``velocity``: the sliding velocity is imposed, ``v(t) = v_mean + v_amp sin(2 pi n t/60)``
-    (the body's own dynamics do not matter, only z is integrated);
-  * ``force``: an applied force (torque) ``u(t) = u0 + u_amp sin(2 pi n t/60) + u_rate t``
-    on the body, the surface at rest or moving at ``vb(t)``;
-  * ``pull``: the far end of the spring (shaft coupling) driven at speed ``Omega``: the
-    classic stick-slip test of a mass on a spring dragged at a set speed.
-Programs may be combined (a pull with a force program and a moving surface).
+* :func:`simulate` ``(params, options, duration)``: a :class:`ParameterSet` of friction, body
+  and drive values (:data:`rig.lugre.parameters.RUN_SET`) and the categorical choices
+  :data:`OPTIONS` (``body``, ``drive``, ``solver``, ``friction``) -- what ``rig run lugre-run``
+  calls;
+* :func:`simulate_model` ``(friction, body, drive, duration, ...)``: the models themselves,
+  as the studies use them; :func:`solve_scipy` runs the same equations in scipy.
 
-In Exudyn, ``[q, q', z]`` are the three coordinates of one ``NodeGenericODE1`` and the
-equations are one ``ObjectGenericODE1`` whose right-hand side is the friction callback
-(``LuGre.force`` / ``LuGre.z_rate``) recorded once as an Exudyn symbolic user function and
-evaluated in C++. z is an Exudyn coordinate, not a hidden Python state. The same right-hand
-side, evaluated with floats, is what :func:`solve_scipy` integrates for comparisons.
+>>> run = simulate(parameters(), run_options(drive="pull", body="shaft"), duration=1.0)  # doctest: +SKIP
+>>> run["sliding_velocity_m_s"].max()                                                 # doctest: +SKIP
 """
 from __future__ import annotations
 
+import contextlib
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, fields
 
 import numpy as np
 
-from models.lugre import LuGre, StaticStribeck
-from models.parameters import ParameterError
+from models.friction_materials import lugre_from_set
+from models.lugre import StaticStribeck, dahl
+from models.lugre_oscillator import (DRIVES, Drive, Oscillator, coordinate_names, initial_state,
+                                     n_states, rhs, signals, solve_reference)
+from models.options import Option, Options
+from models.parameters import Parameter, ParameterError, ParameterSet
+from rig.engine import SolveStats
+from rig.lugre.parameters import RUN_SET
+from rig.run import Run
 
-TWO_PI_OVER_60 = 2.0 * math.pi / 60.0
+SOLVERS = ("GeneralizedAlpha", "DOPRI5", "RK44")
 
+#: The categorical choices of a run.
+OPTIONS = (
+    Option("body", ("mass", "shaft"), "mass",
+           "mass: slider m on spring k, damping ratio xi; shaft: inertia j, k_s, c_s, journal "
+           "radius r (loads in N m, friction at the journal)"),
+    Option("drive", DRIVES, "pull",
+           "velocity: imposed sliding velocity v_mean + v_amp sin(2 pi n_rpm t/60); force: "
+           "applied u0 + u_amp sin(2 pi n_rpm t/60) + u_rate t on the body; pull: spring end "
+           "dragged at Omega"),
+    Option("solver", SOLVERS, "GeneralizedAlpha",
+           "GeneralizedAlpha: implicit, fixed step h (trapezoidal on ODE1); DOPRI5: adaptive, "
+           "steps at most dt_out; RK44: explicit, fixed step h"),
+    Option("friction", ("lugre", "dahl", "stribeck"), "lugre",
+           "lugre: eq. (4); dahl: eq. (6) (sigma1 = sigma2 = 0, Fs = Fc); stribeck: the static "
+           "law eq. (5), sgn(v) regularized by v_eps"),
+)
 
-@dataclass(frozen=True)
-class Oscillator:
-    """The body: inertia I (kg or kg m^2), damping c, stiffness k, lever r (m; 1 = translational).
-
-    ``label`` names the coordinate: ``"x"`` (m) or ``"theta"`` (rad).
-    """
-
-    inertia: float
-    damping: float
-    stiffness: float
-    lever: float = 1.0
-    label: str = "x"
-
-    @classmethod
-    def mass_spring(cls, m: float, k: float, xi: float) -> "Oscillator":
-        """Mass m (kg) on spring k (N/m) with damping ratio xi: c = 2 xi sqrt(k m)."""
-        return cls(m, 2.0 * xi * math.sqrt(k * m), k, 1.0, "x")
-
-    @classmethod
-    def shaft(cls, j: float, c_s: float, k_s: float, r: float) -> "Oscillator":
-        """Torsional shaft: inertia j (kg m^2), c_s (N m s/rad), k_s (N m/rad), journal radius r (m)."""
-        return cls(j, c_s, k_s, r, "theta")
-
-
-@dataclass(frozen=True)
-class Drive:
-    """Inputs of a run (see module doc). n_rpm sets the frequency of all sine programs."""
-
-    kind: str = "pull"               # "velocity", "force" or "pull"
-    Omega: float = 0.0               # spring-end speed, m/s or rad/s (pull)
-    u0: float = 0.0                  # applied force/torque offset, N or N m
-    u_amp: float = 0.0               # its sine amplitude
-    u_rate: float = 0.0              # its ramp rate, N/s or N m/s
-    v_mean: float = 0.0              # surface (velocity drive: sliding) velocity, m/s
-    v_amp: float = 0.0               # its sine amplitude, m/s
-    n_rpm: float = 0.0               # rotational frequency of the sine programs, rpm
-
-    def __post_init__(self):
-        if self.kind not in ("velocity", "force", "pull"):
-            raise ParameterError(f"drive kind {self.kind!r} must be 'velocity', 'force' or 'pull'")
-
-    def surface_velocity(self, t, m=np):
-        """vb(t) (m/s): with the velocity drive, the imposed sliding velocity."""
-        return self.v_mean + self.v_amp * m.sin(TWO_PI_OVER_60 * self.n_rpm * t)
-
-    def applied(self, t, m=np):
-        """u(t), N or N m."""
-        return self.u0 + self.u_amp * m.sin(TWO_PI_OVER_60 * self.n_rpm * t) + self.u_rate * t
+#: The solvers of the scipy reference (:func:`solve_scipy`).
+REFERENCE_SOLVER = Option("solver", ("LSODA", "Radau"), "LSODA", "scipy solve_ivp method")
 
 
-class _FloatMath:
-    """Scalar math for the reference solvers (faster than numpy on floats)."""
-    exp = staticmethod(math.exp)
-    sin = staticmethod(math.sin)
-    tanh = staticmethod(math.tanh)
-    abs = staticmethod(abs)
+def run_options(**changes) -> Options:
+    """The rig's options, defaults changed by ``changes`` (validated)."""
+    return Options("lugre", OPTIONS, changes)
 
 
-def n_states(friction, drive: Drive) -> int:
-    """1 (z only, imposed velocity), 2 (q, q': static friction) or 3 (q, q', z)."""
-    if drive.kind == "velocity":
-        if isinstance(friction, StaticStribeck):
-            raise ParameterError("the imposed-velocity drive needs a LuGre model (a state z)")
-        return 1
-    return 2 if isinstance(friction, StaticStribeck) else 3
+def parameters() -> ParameterSet:
+    """The default parameters of a run (Table 1 NBR friction, both bodies, all drives)."""
+    return RUN_SET
 
 
-def rhs(t, q, friction, body: Oscillator, drive: Drive, m=_FloatMath):
-    """Right-hand side ``d/dt [q, q', z]`` (``[z]``: imposed velocity; ``[q, q']``: static law).
-
-    ``friction`` is a :class:`LuGre` or a :class:`StaticStribeck` -- the friction callback.
-    """
-    if drive.kind == "velocity":
-        return [friction.z_rate(q[0], drive.surface_velocity(t, m), m)]
-    pos, vel = q[0], q[1]
-    v = body.lever * vel - drive.surface_velocity(t, m)
-    if isinstance(friction, StaticStribeck):
-        F, rates = friction.force(v, m), []
-    else:
-        F, rates = friction.force(q[2], v, m), [friction.z_rate(q[2], v, m)]
-    spring = body.stiffness * (pos - drive.Omega * t) + body.damping * (vel - drive.Omega)
-    acc = (drive.applied(t, m) - spring - body.lever * F) / body.inertia
-    return [vel, acc] + rates
-
-
-@dataclass
-class Result:
-    """Time histories of one run (uniform grid ``t``)."""
-
-    t: np.ndarray
-    z: np.ndarray
-    v: np.ndarray           # sliding velocity, m/s
-    F: np.ndarray           # friction force, N
-    q: np.ndarray | None = None      # body coordinate (m or rad)
-    qd: np.ndarray | None = None     # its rate
-    u: np.ndarray | None = None      # applied force/torque
-    spring: np.ndarray | None = None  # spring (+damper) force/torque on the body
-    wall_s: float = 0.0
-    solver: str = ""
-    info: dict = field(default_factory=dict)
-
-    def signals(self, unit_q: str = "m") -> dict:
-        """Columns for signals.parquet (names carry units)."""
-        out = {"z_m": self.z, "sliding_velocity_m_s": self.v, "friction_force_N": self.F}
-        if self.q is not None:
-            rate = "m_s" if unit_q == "m" else "rad_s"
-            out.update({f"q_{unit_q}": self.q, f"q_dot_{rate}": self.qd,
-                        "applied_N_or_Nm": self.u, "spring_N_or_Nm": self.spring})
-        return out
-
-
-def derived(t, y, friction: LuGre, body: Oscillator, drive: Drive, wall: float, solver: str,
-            info: dict | None = None) -> Result:
-    """Fill a :class:`Result` from the state history ``y`` (n_states, N)."""
-    t = np.asarray(t, dtype=float)
-    if drive.kind == "velocity":
-        z = y[0]
-        v = drive.surface_velocity(t) + 0 * t
-        return Result(t, z, v, friction.force(z, v), wall_s=wall, solver=solver, info=info or {})
-    pos, vel = y[0], y[1]
-    v = body.lever * vel - drive.surface_velocity(t)
-    if isinstance(friction, StaticStribeck):
-        z, F = np.zeros_like(t), friction.force(v)
-    else:
-        z = y[2]
-        F = friction.force(z, v)
-    spring = body.stiffness * (pos - drive.Omega * t) + body.damping * (vel - drive.Omega)
-    return Result(t, z, v, F, pos, vel, drive.applied(t) + 0 * t, spring,
-                  wall, solver, info or {})
+def model_of(params: ParameterSet, options: Options):
+    """``(friction, body, drive)`` of a parameter set and options (see :data:`OPTIONS`)."""
+    lugre = lugre_from_set(params)
+    law = options["friction"]
+    friction = (lugre if law == "lugre" else dahl(lugre.sigma0, lugre.Fc) if law == "dahl"
+                else StaticStribeck.of(lugre, params["v_eps"]))
+    body = (Oscillator.shaft(params["j"], params["c_s"], params["k_s"], params["r"])
+            if options["body"] == "shaft" else Oscillator.mass_spring(params["m"], params["k"], params["xi"]))
+    kind = options["drive"]
+    drive = Drive(kind, Omega=params["Omega"] if kind == "pull" else 0.0, u0=params["u0"],
+                  u_amp=params["u_amp"], u_rate=params["u_rate"], v_mean=params["v_mean"],
+                  v_amp=params["v_amp"], n_rpm=params["n_rpm"])
+    return friction, body, drive
 
 
 # --- Exudyn ---------------------------------------------------------------------------
-SOLVERS = ("DOPRI5", "RK44", "GeneralizedAlpha")
+@dataclass
+class System:
+    """A built Exudyn rig: container, main system, the sensor of ``[q, q', z]``, state count."""
+
+    container: object
+    mbs: object
+    sensor: int
+    n_states: int
+
+
+def build(params: ParameterSet, options: Options | None = None, z0: float = 0.0) -> System:
+    """The Exudyn system of a parameter set and options (see :func:`build_model`)."""
+    return build_model(*model_of(params, options or run_options()), z0=z0)
+
+
+def build_model(friction, body: Oscillator, drive: Drive, z0: float = 0.0) -> System:
+    """The Exudyn system: one NodeGenericODE1 [q, q', z] and one ObjectGenericODE1.
+
+    The symbolic right-hand side is recorded once and kept alive with ``mbs``
+    (:func:`rig.engine.install_symbolic_generic_ode1_rhs`).
+    """
+    import exudyn as exu
+    import exudyn.itemInterface as eii
+
+    from rig.engine import ESYM, install_symbolic_generic_ode1_rhs
+
+    n = n_states(friction, drive)
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    node = mbs.AddNode(eii.NodeGenericODE1(referenceCoordinates=[0.0] * n,
+                                           initialCoordinates=initial_state(friction, drive, z0),
+                                           numberOfODE1Coordinates=n))
+    obj = mbs.AddObject(eii.ObjectGenericODE1(nodeNumbers=[node]))
+    install_symbolic_generic_ode1_rhs(mbs, obj, lambda t, q: rhs(t, q, friction, body, drive, ESYM), n)
+    sensor = mbs.AddSensor(eii.SensorNode(nodeNumber=node, storeInternal=True,
+                                          outputVariableType=exu.OutputVariableType.Coordinates))
+    mbs.Assemble()
+    return System(sc, mbs, sensor, n)
 
 
 def _settings(solver: str, duration: float, h: float, dt_out: float, rtol: float):
@@ -187,35 +144,8 @@ def _settings(solver: str, duration: float, h: float, dt_out: float, rtol: float
     return ss
 
 
-def build_exudyn(friction: LuGre, body: Oscillator, drive: Drive, z0: float = 0.0):
-    """The Exudyn system: one NodeGenericODE1 [q, q', z] and one ObjectGenericODE1.
-
-    Returns ``(SC, mbs, sensor)``; the symbolic right-hand side is recorded once and kept
-    alive with ``mbs`` (:func:`rig.engine.install_symbolic_generic_ode1_rhs`).
-    """
-    import exudyn as exu
-    import exudyn.itemInterface as eii
-
-    from rig.engine import ESYM, install_symbolic_generic_ode1_rhs
-
-    exu.config.printToConsole = False
-    n = n_states(friction, drive)
-    y0 = {1: [z0], 2: [0.0, 0.0], 3: [0.0, 0.0, z0]}[n]
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
-    node = mbs.AddNode(eii.NodeGenericODE1(referenceCoordinates=[0.0] * n, initialCoordinates=y0,
-                                           numberOfODE1Coordinates=n))
-    obj = mbs.AddObject(eii.ObjectGenericODE1(nodeNumbers=[node]))
-
-    install_symbolic_generic_ode1_rhs(mbs, obj, lambda t, q: rhs(t, q, friction, body, drive, ESYM), n)
-    sensor = mbs.AddSensor(eii.SensorNode(nodeNumber=node, storeInternal=True,
-                                          outputVariableType=exu.OutputVariableType.Coordinates))
-    mbs.Assemble()
-    return SC, mbs, sensor
-
-
 def default_step(friction, body: Oscillator, drive: Drive, v_scale: float) -> float:
-    """A fixed step for RK44 inside its stability region: 1/4 of 2.8/(largest rate)."""
+    """A fixed step for RK44 inside its stability region: 1/4 of 2.8/(largest rate), s."""
     if isinstance(friction, StaticStribeck):
         return 0.7 * friction.v_eps * body.inertia / (friction.Fs * body.lever ** 2)
     rate = friction.relaxation_rate(max(v_scale, 1e-6))
@@ -226,14 +156,27 @@ def default_step(friction, body: Oscillator, drive: Drive, v_scale: float) -> fl
     return 0.7 / rate
 
 
-def simulate(friction: LuGre, body: Oscillator, drive: Drive, duration: float,
-             dt_out: float = 1e-3, solver: str = "GeneralizedAlpha", h: float | None = None,
-             rtol: float = 1e-7, z0: float = 0.0) -> Result:
-    """Run the Exudyn rig and return the histories on the grid ``0, dt_out, ..., duration``.
+def simulate(params: ParameterSet, options: Options | None = None, duration: float = 20.0) -> Run:
+    """One run of the rig: ``params`` (:data:`rig.lugre.parameters.RUN_SET`; ``dt_out`` the
+    output period, ``h`` the step of the fixed-step solvers), ``options`` (:data:`OPTIONS`),
+    ``duration`` in s. Returns a :class:`rig.run.Run` (``rig="lugre"``)."""
+    options = options or run_options()
+    friction, body, drive = model_of(params, options)
+    solver = options["solver"]
+    return simulate_model(friction, body, drive, duration, dt_out=params["dt_out"], solver=solver,
+                          h=None if solver == "DOPRI5" else params["h"], params=params,
+                          options=options)
+
+
+def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
+                   dt_out: float = 1e-3, solver: str = "GeneralizedAlpha", h: float | None = None,
+                   rtol: float = 1e-7, z0: float = 0.0, params: ParameterSet | None = None,
+                   options: Options | None = None) -> Run:
+    """Run the Exudyn rig on the models themselves; histories on ``0, dt_out, ..., duration``.
 
     Parameters
     ----------
-    friction : LuGre
+    friction : LuGre or StaticStribeck
     body : Oscillator
     drive : Drive
     duration : float, s
@@ -247,11 +190,15 @@ def simulate(friction: LuGre, body: Oscillator, drive: Drive, duration: float,
         region -- the LuGre z equation relaxes at |v|/g(v), up to 1e5 1/s).
     rtol : float
         Relative tolerance of DOPRI5 (absolute: rtol * 1e-3).
+    z0 : float, m
+        Initial bristle deflection.
+    params, options : optional
+        What the run records as its parameters and options (default: the models' own values).
     """
     import exudyn as exu
 
     if solver not in SOLVERS:
-        raise ParameterError(f"solver {solver!r} must be one of {', '.join(SOLVERS)}")
+        raise ParameterError(f"solver {solver!r} is not one of: {', '.join(SOLVERS)}")
     if not (duration > 0 and dt_out > 0):
         raise ParameterError(f"duration ({duration}) and dt_out ({dt_out}) must be > 0 s")
     v_scale = max(abs(drive.v_mean) + abs(drive.v_amp), abs(drive.Omega) * body.lever, 0.01)
@@ -260,35 +207,104 @@ def simulate(friction: LuGre, body: Oscillator, drive: Drive, duration: float,
     h = min(h, dt_out)
     # the sensor grid is exact only if the step divides the output period
     h = dt_out / math.ceil(dt_out / h - 1e-9)
-    SC, mbs, sensor = build_exudyn(friction, body, drive, z0)
+    system = build_model(friction, body, drive, z0)
     ss = _settings(solver, duration, h, dt_out, rtol)
     t0 = time.perf_counter()
-    exu.SolveDynamic(mbs, ss, solverType=getattr(exu.DynamicSolverType, solver))
+    with _no_allocation_hint():
+        ok = exu.SolveDynamic(system.mbs, ss, solverType=getattr(exu.DynamicSolverType, solver))
     wall = time.perf_counter() - t0
-    data = mbs.GetSensorStoredData(sensor)
+    data = system.mbs.GetSensorStoredData(system.sensor)
+    _check_solution(ok, data, solver, duration)
     t = np.arange(0.0, duration + 0.5 * dt_out, dt_out)
     y = np.vstack([np.interp(t, data[:, 0], data[:, i + 1]) for i in range(data.shape[1] - 1)])
+    steps = int(system.mbs.sys["dynamicSolver"].it.currentStepIndex)
     info = {"solver": solver, "step_s": h if solver != "DOPRI5" else None,
             "rtol": rtol if solver == "DOPRI5" else None, "stored_rows": int(len(data))}
-    return derived(t, y, friction, body, drive, wall, f"Exudyn {solver}", info)
+    options = options or _model_options(friction, body, drive, OPTIONS[2], solver)
+    return _run(t, y, friction, body, drive, SolveStats(wall, steps, duration),
+                f"Exudyn {solver}", info, params, options)
 
 
-def solve_scipy(friction: LuGre, body: Oscillator, drive: Drive, duration: float,
+@contextlib.contextmanager
+def _no_allocation_hint():
+    """Exudyn hints that vector user functions allocate memory in every step
+    (docs/engine_notes.md); the symbolic right-hand side does, by design. Silence the hint
+    for this solve only, leaving Exudyn's settings as they were."""
+    import exudyn.solver as solver_module
+
+    was = solver_module.solverCheckMemoryAllocationsThreshold
+    solver_module.solverCheckMemoryAllocationsThreshold = math.inf
+    try:
+        yield
+    finally:
+        solver_module.solverCheckMemoryAllocationsThreshold = was
+
+
+def _check_solution(ok: bool, data, solver: str, duration: float) -> None:
+    """Raise, saying when and why, if the solve failed or diverged (no silent wrong run)."""
+    finite = np.all(np.isfinite(data), axis=1)
+    if ok and finite.all() and len(data) and data[-1, 0] >= duration * (1 - 1e-9):
+        return
+    bad = int(np.argmin(finite)) if not finite.all() else len(data) - 1
+    t_bad = float(data[bad, 0]) if len(data) else 0.0
+    why = "non-finite state" if not finite.all() else "the solver stopped"
+    raise RuntimeError(f"Exudyn {solver} failed at t = {t_bad:.6g} s of {duration:g} s ({why}); "
+                       f"last finite state {data[max(bad - 1, 0), 1:].tolist() if len(data) else []}: "
+                       "reduce the step h or the output period dt_out")
+
+
+def solve_scipy(friction, body: Oscillator, drive: Drive, duration: float,
                 dt_out: float = 1e-3, method: str = "LSODA", rtol: float = 1e-8,
-                z0: float = 0.0) -> Result:
-    """The same equations with scipy ``solve_ivp`` (LSODA or Radau), for comparison."""
-    from scipy.integrate import solve_ivp
+                z0: float = 0.0) -> Run:
+    """The same equations with scipy ``solve_ivp`` (LSODA or Radau), for comparison.
 
-    n = n_states(friction, drive)
-    y0 = {1: [z0], 2: [0.0, 0.0], 3: [0.0, 0.0, z0]}[n]
-    t = np.arange(0.0, duration + 0.5 * dt_out, dt_out)
-    z_atol = friction.z_bound() * 1e-6 if n != 2 else None
-    atol = {1: [z_atol], 2: [1e-10, 1e-9], 3: [1e-10, 1e-9, z_atol]}[n]
-    t0 = time.perf_counter()
-    sol = solve_ivp(lambda tt, y: rhs(tt, y, friction, body, drive), (0.0, t[-1]), y0,
-                    method=method, t_eval=t, rtol=rtol, atol=atol)
-    wall = time.perf_counter() - t0
-    if not sol.success:
-        raise RuntimeError(f"solve_ivp {method} failed: {sol.message}")
-    return derived(t, sol.y, friction, body, drive, wall, f"scipy {method}",
-                   {"nfev": int(sol.nfev)})
+    ``stats.steps`` is 0 (solve_ivp does not report them); ``context["solver_info"]`` holds
+    the number of right-hand side evaluations.
+    """
+    method = REFERENCE_SOLVER.check(method)
+    t, y, info = solve_reference(friction, body, drive, duration, dt_out, method, rtol, z0)
+    opts = _model_options(friction, body, drive, REFERENCE_SOLVER, method)
+    return _run(t, y, friction, body, drive, SolveStats(info["wall_s"], 0, duration),
+                f"scipy {method}", {"nfev": info["nfev"]}, None, opts)
+
+
+def _run(t, y, friction, body, drive, stats, solver_name, info, params, options) -> Run:
+    """The :class:`Run` of a solved state history."""
+    body_name = "shaft" if body.torsional else "mass"
+    context = {"body": body_name, "drive": drive.kind, "solver": solver_name, "solver_info": info}
+    if drive.kind != "velocity":
+        context["coordinate"] = coordinate_names(body)[0]
+    return Run("lugre", t, signals(t, y, friction, body, drive),
+               params if params is not None else model_parameters(friction, body, drive), options,
+               stats, f"LuGre rig: {body_name}, drive {drive.kind}, {solver_name}", context=context)
+
+
+def _model_options(friction, body, drive, solver: Option, value: str) -> Options:
+    law = "stribeck" if isinstance(friction, StaticStribeck) else "lugre"
+    return Options("lugre", (*OPTIONS[:2], solver, OPTIONS[3]),
+                   {"body": "shaft" if body.torsional else "mass", "drive": drive.kind,
+                    "solver": value, "friction": law})
+
+
+_UNITS = {"sigma0": "N/m", "sigma1": "N s/m", "sigma2": "N s/m", "Fc": "N", "Fs": "N", "vs": "m/s",
+          "v_eps": "m/s", "inertia": ("kg", "kg m^2"), "damping": ("N s/m", "N m s/rad"),
+          "stiffness": ("N/m", "N m/rad"), "lever": "m", "Omega": ("m/s", "rad/s"),
+          "u0": ("N", "N m"), "u_amp": ("N", "N m"), "u_rate": ("N/s", "N m/s"), "v_mean": "m/s",
+          "v_amp": "m/s", "n_rpm": "rpm"}
+
+
+def model_parameters(friction, body: Oscillator, drive: Drive) -> ParameterSet:
+    """The values of the models as a parameter set (absolute forces; what a run records when
+    it was given models rather than a parameter set)."""
+    entries = []
+    for obj in (friction, body, drive):
+        for f in fields(obj):
+            value = getattr(obj, f.name)
+            if isinstance(value, str):
+                continue
+            unit = _UNITS[f.name]
+            unit = unit[body.torsional] if isinstance(unit, tuple) else unit
+            entries.append(Parameter(f.name, value, unit, f"given ({type(obj).__name__})",
+                                     description=f"{type(obj).__name__}.{f.name}"))
+    return ParameterSet(f"lugre {type(friction).__name__}", entries,
+                        "Friction in absolute units (models.lugre).")
