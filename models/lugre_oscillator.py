@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models.lugre import LuGre, StaticStribeck
+from models.lugre import StaticStribeck
 from models.numerics import NUMPY, SCALAR
 from models.parameters import ParameterError
 

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from models.lugre import steady_friction
 from models.friction_materials import material_set
+from models.lugre import steady_friction
 from rig.experiments import run
 from rig.lugre.fit import fit_file
 

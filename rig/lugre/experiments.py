@@ -1,7 +1,7 @@
 """The experiments of the LuGre rig, in the order ``rig list`` names them.
 
-``wall_s``: wall time of a full run, measured on the 2-core machine under the load of other
-work (docs/findings_lugre.md gives the measurements).
+``wall_s``: wall time of a full run (not ``--quick``), measured on the 2-core machine while
+other work shared it (``rig run --all --group lugre``: 63 s in all).
 """
 from rig.lugre import parameters as p
 from rig.lugre import studies
@@ -15,13 +15,13 @@ def _experiment(name, run, params, default_duration=None, wall_s=1.0, options=no
 
 
 EXPERIMENTS = [
-    _experiment("lugre-stribeck-curves", studies.stribeck_curves, p.STRIBECK_SET, wall_s=1.0),
-    _experiment("lugre-transient", studies.transient, p.TRANSIENT_SET, wall_s=1.0),
-    _experiment("lugre-presliding", studies.presliding, p.PRESLIDING_SET, 1.2, wall_s=2.0),
-    _experiment("lugre-hysteresis", studies.hysteresis, p.HYSTERESIS_SET, 1.2, wall_s=3.0),
-    _experiment("lugre-breakaway", studies.breakaway, p.BREAKAWAY_SET, wall_s=20.0),
-    _experiment("lugre-dynamic-response", studies.dynamic_response, p.DYNAMIC_SET, 40.0, wall_s=15.0),
-    _experiment("lugre-vs-stribeck", studies.lugre_vs_stribeck, p.COMPARE_SET, 60.0, wall_s=10.0),
+    _experiment("lugre-stribeck-curves", studies.stribeck_curves, p.STRIBECK_SET, wall_s=0.5),
+    _experiment("lugre-transient", studies.transient, p.TRANSIENT_SET, wall_s=0.5),
+    _experiment("lugre-presliding", studies.presliding, p.PRESLIDING_SET, 1.2, wall_s=0.7),
+    _experiment("lugre-hysteresis", studies.hysteresis, p.HYSTERESIS_SET, 1.2, wall_s=1.7),
+    _experiment("lugre-breakaway", studies.breakaway, p.BREAKAWAY_SET, wall_s=15.0),
+    _experiment("lugre-dynamic-response", studies.dynamic_response, p.DYNAMIC_SET, 40.0, wall_s=9.0),
+    _experiment("lugre-vs-stribeck", studies.lugre_vs_stribeck, p.COMPARE_SET, 60.0, wall_s=6.0),
     _experiment("lugre-linings", studies.linings, p.LININGS_SET, 40.0, wall_s=25.0),
-    _experiment("lugre-run", studies.lugre_run, p.RUN_SET, 20.0, wall_s=2.0, options=run_options),
+    _experiment("lugre-run", studies.lugre_run, p.RUN_SET, 20.0, wall_s=1.0, options=run_options),
 ]

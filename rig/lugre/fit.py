@@ -17,8 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from models.friction_fit import FitError, FitResult, fit_stribeck
-from models.lugre import steady_friction
 from models.friction_materials import material_set
+from models.lugre import steady_friction
 from models.parameters import ParameterError
 from rig.output import atomic_write_bytes, save_figure, staged_folder, write_json
 

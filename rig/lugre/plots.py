@@ -77,7 +77,8 @@ def _panels(run):
 
 def _what(run) -> str:
     c = run.context
-    return f"{'shaft' if c.get('body') == 'shaft' else 'mass-spring'}, drive: {c.get('drive')}, {c.get('solver')}"
+    body = "shaft" if c.get("body") == "shaft" else "mass-spring"
+    return f"{body}, drive: {c.get('drive')}, {c.get('solver')}"
 
 
 def figure(run):
@@ -325,8 +326,8 @@ def dynamic_response_record(rec, d):
     runs = d["runs"]
     t = runs[RPMS[0]].time_s
     names = [f"{n:g} rpm" for n in RPMS]
-    recording.log_series(rec, "friction", t, np.column_stack([runs[n]["friction_force_N"] for n in RPMS]), names)
-    recording.log_series(rec, "velocity", t, np.column_stack([runs[n]["x_dot_m_s"] for n in RPMS]), names)
+    for entity, name in (("friction", "friction_force_N"), ("velocity", "x_dot_m_s")):
+        recording.log_series(rec, entity, t, np.column_stack([runs[n][name] for n in RPMS]), names)
     win = t >= d["t_settled"]
     x = {n: runs[n]["x_m"][win] for n in RPMS}
     xd = {n: runs[n]["x_dot_m_s"][win] for n in RPMS}

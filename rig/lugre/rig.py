@@ -15,8 +15,9 @@ Two levels, one result (:class:`rig.run.Run`):
 * :func:`simulate_model` ``(friction, body, drive, duration, ...)``: the models themselves,
   as the studies use them; :func:`solve_scipy` runs the same equations in scipy.
 
->>> run = simulate(parameters(), run_options(drive="pull", body="shaft"), duration=1.0)  # doctest: +SKIP
->>> run["sliding_velocity_m_s"].max()                                                 # doctest: +SKIP
+>>> run = simulate(parameters().updated(Omega=1.0), run_options(body="shaft"), duration=1.0)
+>>> run.rig, run.options["drive"], run.options["body"], len(run.time_s), "theta_rad" in run.signals
+('lugre', 'pull', 'shaft', 1001, True)
 """
 from __future__ import annotations
 

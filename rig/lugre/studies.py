@@ -369,7 +369,8 @@ def dynamic_response(req: RunRequest) -> StudyResult:
     data = {"runs": runs, "sections": sections, "spectra": spectra, "peaks": peaks,
             "t_settled": t_settled}
     return _result("lugre-dynamic-response", req, measured, notes, data, "dynamic_response",
-                   plots.dynamic_response_figure, plots.dynamic_response_record, plots.dynamic_response_views, table)
+                   plots.dynamic_response_figure, plots.dynamic_response_record,
+                   plots.dynamic_response_views, table)
 
 
 # --- LuGre vs Stribeck on the shaft ------------------------------------------------------
@@ -415,7 +416,8 @@ def lugre_vs_stribeck(req: RunRequest) -> StudyResult:
             "t_stick": lg.time_s[stops[-1]] if stops.size else lg.time_s[len(lg.time_s) // 2],
             "ring_Hz": math.sqrt(model.sigma0 * r_j ** 2 / ps["j"]) / (2 * math.pi)}
     return _result("lugre-vs-stribeck", req, measured, notes, data, "lugre_vs_stribeck",
-                   plots.lugre_vs_stribeck_figure, plots.lugre_vs_stribeck_record, plots.lugre_vs_stribeck_views, table)
+                   plots.lugre_vs_stribeck_figure, plots.lugre_vs_stribeck_record,
+                   plots.lugre_vs_stribeck_views, table)
 
 
 # --- the four linings on the same shaft ---------------------------------------------------

@@ -1,6 +1,6 @@
 """Cost of a simulated second of the LuGre pull test: Exudyn solvers against scipy solve_ivp.
 
-Same equations for all (rig.lugre.rhs; Exudyn evaluates them as a recorded symbolic function
+Same equations for all (models.lugre_oscillator.rhs; Exudyn evaluates them as a recorded symbolic function
 in C++, scipy calls them in Python). Mass 1 kg, k = 2 N/m, dragged at 0.1 m/s, 20 s of
 stick-slip, output at 1 kHz. Accuracy: largest |x - x_ref| against LSODA at rtol 1e-10.
 Median wall time of 3 runs. Run: ``python tests/benchmarks/bench_lugre.py``.
@@ -16,7 +16,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 warnings.simplefilter("ignore")
 
 from models.friction_materials import NAMED_SETS, lugre_from_set  # noqa: E402
-from rig.lugre.rig import Drive, Oscillator, simulate, solve_scipy  # noqa: E402
+from models.lugre_oscillator import Drive, Oscillator  # noqa: E402
+from rig.lugre.rig import simulate_model as simulate  # noqa: E402
+from rig.lugre.rig import solve_scipy  # noqa: E402
 
 T = 20.0
 CASES = [("Exudyn GeneralizedAlpha h=5e-4", lambda f, b, d: simulate(f, b, d, T, h=5e-4)),
@@ -40,9 +42,9 @@ def main():
             walls = []
             for _ in range(3):
                 r = run(model, body, drive)
-                walls.append(r.wall_s)
+                walls.append(r.stats.wall_s)
             costs[name] = statistics.median(walls) / T
-            print(f"{name:<34}{costs[name]:>18.4g}{np.max(np.abs(r.q - ref.q)):>18.2e}")
+            print(f"{name:<34}{costs[name]:>18.4g}{np.max(np.abs(r['x_m'] - ref['x_m'])):>18.2e}")
         best_exu = min((c, n) for n, c in costs.items() if n.startswith("Exudyn"))
         for ref_name in ("scipy LSODA rtol=1e-8", "scipy Radau rtol=1e-6"):
             print(f"ratio {best_exu[1]} / {ref_name}: {best_exu[0] / costs[ref_name]:.2f}")
