@@ -96,7 +96,8 @@ def n_states(friction, drive: Drive) -> int:
     """1 (z only, imposed velocity), 2 (q, q': static friction) or 3 (q, q', z)."""
     if drive.kind == "velocity":
         if isinstance(friction, StaticStribeck):
-            raise ParameterError("the imposed-velocity drive needs a LuGre model (a state z)")
+            raise ParameterError("the imposed-velocity drive (drive=velocity) needs a friction law "
+                                 "with a bristle state z (lugre or dahl), not the static law")
         return 1
     return 2 if isinstance(friction, StaticStribeck) else 3
 

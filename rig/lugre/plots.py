@@ -2,6 +2,9 @@
 ``blueprint``, ``record``: :data:`rig.run.VIEWS`) and those of the studies of
 :mod:`rig.lugre.studies`, each drawn from the data its study computed.
 
+Each study ``X`` has ``X_figure(data) -> Figure``, ``X_views() -> list of rerun views`` and
+``X_record(rec, data)``, where ``data`` is the dict its study in :mod:`rig.lugre.studies`
+computed (units as in the signal names: s, m, m/s, N, N m).
 Figures are matplotlib ``Figure`` objects without pyplot (:func:`rig.figures.new_figure`).
 2D views of a recording draw no axes or legend: the scaling and the colour of each curve go
 into the recording's notes document.
