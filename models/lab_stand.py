@@ -1,10 +1,17 @@
 """The lab stand of paper 001: parameters and the reduced equations.
 
-System (REFERENCE.md §1): a block C of mass M = m + m_s on a moving belt B (friction law
+System (docs/physics_reference.md, "1. The lab stand"): a block C of mass M = m + m_s on a moving belt B (friction law
 eq. 9 with a varying normal force), held by the flat spring k1 to the frame and coupled by
 k2/c1 and by the vertical spring k3/c2 to an angle-bar pendulum D (inertia J about its pivot,
 constant torque Q); an imbalanced rotor A on the block; the belt driven at a prescribed speed
 (*simplified* model) or by a DC motor with the friction torque fed back (*full* model, eq. 1).
+
+Numeric values are a :class:`~models.parameters.ParameterSet`
+(:func:`machine_driven_chain_table1`); the categorical choices (model variant, laser noise,
+belt program) are :class:`~models.options.Options` (:func:`lab_stand_options`). The contact
+of block and belt (:class:`BaseContact`: the soft base's normal force and the friction force
+of eq. 9) is written once, as functions of an array namespace ``xp``, and used by the Exudyn
+rig (symbolic), by the reference ODE below (floats) and by the rig's signals (numpy).
 
 This module is the independent reference: eqs. (7a)-(7c) written out with the readings
 stated below, solved with scipy. The Exudyn rig (``rig.lab_stand.rig``) builds the same machine
@@ -28,16 +35,18 @@ Readings taken where the paper is ambiguous or inconsistent (each reported in th
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from scipy.integrate import solve_ivp
 
 from models.angle_bar import TABLE1_J, angle_bar_inertia, mass_for_inertia
+from models.drive_programs import Constant, LinearSweep, belt_speed_from_pulley
 from models.friction import mu_eq9
-from models.numerics import SCALAR
-from models.parameters import Parameter, ParameterSet
+from models.numerics import NUMPY, SCALAR
+from models.options import Option, Options
+from models.parameters import Parameter, ParameterError, ParameterSet
 
 G = 9.81  # m/s^2
 
@@ -91,28 +100,97 @@ def machine_driven_chain_table1() -> ParameterSet:
            low_open=True, description="pulley radius"),
         _p("omega_p", 7.2, "deg/s", "Table 2 / Figs. 7-14", description="pulley speed (program start)"),
         _p("t_sweep", 20.0, "s", "Figs. 11-14: 7.2 deg/s to 0 in 20 s", low_open=True,
-           description="duration of the linear sweep"),
+           description="duration of the linear sweep (option belt = sweep)"),
         _p("steps_per_s", 0.0, "1/s", "sec. 4: 1000, 3000, 10000 steps/s; 0 = drive set by omega_p",
            high=1e6, description="stepper square-wave frequency (replaces omega_p when > 0)"),
         _p("microstep_deg", 0.72 / 8, "deg", "sec. 4: micro-step 0.72/8 deg", low_open=True),
         _p("gear_ratio", 12.5, "-", "not given; 1000 steps/s at 0.09 deg then turn the pulley at Table 2's 7.2 deg/s",
            low_open=True, description="stepper shaft over pulley speed"),
-        _p("full_model", 0.0, "-", "0: belt speed prescribed (simplified); 1: DC motor with friction feedback (eq. 1)",
-           high=1.0),
         _p("J_m", 5.0e-3, "kg m^2", "not given; motor rotor (~1e-5 kg m^2) through a 12.5:1 gear plus a 0.1 m pulley", low_open=True,
-           description="drive inertia at the pulley (full model)"),
+           description="drive inertia at the pulley (option model = full)"),
         _p("b_m", 1.0e-3, "N m s", "not given", description="gear friction b (eq. 1)"),
         _p("T_l", 0.01, "N m", "not given", description="constant load torque (eq. 1)"),
         _p("d_m", 5.0, "N m s", "not given; motor torque-speed slope at the pulley: ~20% speed drop under the mean friction load, a drive soft enough for the feedback to show",
            low_open=True, description="DC motor model T_e = d_m (w_ref - w) + b w_ref + T_l"),
         _p("g", G, "m/s^2", "standard gravity", low_open=True),
         _p("sensor_rate", 2000.0, "Hz", "sec. 4: laser sensors at 2000 readings/s", low=10.0, high=20000.0),
-        _p("sensor_noise", 0.0, "-", "1 adds the lasers' errors of sec. 4: repeatability 0.8 um (noise), linearity 12 um", high=1.0),
         _p("h", 2.5e-4, "s", "fixed RK4 step of the rig: 20 steps per 200 Hz rotor turn, 2 per 2000 Hz sample; "
            "0.13 um from h = 5e-5 over 4 s with the exciter on", low=1e-6, high=1e-3),
     ], note=("Paper 001 (authors and year not in the seed text): 'Influence of weak structural vibrations on a machine-driven "
              "chain of mechanical oscillators with friction under varying normal forces' (seed 001). "
              "k_bx is not modelled: with the regularized law (9) the belt surface is taken rigid along x."))
+
+
+def lab_stand_options(**defaults: str) -> Options:
+    """The stand's categorical choices (``rig show case1`` lists them).
+
+    * ``model``: ``simplified`` (the belt runs at its speed program) or ``full`` (a DC motor
+      drives the pulley toward the program and the friction force brakes it, eq. 1);
+    * ``noise``: ``off`` (the laser signals are the exact displacements) or ``laser`` (with the
+      errors of sec. 4: repeatability 0.8 um as noise, linearity 12 um as a bow);
+    * ``belt``: the belt speed program, ``constant`` (from ``omega_p``, or ``steps_per_s``) or
+      ``sweep`` (linear from that speed to 0 in ``t_sweep``, Figs. 11-14).
+
+    ``defaults`` makes other choices the defaults (an experiment's own set-up), e.g.
+    ``lab_stand_options(noise="laser")``; a wrong choice fails with the list of choices.
+
+    >>> lab_stand_options()["model"]
+    'simplified'
+    >>> lab_stand_options(belt="sweep").changed()
+    {}
+    """
+    options = [
+        Option("model", ("simplified", "full"), "simplified",
+               "simplified: belt speed prescribed; full: DC motor with friction feedback (eq. 1)"),
+        Option("noise", ("off", "laser"), "off",
+               "off: exact laser signals; laser: the lasers' errors of sec. 4 (0.8 um noise, 12 um bow)"),
+        Option("belt", ("constant", "sweep"), "constant",
+               "belt speed program: constant (omega_p or steps_per_s), or a linear sweep to 0 in t_sweep"),
+    ]
+    unknown = set(defaults) - {o.name for o in options}
+    if unknown:
+        Options("lab stand", options).option(sorted(unknown)[0])  # raises, naming the options
+    options = [replace(o, default=o.check(defaults[o.name], "lab stand")) if o.name in defaults else o
+               for o in options]
+    return Options("lab stand", options)
+
+
+# --- the contact of block and belt (written once: rig, reference ODE, signals) ---------------
+
+@dataclass(frozen=True)
+class BaseContact:
+    """The block on the belt: the soft base's normal force and the friction force of eq. (9).
+
+    Attributes
+    ----------
+    k_by, c_by : float
+        Normal stiffness (N/m) and damping (N s/m) of the soft base.
+    mu0, alpha, beta, gamma : float
+        The friction law eq. (9) (``models.friction.mu_eq9``).
+    """
+
+    k_by: float
+    c_by: float
+    mu0: float
+    alpha: float
+    beta: float
+    gamma: float
+
+    @classmethod
+    def of(cls, p) -> "BaseContact":
+        """The contact of the parameters ``p``."""
+        return cls(p["k_by"], p["c_by"], p["mu0"], p["alpha"], p["beta"], p["gamma"])
+
+    def normal_force(self, y_b, y_b_t, xp=NUMPY):
+        """Normal force N (N) of the base on the block at its vertical displacement ``y_b``
+        (m, < 0 pressing into the base) and velocity ``y_b_t`` (m/s): a unilateral
+        spring-damper, the base pushes and never pulls."""
+        return xp.maximum(-self.k_by * y_b - self.c_by * y_b_t, 0.0)
+
+    def friction_force(self, v_rel, normal, xp=NUMPY):
+        """Friction force (N) on the block, ``mu_eq9(V_rel) N``, at the sliding velocity
+        ``v_rel`` = x1' - v_b (m/s) under the normal force ``normal`` (N); it opposes V_rel."""
+        return mu_eq9(v_rel, self.mu0, self.alpha, self.beta, self.gamma, xp) * normal
 
 
 # --- derived quantities ---------------------------------------------------------------------
@@ -139,7 +217,6 @@ def lambda_r(y1, l: float, r: float):
 
 def check_pendulum(p) -> None:
     """A detached pendulum (m_a = 0) requires k2 = k3 = 0 (a massless arm with springs is ill-posed)."""
-    from models.parameters import ParameterError
     if p["m_a"] == 0.0 and (p["k2"] != 0.0 or p["k3"] != 0.0):
         raise ParameterError("m_a = 0 detaches the pendulum: then k2 and k3 must be 0 too "
                              f"(got k2={p['k2']:g} N/m, k3={p['k3']:g} N/m)")
@@ -196,22 +273,35 @@ class Programs:
     rotor: object
 
 
-def reference_rhs(p, programs: Programs):
+def default_programs(p, options: Options | None = None) -> Programs:
+    """The speed programs of the parameters ``p`` and the option ``belt``: the belt at the
+    pulley speed of :func:`pulley_speed_deg_s` (constant, or falling linearly to 0 in
+    ``t_sweep``), the rotor at ``omega_un``."""
+    options = lab_stand_options() if options is None else options
+    v0 = belt_speed_from_pulley(pulley_speed_deg_s(p), p["r_bp"])
+    belt = LinearSweep(v0, 0.0, p["t_sweep"]) if options["belt"] == "sweep" else Constant(v0)
+    return Programs(belt=belt, rotor=Constant(p["omega_un"]))
+
+
+def reference_rhs(p, options: Options | None = None, programs: Programs | None = None):
     """Right-hand side f(t, s) of the reduced equations, state order :data:`STATE`.
 
     Positions x1, y1 (pendulum arc at radius r), y_b (block vertical), th_u (rotor angle),
-    phi_p (pulley angle); then their velocities. In the simplified model (full_model = 0) the
-    pulley follows the belt program exactly.
+    phi_p (pulley angle); then their velocities. ``options`` (default
+    :func:`lab_stand_options`) chooses the model; ``programs`` default to
+    :func:`default_programs`. In the simplified model the pulley follows the belt program
+    exactly.
     """
+    options = lab_stand_options() if options is None else options
+    programs = default_programs(p, options) if programs is None else programs
     M = p["m"] + p["m_s"]
     J = pendulum_inertia(p)
     attached = p["m_a"] > 0.0
     l = angle_bar_inertia(p["a"], p["b"], p["m_a"]).l if attached else 0.0
     r, k1, k2, k3, c1, c2 = p["r"], p["k1"], p["k2"], p["k3"], p["c1"], p["c2"]
-    mu0, al, be, ga = p["mu0"], p["alpha"], p["beta"], p["gamma"]
-    k_by, c_by, g = p["k_by"], p["c_by"], p["g"]
+    contact, g = BaseContact.of(p), p["g"]
     unb = p["m_u"] * p["r_un"]
-    full = p["full_model"] >= 0.5
+    full = options["model"] == "full"
     r_bp = p["r_bp"]
     belt, rotor = programs.belt, programs.rotor
 
@@ -222,8 +312,8 @@ def reference_rhs(p, programs: Programs):
         s3t = y1t - ybt + x1 * x1t / r
         T3 = k3 * s3 + c2 * s3t                         # tension of k3 (pulls the block up)
         z1, z1t = x1 + y1, x1t + y1t
-        N = max(0.0, -k_by * yb - c_by * ybt)           # contact force of the soft base
-        F = mu_eq9(x1t - vb, mu0, al, be, ga, SCALAR) * N
+        N = contact.normal_force(yb, ybt, SCALAR)
+        F = contact.friction_force(x1t - vb, N, SCALAR)
         fu = unb * wu * wu
         fux, fuy = fu * math.cos(th), fu * math.sin(th)
         x1tt = (-k1 * x1 - k2 * z1 - c1 * z1t - T3 * x1 / r - F + fux) / M
@@ -244,16 +334,19 @@ def reference_rhs(p, programs: Programs):
     return rhs
 
 
-def static_state(p, programs: Programs, t0: float = 0.0) -> np.ndarray:
+def static_state(p, options: Options | None = None, programs: Programs | None = None,
+                 t0: float = 0.0) -> np.ndarray:
     """A start on the static equilibrium (x1 = 0 moving with nothing, block resting on the
-    base, pendulum balanced, rotor and pulley at their program speeds)."""
+    base, pendulum balanced, rotor and pulley at their program speeds), in :data:`STATE`
+    order (SI units)."""
     from scipy.optimize import fsolve
+    programs = default_programs(p, options) if programs is None else programs
     M = p["m"] + p["m_s"]
     s = np.zeros(len(STATE))
     s[STATE.index("w_u")] = programs.rotor(t0, SCALAR)
     s[STATE.index("w_p")] = programs.belt(t0, SCALAR) / p["r_bp"]
     quiet = p.updated(m_u=0.0, mu0=0.0)
-    f = reference_rhs(quiet, programs)
+    f = reference_rhs(quiet, options, programs)
     idx = [STATE.index(k) for k in ("x1", "y1", "y_b")]
     acc = [STATE.index(k) for k in ("x1_t", "y1_t", "y_b_t")]
     attached = p["m_a"] > 0.0
@@ -269,18 +362,23 @@ def static_state(p, programs: Programs, t0: float = 0.0) -> np.ndarray:
     return s
 
 
-def solve_reference(p, programs: Programs, t_end: float, rate_hz: float = 2000.0,
-                    state0=None, rtol: float = 1e-8, atol: float = 1e-10, method: str = "RK45"):
-    """Integrate the reduced equations with scipy's ``solve_ivp``.
+def solve_reference(p, options: Options | None = None, t_end: float = 10.0, programs: Programs | None = None,
+                    rate_hz: float = 2000.0, state0=None, rtol: float = 1e-8, atol: float = 1e-10,
+                    method: str = "RK45"):
+    """Integrate the reduced equations with scipy's ``solve_ivp`` for ``t_end`` s.
+
+    ``options`` and ``programs`` as in :func:`reference_rhs`; ``state0`` (default
+    :func:`static_state`) in :data:`STATE` order.
 
     Returns
     -------
     t : ndarray, s
     states : ndarray (len(t), len(STATE)), SI units in :data:`STATE` order
     """
-    s0 = static_state(p, programs) if state0 is None else np.asarray(state0, float)
+    programs = default_programs(p, options) if programs is None else programs
+    s0 = static_state(p, options, programs) if state0 is None else np.asarray(state0, float)
     t_eval = np.arange(0.0, t_end + 0.5 / rate_hz, 1.0 / rate_hz)
-    sol = solve_ivp(reference_rhs(p, programs), (0.0, t_end), s0, method=method,
+    sol = solve_ivp(reference_rhs(p, options, programs), (0.0, t_end), s0, method=method,
                     t_eval=t_eval, rtol=rtol, atol=atol, max_step=2e-3)
     if not sol.success:
         raise RuntimeError(f"reference ODE failed: {sol.message}")

@@ -8,15 +8,20 @@ with friction feedback, red) overlaid. The chaotic regions end at k1 = 84.55 (fu
 
 The paper gives neither the belt speed nor the forcing nor the motor data of this study;
 the set-up taken here (:func:`fig4_parameters`) comes from a bounded exploration reported
-in ``docs/findings_bifurcation.md``. Each k1 is one lab-stand simulation
-(``rig.lab_stand.simulate``); the sweep runs on all cores through ``rig.sweep`` and resumes
-after Ctrl-C.
+in ``docs/findings_bifurcation.md``. Each (model, k1) point is one lab-stand simulation
+(``rig.lab_stand.simulate`` with the option ``model`` = ``simplified`` or ``full``); the
+sweep runs on all cores through ``rig.sweep``, keeps its checkpoint in the request's cache
+folder and resumes after Ctrl-C: the same command again computes only what is missing.
+The experiment returns a :class:`rig.study.StudyResult` (tables ``bifurcation`` and
+``sweep``, figure ``bifurcation``, the recording).
 """
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import math
+import tempfile
 import time
 from dataclasses import replace
 from functools import partial
@@ -25,14 +30,14 @@ from pathlib import Path
 import numpy as np
 
 from models import lab_stand as ls
-from models.drive_programs import Constant, belt_speed_from_pulley
+from models.drive_programs import belt_speed_from_pulley
 from models.parameters import Parameter, ParameterError, ParameterSet
-from rig import _legacy as experiments
 from rig.signals import distinct_count, longest_run, map_multiplier, poincare_section, repeat_lag
+from rig.study import Experiment, RunRequest, StudyResult, check_duration
 from rig.sweep import SweepResult, grid, run_sweep
 
-MODELS = {0: "simplified", 1: "full"}
-COLORS = {0: (31, 119, 180), 1: (214, 39, 40)}          # the paper's blue and red
+MODELS = ("simplified", "full")                          # the option ``model`` of the stand
+COLORS = {"simplified": (31, 119, 180), "full": (214, 39, 40)}   # the paper's blue and red
 PAPER_CHAOS_END_N_M = {"simplified": 85.7, "full": 84.55}
 PAPER_STEP_N_M = 0.001
 FIG4_DURATION_S = 40.0
@@ -40,7 +45,7 @@ QUICK = {"k1_count": 11, "duration_s": 10.0, "t_transient": 5.0}
 QUICK_SETTINGS = {"k1_count": QUICK["k1_count"], "t_transient": QUICK["t_transient"]}
 SECTIONS = {"poincare": "paper's section: x1 where the block's acceleration crosses 0 from above",
             "slip": "stick-to-slip transitions: x1 where V_rel falls through -v_slip"}
-_VERSION = 1  # bump when the meaning of a point's result changes (invalidates checkpoints)
+_VERSION = 2  # bump when the meaning of a point's result changes (invalidates checkpoints)
 
 
 def fig4_parameters() -> ParameterSet:
@@ -56,7 +61,7 @@ def fig4_parameters() -> ParameterSet:
                           "on every rotor turn)"),
     }
     params = [replace(p, value=chosen[p.name][0], source=chosen[p.name][1]) if p.name in chosen else p
-              for p in (table1.parameter(k) for k in table1) if p.name not in ("k1", "full_model")]
+              for p in (table1.parameter(k) for k in table1) if p.name != "k1"]
     params += [
         Parameter("k1_min", 83.0, "N/m", "sec. 3 (Table 1 has k1 = 367 N/m: a known inconsistency)", 0.0,
                   math.inf, description="first k1 of the sweep"),
@@ -85,11 +90,11 @@ def k1_values(p) -> np.ndarray:
     return np.round(np.linspace(p["k1_min"], p["k1_max"], int(n)), 9)
 
 
-def stand_parameters(fixed: dict, k1: float, full_model: int) -> ParameterSet:
-    """Table 1's set for one point of the study: the study's values, this k1 and model."""
+def stand_parameters(fixed: dict, k1: float) -> ParameterSet:
+    """Table 1's set for one point of the study: the study's values and this k1 (N/m)."""
     table1 = ls.machine_driven_chain_table1()
     names = set(table1)
-    return table1.updated({k: v for k, v in fixed.items() if k in names}, k1=k1, full_model=full_model)
+    return table1.updated({k: v for k, v in fixed.items() if k in names}, k1=k1)
 
 
 def section_point(fixed: dict, point: dict) -> dict:
@@ -100,7 +105,7 @@ def section_point(fixed: dict, point: dict) -> dict:
     fixed : dict
         The study's parameter values (:func:`fig4_parameters` as a dict) plus ``duration_s``.
     point : dict
-        ``{"k1": N/m, "full_model": 0 or 1}``.
+        ``{"model": "simplified" or "full", "k1": N/m}``.
 
     Returns
     -------
@@ -113,9 +118,8 @@ def section_point(fixed: dict, point: dict) -> dict:
     """
     from rig.lab_stand.rig import simulate
 
-    p = stand_parameters(fixed, point["k1"], point["full_model"])
-    belt = Constant(belt_speed_from_pulley(p["omega_p"], p["r_bp"]))
-    run = simulate(p, ls.Programs(belt=belt, rotor=Constant(p["omega_un"])), fixed["duration_s"])
+    p = stand_parameters(fixed, point["k1"])
+    run = simulate(p, ls.lab_stand_options(model=point["model"]), fixed["duration_s"])
     t, x = run.time_s, run["block_x_m"]
     a = np.gradient(run["block_vx_m_s"], t)   # central differences at the sensor rate
     keep = t >= fixed["t_transient"]
@@ -132,39 +136,42 @@ def section_point(fixed: dict, point: dict) -> dict:
 
 # --- the study --------------------------------------------------------------------------------
 
-def study_setup(settings=None, quick: bool = False, duration: float | None = None) -> tuple[ParameterSet, dict]:
-    """The validated parameters and the fixed dict handed to every point."""
-    p = fig4_parameters().updated({**(QUICK_SETTINGS if quick else {}), **(settings or {})})
+def study_setup(p: ParameterSet, quick: bool = False, duration: float | None = None) -> tuple[ParameterSet, dict]:
+    """The study's parameters (with ``quick``: :data:`QUICK_SETTINGS` where the user changed
+    nothing) and the fixed dict handed to every point; bad combinations are refused."""
+    if quick:
+        mine = p.differences(fig4_parameters())
+        p = p.updated({k: v for k, v in QUICK_SETTINGS.items() if k not in mine},
+                      source="--quick: a smoke run of 11 k1 values, 10 s each")
     k1_values(p)  # a whole count and an ordered range
-    ls.check_pendulum(stand_parameters(p.as_dict(), p["k1_min"], 0))
+    ls.check_pendulum(stand_parameters(p.as_dict(), p["k1_min"]))
     d = duration or (QUICK["duration_s"] if quick else FIG4_DURATION_S)
-    experiments.check_duration(d)
+    check_duration(d)
     if not p["t_transient"] < d:
         raise ParameterError(f"t_transient = {p['t_transient']:g} s must be shorter than the duration {d:g} s")
     return p, {**p.as_dict(), "duration_s": float(d)}
 
 
-def checkpoint_path(folder: Path, fixed: dict) -> Path:
-    """Where a study keeps its points: next to the output folder, named by its set-up."""
+def checkpoint_path(cache: Path, fixed: dict) -> Path:
+    """Where a study keeps its points: in the cache folder, named by its set-up."""
     digest = hashlib.sha1(json.dumps({"v": _VERSION, **fixed}, sort_keys=True).encode()).hexdigest()[:10]
-    return Path(folder).parent / f".fig4-bifurcation.{digest}.checkpoint.jsonl"
+    return Path(cache) / f"fig4-bifurcation.{digest}.checkpoint.jsonl"
 
 
 def run_study(p: ParameterSet, fixed: dict, checkpoint: Path, progress="stderr", workers=None) -> SweepResult:
     """Both models over the k1 grid, resumable from ``checkpoint``."""
-    points = grid(full_model=list(MODELS), k1=k1_values(p))
+    points = grid(model=list(MODELS), k1=k1_values(p))
     context = {"v": _VERSION, **fixed}
     return run_sweep(partial(section_point, fixed), points, checkpoint, workers=workers,
                      progress=progress, context=context)
 
 
-
-def regimes(res: SweepResult, model: int, section: str, tol: float) -> dict:
+def regimes(res: SweepResult, model: str, section: str, tol: float) -> dict:
     """Per model and section: k1, point counts, period measures and where the regime changes.
 
     The period of a k1 is ``repeat_lag`` (section points per period, 0 = irregular).
     """
-    rows = [r for r in res.rows() if r["full_model"] == model and r["error"] is None]
+    rows = [r for r in res.rows() if r["model"] == model and r["error"] is None]
     k1 = [r["k1"] for r in rows]
     lag = [r[f"{section}_repeat_lag"] for r in rows]
     lam = [map_multiplier(r[f"{section}_x_m"], tol) for r in rows]
@@ -187,16 +194,16 @@ def regimes(res: SweepResult, model: int, section: str, tol: float) -> dict:
     }
 
 
-def model_summary(res: SweepResult, model: int, tol: float) -> dict:
+def model_summary(res: SweepResult, model: str, tol: float) -> dict:
     """Both sections of one model, the paper's threshold and the failed points."""
-    return {"paper_chaos_end_n_m": PAPER_CHAOS_END_N_M[MODELS[model]],
+    return {"paper_chaos_end_n_m": PAPER_CHAOS_END_N_M[model],
             **{s: regimes(res, model, s, tol) for s in SECTIONS},
             "failed_points": [{"k1": r["k1"], "error": r["error"]} for r in res.rows()
-                              if r["full_model"] == model and r["error"] is not None]}
+                              if r["model"] == model and r["error"] is not None]}
 
 
 def study_summary(p: ParameterSet, fixed: dict, res: SweepResult, wall_s: float, quick: bool) -> dict:
-    """The JSON summary: set-up, per-model period measures and thresholds, cost."""
+    """The measured figures: set-up, per-model period measures and thresholds, cost."""
     k1 = k1_values(p)
     step = float(k1[1] - k1[0]) if k1.size > 1 else 0.0
     computed = [r["solve_wall_s"] for r, w in zip(res.results, res.wall_s) if r]
@@ -204,7 +211,7 @@ def study_summary(p: ParameterSet, fixed: dict, res: SweepResult, wall_s: float,
         "setup": setup_dict(p, fixed),
         "resolution": {"k1_count_per_model": int(k1.size), "k1_step_n_m": step, "paper_step_n_m": PAPER_STEP_N_M,
                        "paper_k1_count": 5001, "quick": quick},
-        "models": {MODELS[m]: model_summary(res, m, p["distinct_tol"]) for m in MODELS},
+        "models": {m: model_summary(res, m, p["distinct_tol"]) for m in MODELS},
         "cost": {"sweep_wall_s": wall_s, "points": len(res.points), "computed": res.computed,
                  "resumed": res.resumed, "points_per_s": res.computed / wall_s if wall_s > 0 else None,
                  "mean_solve_wall_s": float(np.mean(computed)) if computed else None},
@@ -214,7 +221,6 @@ def study_summary(p: ParameterSet, fixed: dict, res: SweepResult, wall_s: float,
                            "of the record: chaotic, quasi-periodic or a longer period); map_multiplier: "
                            "slope of the return map from successive steps (-1: period doubling; flip_k1_n_m: "
                            "the k1 with -1.05 <= multiplier <= -0.9)"),
-        "parameters": p.records(),
     }
 
 
@@ -224,15 +230,15 @@ def setup_dict(p: ParameterSet, fixed: dict) -> dict:
             "t_transient_s": p["t_transient"],
             "belt_speed_m_s": belt_speed_from_pulley(p["omega_p"], p["r_bp"]), "pulley_deg_s": p["omega_p"],
             "exciter_rad_s": p["omega_un"], "v_slip_m_s": p["v_slip"], "distinct_tol_m": p["distinct_tol"],
-            "models": {"simplified": "full_model = 0: belt speed prescribed",
-                       "full": "full_model = 1: DC motor with friction feedback (eq. 1)"}}
+            "models": {"simplified": "model = simplified: belt speed prescribed",
+                       "full": "model = full: DC motor with friction feedback (eq. 1)"}}
 
 
 # --- outputs ----------------------------------------------------------------------------------
 
-def _section_points(res: SweepResult, model: int, section: str) -> tuple[np.ndarray, np.ndarray]:
+def _section_points(res: SweepResult, model: str, section: str) -> tuple[np.ndarray, np.ndarray]:
     """(k1, x) of every section point of one model, N/m and m."""
-    pts = [(pt["k1"], x) for pt, r in zip(res.points, res.results) if r and pt["full_model"] == model
+    pts = [(pt["k1"], x) for pt, r in zip(res.points, res.results) if r and pt["model"] == model
            for x in r[f"{section}_x_m"]]
     return tuple(np.array(pts).T) if pts else (np.zeros(0), np.zeros(0))
 
@@ -245,7 +251,7 @@ def section_table(res: SweepResult):
         for s in SECTIONS:
             k, x = _section_points(res, m, s)
             cols["k1_n_m"] += k.tolist()
-            cols["model"] += [MODELS[m]] * k.size
+            cols["model"] += [m] * k.size
             cols["section"] += [s] * k.size
             cols["poincare_x_m"] += x.tolist()
     return pa.table({"k1_n_m": pa.array(cols["k1_n_m"], pa.float64()), "model": pa.array(cols["model"], pa.string()),
@@ -253,20 +259,18 @@ def section_table(res: SweepResult):
                      "poincare_x_m": pa.array(cols["poincare_x_m"], pa.float64())})
 
 
-def plot(res: SweepResult, summary: dict, path: Path) -> None:
+def plot(res: SweepResult, summary: dict):
     """The paper's kind of diagram (both models overlaid), the stick-to-slip section, and its
-    period measure over k1 (distinct values, and where the return map's slope is near -1)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    period measure over k1 (distinct values, and where the return map's slope is near -1), as
+    a matplotlib ``Figure``."""
+    from rig.figures import new_figure
 
-    from rig.output import save_figure
-
-    fig, axs = plt.subplots(3, 1, figsize=(10, 10), sharex=True, height_ratios=[3, 3, 1.4],
-                            layout="constrained")
+    fig, axs = new_figure(3, 1, width=10, height=10, sharex=True, height_ratios=[3, 3, 1.4])
+    fig.set_layout_engine("constrained")
+    axs = axs[:, 0]
     size = 0.8 if len(res.points) > 100 else 4.0
     for m in MODELS:  # red drawn over blue, as in the paper
-        c, name = np.array(COLORS[m]) / 255, MODELS[m]
+        c, name = np.array(COLORS[m]) / 255, m
         end = summary["models"][name]["paper_chaos_end_n_m"]
         for ax, s in zip(axs, SECTIONS):
             k, x = _section_points(res, m, s)
@@ -278,7 +282,7 @@ def plot(res: SweepResult, summary: dict, path: Path) -> None:
         axs[2].plot(reg["k1_n_m"], reg["n_points"], "-", lw=0.6, color=c, alpha=0.35,
                     label=f"{name}: slips recorded")
         flips = reg["flip_k1_n_m"]
-        axs[2].plot(flips, np.full(len(flips), 0.8 if m else 0.65), "^", ms=4, color=c,
+        axs[2].plot(flips, np.full(len(flips), 0.8 if m == "full" else 0.65), "^", ms=4, color=c,
                     label=f"{name}: multiplier near -1 (period 2)")
         axs[2].axvline(end, color=c, ls="--", lw=1)
     st = summary["setup"]
@@ -298,17 +302,14 @@ def plot(res: SweepResult, summary: dict, path: Path) -> None:
     axs[2].set_xlim(lo - pad, hi + pad)  # a paper threshold outside the sweep stays off the plot
     for ax in axs:
         ax.legend(loc="upper right", fontsize=7, markerscale=1.5, ncol=2 if ax is not axs[2] else 3)
-    save_figure(fig, path)
+    return fig
 
 
-def record(res: SweepResult, summary: dict, path: Path, setup_md: str) -> None:
-    """``run.rrd``: both sections as 2D points, the period measure over k1, the set-up."""
-    import rerun as rr
+def blueprint():
+    """The recording's layout: both sections as 2D diagrams, the period measure, the set-up."""
     import rerun.blueprint as rrb
 
-    from rig import recording as rec_
-
-    bp = rrb.Blueprint(rrb.Horizontal(
+    return rrb.Blueprint(rrb.Horizontal(
         rrb.Vertical(rrb.Spatial2DView(origin="/diagram/poincare", name="paper's section (x: k1, y: x1)"),
                      rrb.Spatial2DView(origin="/diagram/slip", name="slip-onset section (x: k1, y: x1)"),
                      rrb.Horizontal(*[rrb.TimeSeriesView(origin=f"/distinct/{s}", name=f"distinct {s} values over k1 [mN/m]")
@@ -316,17 +317,25 @@ def record(res: SweepResult, summary: dict, path: Path, setup_md: str) -> None:
                      row_shares=[3, 3, 2]),
         rrb.TextDocumentView(origin="/setup", name="set-up and findings"), column_shares=[3, 1]),
         collapse_panels=True)
-    rec = rec_.open_recording(path, bp)
+
+
+def record(res: SweepResult, summary: dict, rec, setup_md: str) -> None:
+    """Log the study into the recording stream ``rec``: both sections as 2D points, the period
+    measure over k1, the set-up."""
+    import rerun as rr
+
+    from rig import recording as rec_
+
     k1 = np.array([pt["k1"] for pt in res.points])
     for s in SECTIONS:
         scale, span_mm = _diagram_scale(res, k1, s)
         for m in MODELS:
             k, x = _section_points(res, m, s)
             pos = np.column_stack([(k - k1.min()) * scale, -1e3 * x])  # 2D views point y down
-            rec.log(f"/diagram/{s}/{MODELS[m]}", rr.Points2D(pos, colors=[COLORS[m]], radii=0.0025 * span_mm), static=True)
-            reg = summary["models"][MODELS[m]][s]
-            ent = f"/distinct/{s}/{MODELS[m]}"
-            rec.log(ent, rr.SeriesLines(names=[f"{MODELS[m]}, {s}"], colors=[COLORS[m]]), static=True)
+            rec.log(f"/diagram/{s}/{m}", rr.Points2D(pos, colors=[COLORS[m]], radii=0.0025 * span_mm), static=True)
+            reg = summary["models"][m][s]
+            ent = f"/distinct/{s}/{m}"
+            rec.log(ent, rr.SeriesLines(names=[f"{m}, {s}"], colors=[COLORS[m]]), static=True)
             seq = np.round(1e3 * np.array(reg["k1_n_m"])).astype(np.int64)
             rec.send_columns(ent, indexes=[rr.TimeColumn("k1_mN_per_m", sequence=seq)],
                              columns=rr.Scalars.columns(scalars=np.array(reg["n_distinct"], float)))
@@ -334,7 +343,6 @@ def record(res: SweepResult, summary: dict, path: Path, setup_md: str) -> None:
             f"{SECTIONS[s]}. x: k1 from {k1.min():g} (left) to {k1.max():g} N/m (right), {scale:.3g} units "
             "per N/m; y: block displacement in mm (up); blue: simplified model, red: full model."), static=True)
     rec_.log_markdown(rec, "/setup", setup_md)
-    rec_.close_recording(rec)
 
 
 def _diagram_scale(res: SweepResult, k1: np.ndarray, section: str) -> tuple[float, float]:
@@ -384,27 +392,38 @@ class _RequestProgress:
             self.report(0.95 * state.fraction, f"fig4: {state}")
 
 
-def run(req: experiments.RunRequest) -> dict:
-    """The ``fig4-bifurcation`` experiment: sweep, then parquet, PNG, rrd and summary."""
-    p, fixed = study_setup(req.settings, req.quick, req.duration)
-    ck = checkpoint_path(req.folder, fixed)
-    req.progress(0.0, f"fig4: {2 * int(p['k1_count'])} simulations of {fixed['duration_s']:g} s "
-                      f"(checkpoint {ck.name})")
-    t0 = time.perf_counter()
-    res = run_study(p, fixed, ck, progress=_RequestProgress(req.progress))
-    wall = time.perf_counter() - t0
-    summary = study_summary(p, fixed, res, wall, req.quick)
-    import pyarrow.parquet as pq
-    pq.write_table(section_table(res), req.folder / "bifurcation.parquet")
-    res.to_parquet(req.folder / "sweep.parquet")
-    plot(res, summary, req.folder / "bifurcation.png")
-    record(res, summary, req.folder / "run.rrd", setup_markdown(summary))
+def run(req: RunRequest) -> StudyResult:
+    """The ``fig4-bifurcation`` experiment: both models over the k1 grid, measured."""
+    p, fixed = study_setup(req.params, req.quick, req.duration)
+    with _checkpoint_folder(req.cache) as cache:
+        ck = checkpoint_path(cache, fixed)
+        req.progress(0.0, f"fig4: {2 * int(p['k1_count'])} simulations of {fixed['duration_s']:g} s "
+                          f"(checkpoint {ck.name})")
+        t0 = time.perf_counter()
+        res = run_study(p, fixed, ck, progress=_RequestProgress(req.progress))
+        wall = time.perf_counter() - t0
+    measured = study_summary(p, fixed, res, wall, req.quick)
     req.progress(1.0, "fig4: done")
-    summary["checkpoint"] = str(ck)  # kept: the same command re-uses it; delete it to recompute
-    return summary
+    kept = (f"checkpoint {ck} is kept: the same command re-uses it; delete it to recompute"
+            if req.cache is not None else "no cache folder: the points were not kept")
+    return StudyResult("fig4-bifurcation", EXPERIMENT.title, p, req.options, measured,
+                       tables={"bifurcation": section_table(res), "sweep": res.to_arrow()},
+                       figures={"bifurcation": lambda: plot(res, measured)},
+                       record=lambda rec: record(res, measured, rec, setup_markdown(measured)),
+                       blueprint=blueprint, notes=[kept])
 
 
-experiments.register(experiments.Experiment(
+@contextlib.contextmanager
+def _checkpoint_folder(cache: Path | None):
+    """``cache`` (created if missing), or a temporary folder removed afterwards."""
+    if cache is not None:
+        Path(cache).mkdir(parents=True, exist_ok=True)
+        yield Path(cache)
+        return
+    with tempfile.TemporaryDirectory(prefix="fig4-") as d:
+        yield Path(d)
+
+
+EXPERIMENT = Experiment(
     "fig4-bifurcation", "Fig. 4: bifurcation diagrams over k1 = 83-88 N/m, simplified vs full model",
-    "lab-stand", run, fig4_parameters, FIG4_DURATION_S,
-    ("bifurcation.png", "bifurcation.parquet", "sweep.parquet", "run.rrd", "summary.json")))
+    "lab-stand", run, fig4_parameters, default_duration=FIG4_DURATION_S, wall_s=300.0)

@@ -1,6 +1,6 @@
-"""The experiments of this rig, in the order ``rig list`` names them."""
-from rig import _legacy
-from rig.lab_stand import cases
+"""The experiments of the lab stand, in the order ``rig list`` names them: the eight cases of
+Table 2, then the Fig. 4 bifurcation study (long: minutes at full resolution)."""
 from rig.lab_stand import bifurcation
+from rig.lab_stand.cases import CASES, experiment
 
-EXPERIMENTS = _legacy.adapt(cases, bifurcation)
+EXPERIMENTS = [experiment(CASES[n]) for n in range(1, 9)] + [bifurcation.EXPERIMENT]

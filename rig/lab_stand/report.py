@@ -1,8 +1,11 @@
-"""What a lab-stand run reports: the measured figures and the four output files.
+"""What a lab-stand run reports, and how it is drawn and recorded (the rig's *view*).
 
-``measure`` turns a :class:`rig.lab_stand.LabStandRun` into the numbers the paper talks
+``measure(run)`` turns a lab-stand :class:`rig.run.Run` into the numbers the paper talks
 about (stick-slip fundamental, stick phases, amplitude range, imbalance lines, frequency
-steps); ``write_outputs`` writes ``signals.parquet``, ``figure.png`` and ``run.rrd``.
+steps). The view of ``rig.run.VIEWS``: ``figure(run)`` (the paper's kind of figure of the
+observed signal), ``blueprint(run)`` and ``record(run, rec)`` (signals, spectrograms,
+spectra, the animated stand, the summary and the parameters). Which signal a run observes
+comes from ``run.context["observed"]`` (``block`` or ``pendulum``; default ``block``).
 """
 from __future__ import annotations
 
@@ -13,11 +16,11 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from models.friction import mu_eq9_peak
-from rig import signals as an
 from rig import recording as rec_
+from rig import signals as an
 from rig.figures import paper_figure
-from rig.lab_stand.rig import BLOCK_HALF, LabStandRun
-from rig.output import save_figure, write_signals_parquet
+from rig.lab_stand.rig import BLOCK_HALF, geometry
+from rig.run import Run
 
 #: Signals a case can observe, as the paper's lasers: (signal, label).
 OBSERVED = {"block": ("laser_block_m", "block displacement x1"),
@@ -62,7 +65,12 @@ def synchronous_amplitude(y: np.ndarray, theta: np.ndarray) -> float:
     return float(2.0 * abs(np.mean((y - y.mean()) * np.exp(-1j * theta))))
 
 
-def measure(run: LabStandRun, observed: str) -> dict:
+def observed(run: Run) -> str:
+    """Which oscillator ``run`` observes: ``run.context["observed"]``, else the block."""
+    return run.context.get("observed", "block")
+
+
+def measure(run: Run) -> dict:
     """The paper's figures of merit, measured on the settled part of ``run``.
 
     Returns a JSON-ready dict: dominant (stick-slip) frequency of the block and of the
@@ -75,7 +83,7 @@ def measure(run: LabStandRun, observed: str) -> dict:
     t0 = settle_time(t[-1])
     keep = t >= t0
     tk = t[keep]
-    sig_name, _ = OBSERVED[observed]
+    sig_name, _ = OBSERVED[observed(run)]
     obs = run[sig_name][keep]
     x = run["block_x_m"][keep]
     out = {"analysed_from_s": t0, "observed_signal": sig_name}
@@ -112,21 +120,26 @@ def measure(run: LabStandRun, observed: str) -> dict:
     return out
 
 
-# --- files ----------------------------------------------------------------------------------
+# --- the view: figure, blueprint, recording -------------------------------------------------
 
-def write_outputs(run: LabStandRun, folder, observed: str, title: str, summary_md: str) -> None:
-    """Write ``signals.parquet``, ``figure.png`` and ``run.rrd`` of ``run`` into ``folder``."""
-    write_signals_parquet(folder / "signals.parquet", run.time_s, run.signals)
-    sig_name, label = OBSERVED[observed]
-    t, y_mm = run.time_s, 1e3 * run[sig_name]
-    spectra = an.paper_spectra(t, y_mm)
-    fig = paper_figure(t, y_mm, label, "mm", title, spectra=spectra,
-                       overlay=(t, 1e3 * run["belt_speed_m_s"], "belt speed", "mm/s"))
-    save_figure(fig, folder / "figure.png")
-    record(run, folder / "run.rrd", observed, title, spectra, summary_md)
+def _observed_mm(run: Run):
+    """The observed laser signal in mm, its label, and its spectra (as drawn and recorded)."""
+    sig_name, label = OBSERVED[observed(run)]
+    y_mm = 1e3 * run[sig_name]
+    return y_mm, label, an.paper_spectra(run.time_s, y_mm)
 
 
-def _blueprint(title: str) -> rrb.Blueprint:
+def figure(run: Run):
+    """The paper's kind of figure (Figs. 7-14) of the observed laser signal, belt speed overlaid."""
+    y_mm, label, spectra = _observed_mm(run)
+    t = run.time_s
+    return paper_figure(t, y_mm, label, "mm", run.title, spectra=spectra,
+                        overlay=(t, 1e3 * run["belt_speed_m_s"], "belt speed", "mm/s"))
+
+
+def blueprint(run: Run) -> rrb.Blueprint:
+    """The layout the recording opens in: signals and the animated stand, forces and speeds,
+    both spectrograms with their spectra, the summary and the parameters."""
     return rrb.Blueprint(rrb.Vertical(
         rrb.Horizontal(
             rrb.TimeSeriesView(origin="/signals/displacement", name="displacements (mm)"),
@@ -147,10 +160,9 @@ def _blueprint(title: str) -> rrb.Blueprint:
         row_shares=[3, 2, 2, 2]), collapse_panels=True)
 
 
-def record(run: LabStandRun, path, observed: str, title: str, spectra: an.PaperSpectra,
-           summary_md: str) -> None:
-    """The Rerun recording of a run: signals, spectrograms, spectra, animated stand, texts."""
-    rec = rec_.open_recording(path, _blueprint(title))
+def record(run: Run, rec) -> None:
+    """Log ``run`` into the recording stream ``rec``: signals, spectrograms, spectra, the
+    animated stand, the summary and the parameters."""
     t, s = run.time_s, run.signals
     disp = [("block x1", s["block_x_m"])] + ([("pendulum arm", s["arm_x_m"])] if "arm_x_m" in s else [])
     rec_.log_series(rec, "/signals/displacement", t, 1e3 * np.column_stack([d for _, d in disp]),
@@ -159,6 +171,7 @@ def record(run: LabStandRun, path, observed: str, title: str, spectra: an.PaperS
                     ["normal force", "friction force"])
     rec_.log_series(rec, "/signals/speed", t, 1e3 * np.column_stack([s["belt_speed_m_s"], s["block_vx_m_s"]]),
                     ["belt", "block"])
+    spectra = _observed_mm(run)[2]
     for band, sg in (("high", spectra.high), ("low", spectra.low)):
         rec_.log_spectrogram(rec, f"/spectrogram/{band}", sg.times_s, sg.freqs_hz, sg.level_db)
     sp = spectra.spectrum
@@ -166,14 +179,45 @@ def record(run: LabStandRun, path, observed: str, title: str, spectra: an.PaperS
     low = sp.freqs_hz <= spectra.low_hz
     rec_.log_spectrum(rec, "/spectrum/low", sp.freqs_hz[low], sp.level_db[low])
     _animate(rec, run)
-    rec_.log_markdown(rec, "/summary", f"# {title}\n\n{summary_md}")
+    rec_.log_markdown(rec, "/summary", f"# {run.title}\n\n{summary_markdown(run)}")
     rec_.log_markdown(rec, "/parameters", run.params.to_markdown())
-    rec_.close_recording(rec)
 
 
-def _animate(rec, run: LabStandRun) -> None:
+def summary_markdown(run: Run) -> str:
+    """A short digest of the run for the recording: the measured figures beside the paper's
+    (when measured), the solve cost, and the values the paper does not give."""
+    rows = []
+    m = run.measured
+    if "block_dominant_hz" in m:
+        rows += [("stick-slip fundamental (block)", f"{m['block_dominant_hz']:.2f} Hz", "~4 Hz"),
+                 ("dominant frequency (observed)", f"{m['observed_dominant_hz']:.2f} Hz", ""),
+                 ("stick fraction", f"{m['stick_fraction']:.2f}", ""),
+                 ("mean stick duration", f"{1e3 * m['mean_stick_s']:.1f} ms", "shorter with forcing"),
+                 ("block mean cycle amplitude", f"{m['block_mean_cycle_amplitude_mm']:.3f} mm", "1.223 mm (Fig. 5)"),
+                 ("block amplitude spread (std)", f"{m['block_cycle_amplitude_std_mm']:.3f} mm",
+                  "less regular with forcing"),
+                 ("200 Hz line above floor: laser / noise-free", f"{m['laser_line_200hz_above_floor_db']:.1f} / "
+                  f"{m['clean_line_200hz_above_floor_db']:.1f} dB", "present with forcing (pendulum)"),
+                 ("100 Hz line above floor: laser / noise-free", f"{m['laser_line_100hz_above_floor_db']:.1f} / "
+                  f"{m['clean_line_100hz_above_floor_db']:.1f} dB", "weak, with forcing (pendulum)")]
+    if "sweep_plateaus_hz" in m:
+        rows.append(("sweep frequency plateaus", ", ".join(f"{f:.1f}" for f in m["sweep_plateaus_hz"]) + " Hz",
+                     "12 -> 10 -> 4 Hz"))
+    if "linearized_eigenfrequencies_hz" in m:
+        f = m["linearized_eigenfrequencies_hz"]
+        rows.append(("linearized eigenfrequencies", f"{f['rig'][0]:.2f}, {f['rig'][1]:.2f} Hz",
+                     ", ".join(f"{x:.2f}" for x in f["paper"]) + " Hz"))
+    st = run.stats
+    rows.append(("solve", f"{st.wall_s:.2f} s wall, {st.real_time_factor:.0f}x real time", ""))
+    body = "\n".join(f"| {a} | {b} | {c} |" for a, b, c in rows)
+    chosen = "\n".join(f"- `{k}`: {p.source}" for k, p in ((k, run.params.parameter(k)) for k in run.params)
+                       if p.source.startswith("not given"))
+    return (f"| measured | rig | paper |\n| --- | --- | --- |\n{body}\n\n"
+            f"Values the paper does not give (chosen):\n{chosen}")
+
+
+def _animate(rec, run: Run) -> None:
     """The stand in 3D: frame, belt, block with its rotor, pendulum; motion magnified."""
-    from rig.lab_stand.rig import geometry
     geo, t, s, gain = geometry(run.params), run.time_s, run.signals, ANIMATION_GAIN
     time = [rr.TimeColumn(rec_.TIMELINE, duration=t)]
     hx, hy = BLOCK_HALF
@@ -216,11 +260,13 @@ def _rotate(local, angle_rad: np.ndarray) -> np.ndarray:
 
 
 def _log_spring(rec, entity: str, time, start: np.ndarray, end: np.ndarray) -> None:
-    """A spring drawn as a moving line between two (N, 3) point tracks."""
+    """A spring drawn as a moving line between two (N, 3) point tracks: one strip of two
+    points per sample, handed over as one (N, 2, 3) array (a list of N small arrays takes
+    ~0.5 s to convert for N = 40,001; the array 8 ms, docs/engine_notes.md)."""
     rec.log(entity, rr.LineStrips3D.from_fields(colors=[(230, 200, 60)], radii=[0.0008],
                                                 labels=[entity.rsplit("/", 1)[-1]]), static=True)
     rec.send_columns(entity, indexes=time,
-                     columns=rr.LineStrips3D.columns(strips=list(np.stack([start, end], axis=1))))
+                     columns=rr.LineStrips3D.columns(strips=np.stack([start, end], axis=1)))
 
 
 def _z_rotation(angle_rad: np.ndarray) -> np.ndarray:

@@ -21,12 +21,15 @@ Parts (global frame: x along the belt, y up; block node at the origin at rest):
   cost 40% more time).
 
 Everything that depends on parameters is built from a ``ParameterSet``
-(``models.lab_stand.machine_driven_chain_table1``); speeds come from ``models.drive_programs``.
+(``models.lab_stand.machine_driven_chain_table1``) and the options
+(``models.lab_stand.lab_stand_options``: model, noise, belt); the speed programs default to
+``models.lab_stand.default_programs`` and may be any ``f(t, xp)``. :func:`simulate` returns a
+:class:`rig.run.Run`.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import exudyn as exu
 import numpy as np
@@ -38,10 +41,12 @@ from exudyn.itemInterface import (CoordinateConstraint, CoordinateSpringDamper, 
 
 from models import lab_stand as ls
 from models.angle_bar import angle_bar_inertia
-from models.friction import mu_eq9
 from models.numerics import NUMPY
-from models.parameters import ParameterSet
-from rig.engine import ESYM, SolveStats, install_symbolic_generic_ode2_force, new_system, solve_explicit
+from models.options import Options
+from models.parameters import ParameterError, ParameterSet
+from rig.engine import ESYM, install_symbolic_generic_ode2_force, new_system, solve_explicit
+from rig.run import Run
+from rig.study import check_duration
 
 OVT = exu.OutputVariableType
 BLOCK_HALF = (0.06, 0.01)   # half length and half height of the drawn block, m
@@ -77,13 +82,18 @@ class LabStandModel:
     sc: object
     mbs: object
     params: ParameterSet
+    options: Options
     programs: ls.Programs
     geometry: Geometry
     nodes: dict
     sensors: dict
-    full_model: bool
     contact: int            # the ObjectGenericODE2 of the interaction forces
     contact_order: list     # its nodes, in the order of its coordinates
+
+    @property
+    def full(self) -> bool:
+        """The full model (DC motor with friction feedback) rather than the simplified one."""
+        return self.options["model"] == "full"
 
 
 def _marker_coordinate(mbs, node, coordinate=0):
@@ -100,17 +110,31 @@ def _rotor(mbs, inertia, position, w0):
     return node
 
 
-def build(p: ParameterSet, programs: ls.Programs, state0=None) -> LabStandModel:
-    """Assemble the stand for parameters ``p`` and speed programs ``programs``.
+def build(params: ParameterSet, options: Options | None = None, programs: ls.Programs | None = None,
+          state0=None) -> LabStandModel:
+    """Assemble the stand (not yet solved).
 
-    ``state0`` is a reference-ODE state (``models.lab_stand.STATE``) to start from; default:
-    the static equilibrium on the moving belt.
+    Parameters
+    ----------
+    params : ParameterSet
+        ``models.lab_stand.machine_driven_chain_table1()`` or a variant of it.
+    options : Options, optional
+        ``models.lab_stand.lab_stand_options()`` (the default) or a variant: model, belt.
+    programs : models.lab_stand.Programs, optional
+        Belt speed (m/s) and rotor speed (rad/s) as functions ``f(t, xp)``; default
+        ``models.lab_stand.default_programs(params, options)``.
+    state0 : array, optional
+        A reference-ODE state (``models.lab_stand.STATE``, SI units) to start from; default:
+        the static equilibrium on the moving belt.
     """
+    p = params
+    options = ls.lab_stand_options() if options is None else options
+    programs = ls.default_programs(p, options) if programs is None else programs
     ls.check_pendulum(p)
-    s0 = ls.static_state(p, programs) if state0 is None else np.asarray(state0, float)
+    s0 = ls.static_state(p, options, programs) if state0 is None else np.asarray(state0, float)
     st = dict(zip(ls.STATE, s0))
     geo = geometry(p)
-    full = p["full_model"] >= 0.5
+    full = options["model"] == "full"
     M, g = p["m"] + p["m_s"], p["g"]
     sc, mbs = new_system()
     ground_coord = _marker_coordinate(mbs, mbs.AddNode(NodePointGround()))
@@ -143,7 +167,7 @@ def build(p: ParameterSet, programs: ls.Programs, state0=None) -> LabStandModel:
         sensors[name + "_t"] = mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True,
                                                         outputVariableType=OVT.Coordinates_t))
     mbs.Assemble()
-    return LabStandModel(sc, mbs, p, programs, geo, nodes, sensors, full, contact, order)
+    return LabStandModel(sc, mbs, p, options, programs, geo, nodes, sensors, contact, order)
 
 
 def _pendulum(mbs, p, geo, block, st, sensors):
@@ -181,21 +205,20 @@ def interaction_force(p, programs, full: bool, xp=ESYM):
     """The coupling forces ``f(t, q, q_t) -> list`` on q = (block x, y, angle, rotor angle
     [, pulley angle]), evaluated with ``xp`` (symbolic by default):
 
-    * the soft base's normal force N (unilateral: k_by, c_by) and friction mu(V_rel) N, eq. (9),
-      with its reaction on the pulley (full model);
+    * the soft base's normal force N and the friction force mu(V_rel) N of eq. (9)
+      (``models.lab_stand.BaseContact``), with its reaction on the pulley (full model);
     * the imbalance force m_u r_un w^2 (cos th, sin th) on the block, eqs. (3), (6);
     * the motors: the exciter's d_un (w_ref - w) and the drive's eq. (1) torque
       T_e - b w - T_l = (d_m + b_m) (w_ref - w).
     """
-    k_by, c_by, r_bp = p["k_by"], p["c_by"], p["r_bp"]
-    mu0, alpha, beta, gamma = p["mu0"], p["alpha"], p["beta"], p["gamma"]
+    contact, r_bp = ls.BaseContact.of(p), p["r_bp"]
     unbalance, d_un, d_drive = p["m_u"] * p["r_un"], p["d_un"], p["d_m"] + p["b_m"]
     belt, rotor = programs.belt, programs.rotor
 
     def force(t, q, q_t):
-        normal = xp.maximum(-k_by * q[1] - c_by * q_t[1], 0.0)  # the base pushes, never pulls
+        normal = contact.normal_force(q[1], q_t[1], xp)
         v_b = r_bp * q_t[4] if full else belt(t, xp)
-        friction = mu_eq9(q_t[0] - v_b, mu0, alpha, beta, gamma, xp) * normal
+        friction = contact.friction_force(q_t[0] - v_b, normal, xp)
         f_un = unbalance * q_t[3] * q_t[3]
         out = [f_un * xp.cos(q[3]) - friction, normal + f_un * xp.sin(q[3]), 0.0 * t,
                d_un * (rotor(t, xp) - q_t[3])]
@@ -208,44 +231,42 @@ def interaction_force(p, programs, full: bool, xp=ESYM):
 
 # --- runs -----------------------------------------------------------------------------------
 
-@dataclass
-class LabStandRun:
-    """The outcome of a run: sensor signals on a uniform time grid and the cost.
+def simulate(params: ParameterSet, options: Options | None = None, duration: float = 10.0, *,
+             programs: ls.Programs | None = None, state0=None, seed: int = 0) -> Run:
+    """Build and run the stand for ``duration`` s; return the sensor signals as a :class:`Run`.
 
-    ``signals`` maps names that carry their unit (``block_x_m``) to arrays on ``time_s``.
+    Parameters and options as in :func:`build`. Sensors are sampled at
+    ``params['sensor_rate']`` (Hz). The signals (SI units, named with them) are the block's
+    motion ``block_x_m``, ``block_y_m``, ``block_vx_m_s``, ``block_vy_m_s``; the belt speed
+    ``belt_speed_m_s`` and ``v_rel_m_s``; the contact's ``normal_force_N`` and
+    ``friction_force_N``; the rotor's ``rotor_angle_rad`` and ``rotor_speed_rad_s``; with the
+    pendulum ``pendulum_y1_m``, ``pendulum_y1_t_m_s`` and the arm end ``arm_x_m``; and the
+    laser readings ``laser_block_m`` (``laser_arm_m``), exact with ``noise = off``, with the
+    errors of sec. 4 with ``noise = laser`` (``seed`` draws the noise).
+
+    >>> from models.lab_stand import machine_driven_chain_table1
+    >>> run = simulate(machine_driven_chain_table1(), duration=0.5)
+    >>> run.rig, len(run.time_s), run.duration_s
+    ('lab-stand', 1001, 0.5)
     """
-
-    time_s: np.ndarray
-    signals: dict
-    params: ParameterSet
-    stats: SolveStats
-    notes: list = field(default_factory=list)
-
-    def __getitem__(self, name):
-        return self.signals[name]
-
-
-def simulate(p: ParameterSet, programs: ls.Programs, duration: float, state0=None,
-             seed: int = 0) -> LabStandRun:
-    """Build and run the stand for ``duration`` s; return the sensor signals.
-
-    Sensors are sampled at ``p['sensor_rate']``; with ``p['sensor_noise'] = 1`` the laser
-    signals ``laser_block_m`` / ``laser_arm_m`` carry the errors of sec. 4.
-    """
-    rate = p["sensor_rate"]
-    check_step(p)
-    model = build(p, programs, state0)
-    stats = solve_explicit(model.mbs, duration, p["h"], 1.0 / rate)
-    return LabStandRun(*_signals(model, rate, seed), p, stats)
+    check_duration(duration)
+    options = ls.lab_stand_options() if options is None else options
+    rate = params["sensor_rate"]
+    check_step(params, options)
+    model = build(params, options, programs, state0)
+    stats = solve_explicit(model.mbs, duration, params["h"], 1.0 / rate)
+    t, signals = _signals(model, seed)
+    title = (f"lab stand, {options['model']} model, belt {options['belt']}, "
+             f"{duration:g} s")
+    return Run("lab-stand", t, signals, params, options, stats, title)
 
 
-def check_step(p: ParameterSet) -> None:
+def check_step(p: ParameterSet, options: Options) -> None:
     """The step h must divide the sensor period (or the 2000 Hz grid is not exact) and, in
     the full model, resolve the drive's time constant J_m / (d_m + b_m) (RK4 accuracy)."""
-    from models.parameters import ParameterError
     h, rate = p["h"], p["sensor_rate"]
     tau = p["J_m"] / (p["d_m"] + p["b_m"])
-    if p["full_model"] >= 0.5 and h > 0.5 * tau:
+    if options["model"] == "full" and h > 0.5 * tau:
         raise ParameterError(f"h = {h:g} s is too coarse for the drive's time constant J_m/(d_m+b_m) = "
                              f"{tau:.3g} s: use h <= {0.5 * tau:.3g} s")
     steps = 1.0 / (rate * h)
@@ -258,15 +279,16 @@ def _column(mbs, sensor, col=1):
     return mbs.GetSensorStoredData(sensor)[:, col]
 
 
-def _signals(model: LabStandModel, rate, seed):
+def _signals(model: LabStandModel, seed):
     mbs, sens, p = model.mbs, model.sensors, model.params
     t = mbs.GetSensorStoredData(sens["block"])[:, 0]
     x, y = _column(mbs, sens["block"], 1), _column(mbs, sens["block"], 2)
     xt, yt = _column(mbs, sens["block_t"], 1), _column(mbs, sens["block_t"], 2)
     th, wu = _column(mbs, sens["rotor"]), _column(mbs, sens["rotor_t"])
-    v_b = p["r_bp"] * _column(mbs, sens["pulley_t"]) if model.full_model else model.programs.belt(t, NUMPY) + 0 * t
-    normal = np.maximum(-p["k_by"] * y - p["c_by"] * yt, 0.0)
-    friction = mu_eq9(xt - v_b, p["mu0"], p["alpha"], p["beta"], p["gamma"]) * normal
+    v_b = p["r_bp"] * _column(mbs, sens["pulley_t"]) if model.full else model.programs.belt(t, NUMPY) + 0 * t
+    contact = ls.BaseContact.of(p)
+    normal = contact.normal_force(y, yt)
+    friction = contact.friction_force(xt - v_b, normal)
     sig = {"block_x_m": x, "block_y_m": y, "block_vx_m_s": xt, "block_vy_m_s": yt,
            "belt_speed_m_s": v_b, "v_rel_m_s": xt - v_b, "normal_force_N": normal,
            "friction_force_N": friction, "rotor_angle_rad": th, "rotor_speed_rad_s": wu}
@@ -275,9 +297,10 @@ def _signals(model: LabStandModel, rate, seed):
         sig["pendulum_y1_m"] = -r * _column(mbs, sens["pendulum"])
         sig["pendulum_y1_t_m_s"] = -r * _column(mbs, sens["pendulum_t"])
         sig["arm_x_m"] = _column(mbs, sens["arm"], 1) - (model.geometry.pivot[0] + model.geometry.arm_T1[0])
-    sig["laser_block_m"] = _laser(x, p, seed)
+    noisy = model.options["noise"] == "laser"
+    sig["laser_block_m"] = _laser(x, noisy, seed)
     if "arm_x_m" in sig:
-        sig["laser_arm_m"] = _laser(sig["arm_x_m"], p, seed + 1)
+        sig["laser_arm_m"] = _laser(sig["arm_x_m"], noisy, seed + 1)
     return t, sig
 
 
@@ -286,9 +309,9 @@ LASER_LINEARITY = 12e-6       # m, sec. 4
 LASER_RANGE = 10e-3           # m, span over which the linearity error bows once (not given)
 
 
-def _laser(x, p, seed):
-    """A laser reading of ``x``: exact, or with repeatability noise and a linearity bow."""
-    if p["sensor_noise"] < 0.5:
+def _laser(x, noisy: bool, seed):
+    """A laser reading of ``x``: exact, or (``noisy``) with repeatability noise and a linearity bow."""
+    if not noisy:
         return x.copy()
     rng = np.random.default_rng(seed)
     bow = LASER_LINEARITY * np.sin(np.pi * (x - x.min()) / LASER_RANGE)
