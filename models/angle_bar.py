@@ -56,7 +56,7 @@ def cg_distance(a: float, b: float) -> float:
     """Distance l (m) of the angle bar's centre of gravity from the pivot, sec. 2.2.
 
     >>> round(cg_distance(0.087, 0.01), 5)
-    0.02887
+    0.02888
     """
     return a * (b - a) / (math.sqrt(2.0) * (b - 2.0 * a))
 

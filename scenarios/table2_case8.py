@@ -1,18 +1,15 @@
-"""Table 2, case 8 (Fig. 14 of the lab-stand paper): block observed, forcing on,
-linear sweep of the belt drive.
+"""Table 2, case 8 (Fig. 14 of the lab-stand paper): block observed, forcing on, linear sweep of
+the belt drive.
 
 Run: ``python scenarios/table2_case8.py [--out DIR] [--quick] [--set NAME=VALUE]``; writes run.rrd,
-figure.png, signals.parquet and summary.json into DIR/case8 (default DIR: runs).
+figure.png, signals.parquet and summary.json into a new folder DIR/case8/<time>[-quick][-changes]/
+(DIR/case8/latest points to it; default DIR: runs). ``rig show case8`` lists the set-up.
 """
 from _run import main
 
-from rig.lab_stand.cases import Table2Case, experiment
+from rig.lab_stand.cases import report_line
 
 # Set-up: the block m is watched during the linear sweep 7.2 deg/s -> 0 in 20 s, with the imbalance
 # rotor on the block running near 12,000 rpm (200 Hz).
-CASE = Table2Case(number=8, figure=14, observed="block", forcing=True, sweep=True)
-
-main(experiment(CASE), {},
-     lambda s: f"stick-slip fundamental {s['measured']['block_dominant_hz']:.2f} Hz (paper ~4 Hz), "
-               f"mean stick {1e3 * s['measured']['mean_stick_s']:.0f} ms, "
-               f"block amplitude {s['measured']['block_mean_cycle_amplitude_mm']:.3f} mm")
+# Table 1 holds the rest. The experiment case8 is this set-up: the script changes nothing in it.
+main("case8", {}, report_line)

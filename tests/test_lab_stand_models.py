@@ -1,4 +1,4 @@
-"""The lab stand's mathematics: Steiner inertia, friction law, parameter set, linear modes."""
+"""The lab stand's mathematics: Steiner inertia, friction law, contact, parameters, options, linear modes."""
 import math
 
 import numpy as np
@@ -6,7 +6,10 @@ import pytest
 
 from models.angle_bar import TABLE1_J, angle_bar_inertia, cg_distance, mass_for_inertia
 from models.friction import mu_eq9, mu_eq9_coulomb_limit, mu_eq9_peak
-from models.lab_stand import check_pendulum, linearized_modes, pulley_speed_deg_s, machine_driven_chain_table1
+from models.drive_programs import Constant, LinearSweep
+from models.lab_stand import (BaseContact, check_pendulum, default_programs, lab_stand_options, linearized_modes,
+                              machine_driven_chain_table1, pulley_speed_deg_s)
+from models.numerics import NUMPY, SCALAR
 from models.parameters import ParameterError
 
 A, B = 0.087, 0.01  # sec. 2.2
@@ -60,19 +63,78 @@ def test_friction_peak_is_below_mu0_times_1_plus_beta():
 
 
 def test_parameter_set_has_units_and_sources_for_every_value():
-    p = machine_driven_chain_table1()
-    for rec in p.records():
-        assert rec["unit"] and rec["source"], rec["name"]
-    assert p["k1"] == 367.0 and p["alpha"] == 200.0 and p["r"] == 0.078
-    chosen = [r["name"] for r in p.records() if r["source"].startswith("not given")]
+    records = machine_driven_chain_table1().records()
+    assert len(records) > 30
+    missing = [r["name"] for r in records if not (r["unit"] and r["source"])]
+    assert missing == []
+    chosen = [r["name"] for r in records if r["source"].startswith("not given")]
     assert {"m_s", "r_un", "m_a", "k_by", "r_bp", "b_m", "T_l", "d_m"} <= set(chosen)
 
 
+def test_chosen_values_do_what_their_sources_say():
+    p = machine_driven_chain_table1()
+    M = p["m"] + p["m_s"]
+    w200 = 2 * math.pi * 200.0
+    assert M == pytest.approx(0.24)                                         # m_s: "M = 0.24 kg"
+    assert p["m_u"] * p["r_un"] * w200**2 == pytest.approx(0.33, rel=0.02)   # r_un: "0.33 N at 200 Hz"
+    assert p["m_u"] * p["r_un"] * w200**2 / (M * p["g"]) == pytest.approx(0.14, abs=0.005)  # "14%"
+    assert math.sqrt(p["k_by"] / M) / (2 * math.pi) == pytest.approx(325, rel=0.01)        # k_by: "~325 Hz"
+    assert p["c_by"] / (2 * math.sqrt(p["k_by"] * M)) == pytest.approx(0.1, rel=0.01)     # c_by: "ratio 0.1"
+    assert math.radians(p["omega_p"]) * p["r_bp"] == pytest.approx(12.6e-3, rel=0.005)    # r_bp: "12.6 mm/s"
+    assert p["J_u"] == pytest.approx(0.5 * 0.14 * 0.01**2, rel=1e-12)                      # J_u: "0.14 kg, 10 mm"
+    assert p["d_un"] == pytest.approx(2 * 0.21e-3 / 1267, rel=0.01)                        # d_un: "two MT68"
+
+
 @pytest.mark.parametrize("change, match", [({"m": -0.1}, r"'m'.*\(0, inf\)"), ({"k1": math.nan}, "'k1'"),
-                                           ({"mu_0": 0.4}, "did you mean 'mu0'"), ({"full_model": 2}, r"\[0, 1\]")])
+                                           ({"mu_0": 0.4}, "did you mean 'mu0'"),
+                                           ({"full_model": 1}, "unknown parameter 'full_model'"),
+                                           ({"sensor_noise": 1}, "unknown parameter 'sensor_noise'")])
 def test_bad_parameters_name_the_parameter(change, match):
     with pytest.raises(ParameterError, match=match):
         machine_driven_chain_table1().updated(change)
+
+
+@pytest.mark.parametrize("change, match", [
+    ({"model": "2.5"}, r"option 'model' of lab stand = '2.5' is not one of: simplified, full"),
+    ({"model": "ful"}, r"did you mean 'full'"),
+    ({"noise": "1"}, r"not one of: off, laser"),
+    ({"belt": "pull"}, r"not one of: constant, sweep"),
+    ({"drive": "sweep"}, r"unknown option 'drive'.*Known: model, noise, belt"),
+])
+def test_bad_options_name_the_choices(change, match):
+    with pytest.raises(ParameterError, match=match):
+        lab_stand_options().updated(change)
+    with pytest.raises(ParameterError, match=match.split(" of lab stand")[0]):
+        lab_stand_options(**change)
+
+
+def test_options_set_an_experiments_defaults():
+    o = lab_stand_options(noise="laser", belt="sweep")
+    assert o.as_dict() == {"model": "simplified", "noise": "laser", "belt": "sweep"}
+    assert o.changed() == {} and o.updated(noise="off").changed() == {"noise": "off"}
+
+
+def test_default_programs_follow_the_belt_option():
+    p = machine_driven_chain_table1().updated(omega_un=1256.6)
+    v0 = math.radians(7.2) * 0.1
+    const = default_programs(p)
+    assert const.belt == Constant(v0) and const.rotor == Constant(1256.6)
+    sweep = default_programs(p, lab_stand_options(belt="sweep"))
+    assert sweep.belt == LinearSweep(v0, 0.0, 20.0)
+    assert sweep.belt(10.0) == pytest.approx(v0 / 2) and sweep.belt(25.0) == 0.0
+
+
+def test_base_contact_pushes_and_never_pulls():
+    c = BaseContact.of(machine_driven_chain_table1())
+    y = np.array([-2.4e-6, -1e-6, 0.0, 1e-6])       # m; < 0 presses into the base
+    n = c.normal_force(y, np.zeros(4))
+    np.testing.assert_allclose(n, [2.4, 1.0, 0.0, 0.0])
+    assert c.normal_force(-1e-6, -0.01, SCALAR) == pytest.approx(1.0 + 0.98)   # damping adds while pressing in
+    assert c.normal_force(-1e-6, 0.05, SCALAR) == 0.0                          # lifting off fast: no pull
+    # friction: mu(V) N, odd in V_rel, zero without load, eq. (9)'s far value mu0/(1 + gamma |V|)
+    assert c.friction_force(1.0, 2.0, SCALAR) == pytest.approx(2.0 * 0.5 / 4.0)
+    assert c.friction_force(-0.02, 2.0, NUMPY) == -c.friction_force(0.02, 2.0, NUMPY)
+    assert c.friction_force(0.02, 0.0, SCALAR) == 0.0
 
 
 def test_detached_pendulum_requires_no_springs():
@@ -89,12 +151,12 @@ def test_linearized_modes_solve_the_2x2_eigenproblem():
     # hand check of the uncoupled limits: block sqrt((k1+k2)/M), pendulum sqrt(k_eff r^2/J)
     assert 5.5 < f1 < math.sqrt((367 + 76) / 0.24) / (2 * math.pi) + 0.01
     assert f2 > 9.0
-    # REFERENCE.md: about 6.3 and 9.9 Hz for M = 0.24 kg, not the paper's 9.87 / 14.20 Hz
+    # docs/physics_reference.md: about 6.3 and 9.9 Hz for M = 0.24 kg, not the paper's 9.87 / 14.20 Hz
     assert f1 == pytest.approx(6.3, abs=0.15) and f2 == pytest.approx(10.0, abs=0.2)
 
 
 def test_stepper_program_at_1000_steps_gives_table2_speed():
     p = machine_driven_chain_table1()
-    assert pulley_speed_deg_s(p) == 7.2
+    assert pulley_speed_deg_s(p.updated(omega_p=3.0)) == 3.0          # no stepper: omega_p drives
     assert pulley_speed_deg_s(p.updated(steps_per_s=1000)) == pytest.approx(7.2, rel=1e-12)
     assert pulley_speed_deg_s(p.updated(steps_per_s=3000)) == pytest.approx(21.6, rel=1e-12)

@@ -10,17 +10,19 @@ import numpy as np
 import pytest
 
 from models.drive_programs import Constant
-from models.lab_stand import Programs, solve_reference, static_state, machine_driven_chain_table1
+from models.lab_stand import (BaseContact, Programs, lab_stand_options, machine_driven_chain_table1,
+                              solve_reference, static_state)
 from models.parameters import ParameterError
 from rig import signals as an
 from rig.lab_stand import rig as rl
 
 BELT = 0.0126  # m/s, Table 2's 7.2 deg/s on the chosen pulley
+SIMPLIFIED, FULL = lab_stand_options(), lab_stand_options(model="full")
 
 
-def _both(p, programs, duration, state0=None):
-    run = rl.simulate(p, programs, duration, state0=state0)
-    t, s = solve_reference(p, programs, duration, state0=state0)
+def _both(p, programs, duration, state0=None, options=SIMPLIFIED):
+    run = rl.simulate(p, options, duration, programs=programs, state0=state0)
+    t, s = solve_reference(p, options, duration, programs=programs, state0=state0)
     assert np.allclose(run.time_s, t)
     return run, s
 
@@ -28,7 +30,7 @@ def _both(p, programs, duration, state0=None):
 def test_small_oscillations_match_reference():
     p = machine_driven_chain_table1().updated(mu0=0.0, Q=0.0)
     programs = Programs(Constant(BELT), Constant(0.0))
-    s0 = static_state(p, programs)
+    s0 = static_state(p, SIMPLIFIED, programs)
     s0[0] += 0.5e-3  # block pulled 0.5 mm and released
     run, ref = _both(p, programs, 2.0, s0)
     for name, col, tol in (("block_x_m", 0, 0.01), ("pendulum_y1_m", 1, 0.02)):
@@ -51,15 +53,20 @@ def test_stick_slip_cycle_matches_reference(omega_un, duration):
     assert 2.5 < f_ref < 5.0 and a_ref > 0.5e-3          # it is a stick-slip cycle of mm size
     assert f_rig == pytest.approx(f_ref, rel=0.005)
     assert a_rig == pytest.approx(a_ref, rel=0.01)
+    # the base's normal force: the rig's (from its block) against the reference ODE's (from its
+    # y_b) through the one contact law; the mean carries the weight M g = 2.35 N and k3
+    n_ref = BaseContact.of(p).normal_force(ref[:, 2], ref[:, 7])
+    assert run["normal_force_N"][k].mean() == pytest.approx(n_ref[k].mean(), rel=0.002)
+    assert 2.0 < n_ref[k].mean() < 3.5
     if omega_un:
         # the imbalance force reaches the normal force: +-m_u r_un w^2 around the static load
         assert np.ptp(run["normal_force_N"][k]) > 1.5 * 0.14 * 1.5e-6 * omega_un**2
 
 
 def test_full_model_drive_feedback_matches_reference():
-    p = machine_driven_chain_table1().updated(Q=0.0, full_model=1.0)
+    p = machine_driven_chain_table1().updated(Q=0.0)
     programs = Programs(Constant(BELT), Constant(0.0))
-    run, ref = _both(p, programs, 3.0)
+    run, ref = _both(p, programs, 3.0, options=FULL)
     v_ref = p["r_bp"] * ref[:, 9]
     assert BELT - v_ref[run.time_s > 1].mean() > 0.1 * BELT          # the friction load slows the belt
     # pointwise over the first cycles; later the (sensitive) cycles drift in phase
@@ -71,7 +78,7 @@ def test_full_model_drive_feedback_matches_reference():
 
 def test_detached_pendulum_runs_block_alone():
     p = machine_driven_chain_table1().updated(m_a=0.0, k2=0.0, k3=0.0)
-    run = rl.simulate(p, Programs(Constant(BELT), Constant(0.0)), 0.5)
+    run = rl.simulate(p, duration=0.5)
     assert "pendulum_y1_m" not in run.signals and "laser_arm_m" not in run.signals
     assert np.all(np.isfinite(run["block_x_m"]))
 
@@ -79,22 +86,31 @@ def test_detached_pendulum_runs_block_alone():
 def test_step_must_divide_sensor_period():
     p = machine_driven_chain_table1().updated(h=2e-4)
     with pytest.raises(ParameterError, match="must divide the sensor period"):
-        rl.simulate(p, Programs(Constant(BELT), Constant(0.0)), 0.1)
+        rl.simulate(p, duration=0.1)
+
+
+def test_full_model_step_must_resolve_the_drive():
+    p = machine_driven_chain_table1().updated(J_m=1e-3)   # tau = 0.2 ms < 2 h
+    rl.simulate(p, SIMPLIFIED, 0.05)                     # no drive dynamics: accepted
+    with pytest.raises(ParameterError, match="too coarse for the drive's time constant"):
+        rl.simulate(p, FULL, 0.05)
 
 
 def test_laser_errors_have_the_papers_size():
-    p = machine_driven_chain_table1().updated(sensor_noise=1.0)
-    run = rl.simulate(p, Programs(Constant(BELT), Constant(0.0)), 1.0)
+    run = rl.simulate(machine_driven_chain_table1(), lab_stand_options(noise="laser"), 1.0)
     err = run["laser_block_m"] - run["block_x_m"]
-    assert np.max(np.abs(err)) < rl.LASER_LINEARITY + 5 * rl.LASER_REPEATABILITY
+    # sec. 4: repeatability 0.8 um (noise), linearity 12 um (a bow over the range)
+    assert 1e-6 < np.max(np.abs(err)) < 12e-6 + 5 * 0.8e-6
     noise = np.diff(err) / np.sqrt(2)  # the bow is smooth; differences leave the noise
-    assert np.std(noise) == pytest.approx(rl.LASER_REPEATABILITY, rel=0.1)
+    assert np.std(noise) == pytest.approx(0.8e-6, rel=0.1)
+    exact = rl.simulate(machine_driven_chain_table1(), SIMPLIFIED, 1.0)
+    np.testing.assert_array_equal(exact["laser_block_m"], exact["block_x_m"])
 
 
 def test_any_function_of_time_drives_the_rotor():
     p = machine_driven_chain_table1().updated(omega_un=1256.6)
     spin_up = lambda t, xp: 1256.6 * xp.minimum(t / 0.5, 1.0)  # noqa: E731
-    run = rl.simulate(p, Programs(Constant(BELT), spin_up), 1.0)
+    run = rl.simulate(p, duration=1.0, programs=Programs(Constant(BELT), spin_up))
     w = run["rotor_speed_rad_s"]
     assert w[0] == 0.0
     # the motors (slope d_un, inertia J_u: time constant 21 s) follow the ramp with a lag

@@ -126,12 +126,18 @@ def section_point(fixed: dict, point: dict) -> dict:
     t, x = t[keep], x[keep]
     sections = {"poincare": poincare_section(t, x, a[keep], direction="down")[1],
                 "slip": poincare_section(t, x, run["v_rel_m_s"][keep] + fixed["v_slip"], direction="down")[1]}
-    tol = fixed["distinct_tol"]
     out = {"x_min_m": float(x.min()), "x_max_m": float(x.max()), "solve_wall_s": run.stats.wall_s}
     for name, xs in sections.items():
-        out.update({f"{name}_x_m": xs, f"{name}_n_points": int(xs.size),
-                    f"{name}_n_distinct": distinct_count(xs, tol), f"{name}_repeat_lag": repeat_lag(xs, tol)})
+        out.update(section_measures(name, xs, fixed["distinct_tol"]))
     return out
+
+
+def section_measures(name: str, xs: np.ndarray, tol: float) -> dict:
+    """The values ``xs`` (m) of the section ``name`` and their period measures: count,
+    values distinct by more than ``tol`` (m), and the repeat lag (points per period, 0 =
+    irregular)."""
+    return {f"{name}_x_m": xs, f"{name}_n_points": int(xs.size),
+            f"{name}_n_distinct": distinct_count(xs, tol), f"{name}_repeat_lag": repeat_lag(xs, tol)}
 
 
 # --- the study --------------------------------------------------------------------------------

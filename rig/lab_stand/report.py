@@ -70,14 +70,25 @@ def observed(run: Run) -> str:
     return run.context.get("observed", "block")
 
 
+SWEEP_WINDOW_S = 1.0  # window of the spectrogram that tracks the frequency during a sweep
+
+
+def _swept(run: Run) -> bool:
+    """A belt-speed sweep worth tracking: option ``belt = sweep``, the belt's speed changing by
+    more than 20% over the record, and a record of at least two tracking windows."""
+    belt = run["belt_speed_m_s"]
+    return ("belt" in run.options and run.options["belt"] == "sweep" and run.duration_s >= 2 * SWEEP_WINDOW_S
+            and np.ptp(belt) > 0.2 * max(abs(belt).max(), 1e-12))
+
+
 def measure(run: Run) -> dict:
     """The paper's figures of merit, measured on the settled part of ``run``.
 
     Returns a JSON-ready dict: dominant (stick-slip) frequency of the block and of the
     observed signal, stick fraction and mean stick duration, block amplitude statistics,
     levels of the lines at 100 and 200 Hz above the floor in the observed laser signal and in
-    the noise-free signal behind it, and (for belt-speed sweeps) the plateaus of the block's
-    frequency track.
+    the noise-free signal behind it, and (for belt-speed sweeps, option ``belt = sweep``) the
+    plateaus of the block's frequency track.
     """
     p, t = run.params, run.time_s
     t0 = settle_time(t[-1])
@@ -108,9 +119,8 @@ def measure(run: Run) -> dict:
     out["rotor_frequency_hz"] = f_rot
     out["normal_force_range_N"] = [float(run["normal_force_N"][keep].min()), float(run["normal_force_N"][keep].max())]
     out["contact_lost_fraction"] = float(np.mean(run["normal_force_N"][keep] <= 0.0))
-    belt = run["belt_speed_m_s"]
-    if np.ptp(belt) > 0.2 * max(abs(belt).max(), 1e-12):   # a sweep: track the frequency
-        sg = an.spectrogram_db(t, run["block_x_m"], f_max=50.0, window_s=1.0)
+    if _swept(run):   # track the frequency
+        sg = an.spectrogram_db(t, run["block_x_m"], f_max=50.0, window_s=SWEEP_WINDOW_S)
         times, freqs = an.frequency_track(sg, 1.0, 50.0, min_above_median_db=10.0)
         steps = an.frequency_steps(times, freqs, tol_hz=1.0, min_duration_s=1.0)
         out["sweep_track_times_s"] = times
@@ -183,30 +193,36 @@ def record(run: Run, rec) -> None:
     rec_.log_markdown(rec, "/parameters", run.params.to_markdown())
 
 
+def _num(x, fmt: str, scale: float = 1.0) -> str:
+    """``x * scale`` formatted, or ``n/a`` where nothing was measured (NaN, or None once saved)."""
+    return "n/a" if x is None or not math.isfinite(x) else format(scale * x, fmt)
+
+
 def summary_markdown(run: Run) -> str:
     """A short digest of the run for the recording: the measured figures beside the paper's
     (when measured), the solve cost, and the values the paper does not give."""
     rows = []
     m = run.measured
     if "block_dominant_hz" in m:
-        rows += [("stick-slip fundamental (block)", f"{m['block_dominant_hz']:.2f} Hz", "~4 Hz"),
-                 ("dominant frequency (observed)", f"{m['observed_dominant_hz']:.2f} Hz", ""),
-                 ("stick fraction", f"{m['stick_fraction']:.2f}", ""),
-                 ("mean stick duration", f"{1e3 * m['mean_stick_s']:.1f} ms", "shorter with forcing"),
-                 ("block mean cycle amplitude", f"{m['block_mean_cycle_amplitude_mm']:.3f} mm", "1.223 mm (Fig. 5)"),
-                 ("block amplitude spread (std)", f"{m['block_cycle_amplitude_std_mm']:.3f} mm",
-                  "less regular with forcing"),
-                 ("200 Hz line above floor: laser / noise-free", f"{m['laser_line_200hz_above_floor_db']:.1f} / "
-                  f"{m['clean_line_200hz_above_floor_db']:.1f} dB", "present with forcing (pendulum)"),
-                 ("100 Hz line above floor: laser / noise-free", f"{m['laser_line_100hz_above_floor_db']:.1f} / "
-                  f"{m['clean_line_100hz_above_floor_db']:.1f} dB", "weak, with forcing (pendulum)")]
+        rows += [("stick-slip fundamental (block)", f"{_num(m['block_dominant_hz'], '.2f')} Hz", "~4 Hz"),
+                 ("dominant frequency (observed)", f"{_num(m['observed_dominant_hz'], '.2f')} Hz", ""),
+                 ("stick fraction", _num(m["stick_fraction"], ".2f"), ""),
+                 ("mean stick duration", f"{_num(m['mean_stick_s'], '.1f', 1e3)} ms", "shorter with forcing"),
+                 ("block mean cycle amplitude", f"{_num(m['block_mean_cycle_amplitude_mm'], '.3f')} mm",
+                  "1.223 mm (Fig. 5)"),
+                 ("block amplitude spread (std)", f"{_num(m['block_cycle_amplitude_std_mm'], '.3f')} mm",
+                  "less regular with forcing")]
+        for f, paper in ((200, "present with forcing (pendulum)"), (100, "weak, with forcing (pendulum)")):
+            rows.append((f"{f} Hz line above floor: laser / noise-free",
+                         f"{_num(m[f'laser_line_{f}hz_above_floor_db'], '.1f')} / "
+                         f"{_num(m[f'clean_line_{f}hz_above_floor_db'], '.1f')} dB", paper))
     if "sweep_plateaus_hz" in m:
-        rows.append(("sweep frequency plateaus", ", ".join(f"{f:.1f}" for f in m["sweep_plateaus_hz"]) + " Hz",
+        rows.append(("sweep frequency plateaus", ", ".join(_num(f, ".1f") for f in m["sweep_plateaus_hz"]) + " Hz",
                      "12 -> 10 -> 4 Hz"))
     if "linearized_eigenfrequencies_hz" in m:
         f = m["linearized_eigenfrequencies_hz"]
-        rows.append(("linearized eigenfrequencies", f"{f['rig'][0]:.2f}, {f['rig'][1]:.2f} Hz",
-                     ", ".join(f"{x:.2f}" for x in f["paper"]) + " Hz"))
+        rows.append(("linearized eigenfrequencies", ", ".join(_num(x, ".2f") for x in f["rig"]) + " Hz",
+                     ", ".join(_num(x, ".2f") for x in f["paper"]) + " Hz"))
     st = run.stats
     rows.append(("solve", f"{st.wall_s:.2f} s wall, {st.real_time_factor:.0f}x real time", ""))
     body = "\n".join(f"| {a} | {b} | {c} |" for a, b, c in rows)

@@ -246,7 +246,7 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
 
     >>> from models.lab_stand import machine_driven_chain_table1
     >>> run = simulate(machine_driven_chain_table1(), duration=0.5)
-    >>> run.rig, len(run.time_s), run.duration_s
+    >>> run.rig, len(run.time_s), round(run.duration_s, 9)
     ('lab-stand', 1001, 0.5)
     """
     check_duration(duration)

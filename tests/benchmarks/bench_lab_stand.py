@@ -24,10 +24,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from models.lab_stand import solve_reference  # noqa: E402
 from models.numerics import SCALAR  # noqa: E402
-from rig.lab_stand import rig as rl  # noqa: E402
 from rig.engine import solve_explicit  # noqa: E402
-from rig.lab_stand.report import measure, write_outputs  # noqa: E402
+from rig.lab_stand import rig as rl  # noqa: E402
 from rig.lab_stand.cases import CASES  # noqa: E402
+from rig.lab_stand.report import measure  # noqa: E402
 
 
 def _median_time(fn, repeat):
@@ -39,16 +39,16 @@ def _median_time(fn, repeat):
     return statistics.median(times)
 
 
-def _solve_with(p, programs, duration, replace=None):
+def _solve_with(p, options, duration, replace=None):
     """Build, optionally replace the contact's force function, solve; return solve time (s)."""
-    model = rl.build(p, programs)
+    model = rl.build(p, options)
     if replace is not None:
         replace(model)
     return solve_explicit(model.mbs, duration, p["h"], 1.0 / p["sensor_rate"]).wall_s
 
 
 def _python_interaction(model):
-    f = rl.interaction_force(model.params, model.programs, model.full_model, xp=SCALAR)
+    f = rl.interaction_force(model.params, model.programs, model.full, xp=SCALAR)
     model.mbs.SetObjectParameter(model.contact, "forceUserFunction",
                                  lambda mbs, t, itemNumber, q, q_t: f(t, q, q_t))
 
@@ -68,21 +68,21 @@ def main(argv=None) -> int:
     ap.add_argument("--duration", type=float, default=20.0)
     a = ap.parse_args(argv)
     case = CASES[4]
-    p = case.parameters()
-    programs = case.programs(p)
+    p, options = case.parameters(), case.options()
     T, R = a.duration, a.repeat
 
     rows = {}
-    rows["build (assembly, symbolic recording)"] = _median_time(lambda: rl.build(p, programs), R)
-    rows["rig solve: symbolic interaction"] = statistics.median(_solve_with(p, programs, T) for _ in range(R))
-    rows["rig solve: no interaction forces (floor)"] = _solve_with(p, programs, T, _constant_interaction)
-    rows["rig solve: Python interaction"] = _solve_with(p, programs, T, _python_interaction)
-    run = rl.simulate(p, programs, T)
-    rows["measure (spectra, sticks, amplitudes)"] = _median_time(lambda: measure(run, case.observed), R)
+    rows["build (assembly, symbolic recording)"] = _median_time(lambda: rl.build(p, options), R)
+    rows["rig solve: symbolic interaction"] = statistics.median(_solve_with(p, options, T) for _ in range(R))
+    rows["rig solve: no interaction forces (floor)"] = _solve_with(p, options, T, _constant_interaction)
+    rows["rig solve: Python interaction"] = _solve_with(p, options, T, _python_interaction)
+    run = rl.simulate(p, options, T)
+    run.title, run.context = case.title, case.context()
+    rows["measure (spectra, sticks, amplitudes)"] = _median_time(lambda: measure(run), R)
     with tempfile.TemporaryDirectory() as d:
-        rows["outputs (parquet, figure, rrd)"] = _median_time(
-            lambda: write_outputs(run, Path(d), case.observed, case.title, ""), 1)
-    rows["scipy solve_ivp RK45 (reference ODE)"] = _median_time(lambda: solve_reference(p, programs, T), 1)
+        rows["run.rrd (recording)"] = _median_time(lambda: run.to_rerun(Path(d) / "run.rrd"), R)
+        rows["outputs (parquet, figure, rrd, summary)"] = _median_time(lambda: run.save(Path(d)), 1)
+    rows["scipy solve_ivp RK45 (reference ODE)"] = _median_time(lambda: solve_reference(p, options, T), 1)
 
     steps = int(round(T / p["h"]))
     sym = rows["rig solve: symbolic interaction"]
