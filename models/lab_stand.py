@@ -8,10 +8,11 @@ constant torque Q); an imbalanced rotor A on the block; the belt driven at a pre
 
 Numeric values are a :class:`~models.parameters.ParameterSet`
 (:func:`machine_driven_chain_table1`); the categorical choices (model variant, laser noise,
-belt program) are :class:`~models.options.Options` (:func:`lab_stand_options`). The contact
-of block and belt (:class:`BaseContact`: the soft base's normal force and the friction force
-of eq. 9) is written once, as functions of an array namespace ``xp``, and used by the Exudyn
-rig (symbolic), by the reference ODE below (floats) and by the rig's signals (numpy).
+belt program) are :class:`~models.options.Options` (:func:`lab_stand_options`). The laws of
+the coupling forces are written once, as functions of an array namespace ``xp``, and used by
+the Exudyn rig (symbolic), by the reference ODE below (floats) and by the rig's signals
+(numpy): :class:`BaseContact` (the soft base's normal force, the friction force of eq. 9)
+and :class:`Motors` (the imbalance force, the exciter's and the belt drive's torques).
 
 This module is the independent reference: eqs. (7a)-(7c) written out with the readings
 stated below, solved with scipy. The Exudyn rig (``rig.lab_stand.rig``) builds the same machine
@@ -109,7 +110,8 @@ def machine_driven_chain_table1() -> ParameterSet:
         _p("J_m", 5.0e-3, "kg m^2", "not given; motor rotor (~1e-5 kg m^2) through a 12.5:1 gear plus a 0.1 m pulley", low_open=True,
            description="drive inertia at the pulley (option model = full)"),
         _p("b_m", 1.0e-3, "N m s", "not given", description="gear friction b (eq. 1)"),
-        _p("T_l", 0.01, "N m", "not given", description="constant load torque (eq. 1)"),
+        _p("T_l", 0.01, "N m", "not given", description="constant load torque (eq. 1); the motor law adds it to T_e, "
+           "so it cancels"),
         _p("d_m", 5.0, "N m s", "not given; motor torque-speed slope at the pulley: ~20% speed drop under the mean friction load, a drive soft enough for the feedback to show",
            low_open=True, description="DC motor model T_e = d_m (w_ref - w) + b w_ref + T_l"),
         _p("g", G, "m/s^2", "standard gravity", low_open=True),
@@ -191,6 +193,46 @@ class BaseContact:
         """Friction force (N) on the block, ``mu_eq9(V_rel) N``, at the sliding velocity
         ``v_rel`` = x1' - v_b (m/s) under the normal force ``normal`` (N); it opposes V_rel."""
         return mu_eq9(v_rel, self.mu0, self.alpha, self.beta, self.gamma, xp) * normal
+
+
+@dataclass(frozen=True)
+class Motors:
+    """The exciter rotor with its imbalance and the belt drive (eqs. 1, 3, 6 of paper 001).
+
+    Attributes
+    ----------
+    unbalance : float
+        m_u r_un, kg m.
+    d_un : float
+        Torque-speed slope of the exciter's motors, N m s.
+    d_drive : float
+        d_m + b_m, N m s: the belt drive's net slope (motor law and gear friction).
+    """
+
+    unbalance: float
+    d_un: float
+    d_drive: float
+
+    @classmethod
+    def of(cls, p) -> "Motors":
+        """The motors of the parameters ``p``."""
+        return cls(p["m_u"] * p["r_un"], p["d_un"], p["d_m"] + p["b_m"])
+
+    def imbalance_force(self, theta, w, xp=NUMPY) -> tuple:
+        """(x, y) force (N) of the rotor's imbalance on the block at rotor angle ``theta``
+        (rad) and speed ``w`` (rad/s): m_u r_un w^2 (cos theta, sin theta), y upward."""
+        f = self.unbalance * w * w
+        return f * xp.cos(theta), f * xp.sin(theta)
+
+    def exciter_torque(self, w_ref, w):
+        """Torque (N m) of the exciter's motors driving the rotor toward ``w_ref`` (rad/s)."""
+        return self.d_un * (w_ref - w)
+
+    def drive_torque(self, w_ref, w):
+        """Net torque (N m) of the belt drive on the pulley, friction aside, eq. (1):
+        T_e - b w - T_l with the motor law T_e = d_m (w_ref - w) + b w_ref + T_l, that is
+        (d_m + b) (w_ref - w); ``w_ref``, ``w`` in rad/s."""
+        return self.d_drive * (w_ref - w)
 
 
 # --- derived quantities ---------------------------------------------------------------------
@@ -299,8 +341,7 @@ def reference_rhs(p, options: Options | None = None, programs: Programs | None =
     attached = p["m_a"] > 0.0
     l = angle_bar_inertia(p["a"], p["b"], p["m_a"]).l if attached else 0.0
     r, k1, k2, k3, c1, c2 = p["r"], p["k1"], p["k2"], p["k3"], p["c1"], p["c2"]
-    contact, g = BaseContact.of(p), p["g"]
-    unb = p["m_u"] * p["r_un"]
+    contact, motors, g = BaseContact.of(p), Motors.of(p), p["g"]
     full = options["model"] == "full"
     r_bp = p["r_bp"]
     belt, rotor = programs.belt, programs.rotor
@@ -314,19 +355,16 @@ def reference_rhs(p, options: Options | None = None, programs: Programs | None =
         z1, z1t = x1 + y1, x1t + y1t
         N = contact.normal_force(yb, ybt, SCALAR)
         F = contact.friction_force(x1t - vb, N, SCALAR)
-        fu = unb * wu * wu
-        fux, fuy = fu * math.cos(th), fu * math.sin(th)
+        fux, fuy = motors.imbalance_force(th, wu, SCALAR)
         x1tt = (-k1 * x1 - k2 * z1 - c1 * z1t - T3 * x1 / r - F + fux) / M
         if attached:
             y1tt = (-k2 * z1 - c1 * z1t - T3 - p["m_a"] * g * lambda_r(y1, l, r) - p["Q"] / r) * r * r / J
         else:
             y1tt = 0.0
         ybtt = (N - M * g + T3 + fuy) / M
-        wut = p["d_un"] * (rotor(t, SCALAR) - wu) / p["J_u"]
-        if full:
-            w_ref = belt(t, SCALAR) / r_bp
-            Te = p["d_m"] * (w_ref - wp) + p["b_m"] * w_ref + p["T_l"]
-            wpt = (Te - p["b_m"] * wp - p["T_l"] + r_bp * F) / p["J_m"]  # F < 0 drags the belt back
+        wut = motors.exciter_torque(rotor(t, SCALAR), wu) / p["J_u"]
+        if full:   # F < 0 drags the belt back
+            wpt = (motors.drive_torque(belt(t, SCALAR) / r_bp, wp) + r_bp * F) / p["J_m"]
         else:
             wpt = 0.0  # unused: the pulley follows the program
         return [x1t, y1t, ybt, wu, vb / r_bp, x1tt, y1tt, ybtt, wut, wpt]

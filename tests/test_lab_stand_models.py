@@ -7,7 +7,7 @@ import pytest
 from models.angle_bar import TABLE1_J, angle_bar_inertia, cg_distance, mass_for_inertia
 from models.friction import mu_eq9, mu_eq9_coulomb_limit, mu_eq9_peak
 from models.drive_programs import Constant, LinearSweep
-from models.lab_stand import (BaseContact, check_pendulum, default_programs, lab_stand_options, linearized_modes,
+from models.lab_stand import (BaseContact, Motors, check_pendulum, default_programs, lab_stand_options, linearized_modes,
                               machine_driven_chain_table1, pulley_speed_deg_s)
 from models.numerics import NUMPY, SCALAR
 from models.parameters import ParameterError
@@ -160,3 +160,15 @@ def test_stepper_program_at_1000_steps_gives_table2_speed():
     assert pulley_speed_deg_s(p.updated(omega_p=3.0)) == 3.0          # no stepper: omega_p drives
     assert pulley_speed_deg_s(p.updated(steps_per_s=1000)) == pytest.approx(7.2, rel=1e-12)
     assert pulley_speed_deg_s(p.updated(steps_per_s=3000)) == pytest.approx(21.6, rel=1e-12)
+
+
+def test_motors_follow_eq_1_and_the_imbalance_force():
+    p = machine_driven_chain_table1()
+    motors = Motors.of(p)
+    fx, fy = motors.imbalance_force(np.array([0.0, math.pi / 2]), 1256.6)
+    np.testing.assert_allclose(fx, [0.3316, 0.0], atol=1e-4)        # m_u r_un w^2 along the rotor angle
+    np.testing.assert_allclose(fy, [0.0, 0.3316], atol=1e-4)
+    w_ref, w = 1.2, 1.0
+    T_e = p["d_m"] * (w_ref - w) + p["b_m"] * w_ref + p["T_l"]      # the motor law
+    assert motors.drive_torque(w_ref, w) == pytest.approx(T_e - p["b_m"] * w - p["T_l"], rel=1e-12)  # eq. (1)
+    assert motors.exciter_torque(1256.6, 1256.6) == 0.0 and motors.exciter_torque(1.0, 0.0) == p["d_un"]

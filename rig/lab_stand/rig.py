@@ -207,23 +207,20 @@ def interaction_force(p, programs, full: bool, xp=ESYM):
 
     * the soft base's normal force N and the friction force mu(V_rel) N of eq. (9)
       (``models.lab_stand.BaseContact``), with its reaction on the pulley (full model);
-    * the imbalance force m_u r_un w^2 (cos th, sin th) on the block, eqs. (3), (6);
-    * the motors: the exciter's d_un (w_ref - w) and the drive's eq. (1) torque
-      T_e - b w - T_l = (d_m + b_m) (w_ref - w).
+    * the imbalance force on the block and the two motors' torques, eqs. (1), (3), (6)
+      (``models.lab_stand.Motors``).
     """
-    contact, r_bp = ls.BaseContact.of(p), p["r_bp"]
-    unbalance, d_un, d_drive = p["m_u"] * p["r_un"], p["d_un"], p["d_m"] + p["b_m"]
+    contact, motors, r_bp = ls.BaseContact.of(p), ls.Motors.of(p), p["r_bp"]
     belt, rotor = programs.belt, programs.rotor
 
     def force(t, q, q_t):
         normal = contact.normal_force(q[1], q_t[1], xp)
         v_b = r_bp * q_t[4] if full else belt(t, xp)
         friction = contact.friction_force(q_t[0] - v_b, normal, xp)
-        f_un = unbalance * q_t[3] * q_t[3]
-        out = [f_un * xp.cos(q[3]) - friction, normal + f_un * xp.sin(q[3]), 0.0 * t,
-               d_un * (rotor(t, xp) - q_t[3])]
+        f_x, f_y = motors.imbalance_force(q[3], q_t[3], xp)
+        out = [f_x - friction, normal + f_y, 0.0 * t, motors.exciter_torque(rotor(t, xp), q_t[3])]
         if full:
-            out.append(d_drive * (belt(t, xp) / r_bp - q_t[4]) + r_bp * friction)
+            out.append(motors.drive_torque(belt(t, xp) / r_bp, q_t[4]) + r_bp * friction)
         return out
 
     return force
