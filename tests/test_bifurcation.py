@@ -95,8 +95,10 @@ def test_quick_run_writes_the_diagram(tmp_path):
             reg = mm[section]
             assert reg["k1_n_m"] == list(k1_values(fig4_parameters().updated(k1_count=11)))
             assert sum(reg["k1_count_by_period"].values()) == 11
-            # a sequence that repeats after L points holds at most L distinct values
-            assert all(d <= lag for d, lag in zip(reg["n_distinct"], reg["repeat_lag"]) if lag)
+            # the table holds every section point the summary counts
+            rows = [k for k, mod, sec in zip(table.column("k1_n_m").to_pylist(), table.column("model").to_pylist(),
+                                              table.column("section").to_pylist()) if (mod, sec) == (name, section)]
+            assert [rows.count(k) for k in reg["k1_n_m"]] == reg["n_points"]
         assert min(mm["poincare"]["n_points"]) > 10
     # the two models are different machines: their sections differ
     rows = list(zip(table.column("model").to_pylist(), x))
@@ -110,3 +112,18 @@ def test_quick_run_writes_the_diagram(tmp_path):
     assert again.folder != outcome.folder
     assert again.summary["measured"]["cost"]["computed"] == 0 and again.summary["measured"]["cost"]["resumed"] == 22
     assert again.summary["measured"]["models"] == m["models"]
+
+
+def test_scenario_script_runs(tmp_path, monkeypatch, capsys):
+    import runpy
+    import sys
+    from pathlib import Path
+
+    scenarios = Path(__file__).resolve().parents[1] / "scenarios"
+    monkeypatch.syspath_prepend(str(scenarios))
+    monkeypatch.setattr(sys, "argv", ["fig4_bifurcation.py", "--quick", "--set", "k1_count=2", "--out", str(tmp_path)])
+    runpy.run_path(str(scenarios / "fig4_bifurcation.py"), run_name="__main__")
+    out = capsys.readouterr().out
+    assert "simplified: periods over k1" in out and "4 simulations" in out
+    s = json.loads((tmp_path / "fig4-bifurcation" / "latest" / "summary.json").read_text())
+    assert s["changed"] == {"k1_count": 2.0} and s["measured"]["resolution"]["k1_count_per_model"] == 2
