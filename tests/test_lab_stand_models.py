@@ -151,7 +151,7 @@ def test_linearized_modes_solve_the_2x2_eigenproblem():
     # hand check of the uncoupled limits: block sqrt((k1+k2)/M), pendulum sqrt(k_eff r^2/J)
     assert 5.5 < f1 < math.sqrt((367 + 76) / 0.24) / (2 * math.pi) + 0.01
     assert f2 > 9.0
-    # docs/physics_reference.md: about 6.3 and 9.9 Hz for M = 0.24 kg, not the paper's 9.87 / 14.20 Hz
+    # docs/physics_reference.md §1.5: 6.25 and 10.02 Hz for M = 0.24 kg, not the paper's 9.87 / 14.20 Hz
     assert f1 == pytest.approx(6.3, abs=0.15) and f2 == pytest.approx(10.0, abs=0.2)
 
 
