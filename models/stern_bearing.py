@@ -10,17 +10,23 @@ at ``v_b`` (the bearing surface). A horizontal spring ``k1`` (damper ``c1``), th
 
 ``y`` is the rubber compression; where ``N`` would be negative the contact is lost (no contact
 force, no friction). The paper's equations were lost in extraction; this is the reconstruction
-of REFERENCE.md section 2, which reproduces the paper's mu = 1.02 (k_nl = 0, c1 = c2 = 0.1).
+of docs/physics_reference.md, section "2. The stern bearing", which reproduces the paper's
+mu = 1.02 (k_nl = 0, c1 = c2 = 0.1).
 
 Everything here is vectorized: any argument may be a numpy array, arrays broadcast
 (a (mu, F) grid gives a grid of eigenvalues). Derivation: docs/stern_bearing_derivation.md.
+The laws the rig shares (:func:`contact_force`, :func:`switch_friction`) take an array
+namespace ``xp`` (``models.numerics``), so the Exudyn rig records the same formula
+symbolically. :func:`params_args` feeds any of the plain functions from a ParameterSet.
 """
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass
 
 import numpy as np
 
+from models.numerics import NUMPY
 from models.parameters import Parameter, ParameterError, ParameterSet
 
 _POSITIVE = dict(low=0.0, low_open=True)
@@ -40,7 +46,8 @@ def paper_parameters() -> ParameterSet:
         Parameter("k", 12.0, "N/m", src, description="oblique coupling spring", **_POSITIVE),
         Parameter("k1", 20.0, "N/m", src, description="horizontal spring", **_POSITIVE),
         Parameter("k2", 10.0, "N/m", src, description="linear contact (rubber) stiffness", **_POSITIVE),
-        Parameter("theta_deg", 45.0, "deg", "REFERENCE.md section 2 (the paper's value is lost)",
+        Parameter("theta_deg", 45.0, "deg", "docs/physics_reference.md, section 2 (the paper's "
+                  "value is lost)",
                   low=0.0, high=90.0, low_open=True, high_open=True,
                   description="angle of the oblique spring to the belt"),
         Parameter("c1", 0.1, "N s/m", "paper, Figs. 4-6", low=0.0,
@@ -54,7 +61,8 @@ def paper_parameters() -> ParameterSet:
         Parameter("mu", 0.5, "-", "chosen inside the paper's mu axis", low=0.0,
                   description="friction coefficient"),
     ], note="Authors are not named in the seed text; the funding code (3072023...) dates it 2023. "
-            "The model equations are the reconstruction of REFERENCE.md section 2.")
+            "The model equations are the reconstruction of docs/physics_reference.md, section "
+            "\"2. The stern bearing\".")
 
 
 @dataclass(frozen=True)
@@ -96,10 +104,59 @@ def check_physical(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu) -> None:
         raise ParameterError("parameter 'k_nl' must be finite")
 
 
-def contact_force(y, k2, k_nl):
-    """Rubber contact force N(y) = k2 y + k_nl y^3 (N), zero where it would be negative."""
-    y = np.asarray(y, dtype=float)
-    return np.maximum(k2 * y + k_nl * y ** 3, 0.0)
+def contact_force(y, k2, k_nl, xp=NUMPY):
+    """Rubber contact force N(y) = k2 y + k_nl y^3 (N), zero where it would be negative.
+
+    ``y`` is the compression (m); ``xp`` the array namespace (numpy arrays by default; the
+    rig passes Exudyn's symbolic one, the reference plain floats).
+    """
+    return xp.maximum(k2 * y + k_nl * y ** 3, 0.0)
+
+
+def holding_force(x, y, vx, k11, kc, c1):
+    """The friction force (N) that holds the slider's horizontal acceleration at zero:
+    the horizontal spring, coupling and damper forces ``c1 x' + k11 x + kc y``.
+
+    It is the stick force where x' = v_b; sticking lasts while it is within mu N.
+    """
+    return c1 * vx + k11 * x + kc * y
+
+
+def switch_friction(x, y, vx, k11, kc, c1, k2, k_nl, mu, v_b, m, eta, tau, xp=NUMPY):
+    """Friction force (N) on the slider by the switch model (Leine et al. 1998), and the stick flag.
+
+    Inside the band ``|v_b - x'| < eta`` (m/s) the slider sticks while the force that keeps it
+    there, :func:`holding_force` plus a relaxation ``m (v_b - x') / tau`` that pulls x' onto
+    v_b within ``tau`` (s), stays within mu N. Counting the relaxation in the stick test
+    keeps a slider that only grazes the band from sticking. Outside the band, or when that
+    force exceeds mu N, it slides with ``mu N sgn`` (the sign of the holding force inside the
+    band, of the relative velocity outside).
+
+    Parameters
+    ----------
+    x, y, vx : float, array or symbolic
+        Displacement (m), rubber compression (m), horizontal velocity (m/s).
+    k11, kc : float
+        Horizontal and coupling stiffness (N/m), see :func:`stiffness`.
+    c1, k2, k_nl, mu, v_b, m : float
+        As in :func:`paper_parameters`.
+    eta, tau : float
+        Half-width of the stick band (m/s) and relaxation time (s).
+    xp : namespace
+        ``models.numerics.NUMPY`` (default), ``SCALAR`` or the rig's symbolic ``ESYM``.
+
+    Returns
+    -------
+    (force, sticks)
+        The friction force (N) and the stick flag (bool for numpy; 1.0/0.0 symbolic).
+    """
+    limit = mu * contact_force(y, k2, k_nl, xp)
+    v_rel = v_b - vx
+    hold = holding_force(x, y, vx, k11, kc, c1) + m * v_rel / tau
+    in_band = xp.abs(v_rel) < eta
+    sticks = in_band * (xp.abs(hold) <= limit)  # both conditions
+    slide_sign = xp.where(in_band, xp.sign(hold), xp.sign(v_rel))
+    return xp.where(sticks, hold, limit * slide_sign), sticks
 
 
 @dataclass(frozen=True)
@@ -275,18 +332,26 @@ def critical_mu_closed_form(m, k, k1, k2, theta_deg, c=0.0):
     return ((st.k11 - K22) ** 2 + 4 * st.kc ** 2 + 2 * c ** 2 * (st.k11 + K22) / m) / (4 * st.kc * k2)
 
 
-def params_args(p, **override):
-    """The keyword arguments of the plain functions from a ParameterSet (and overrides)."""
-    d = {key: p[key] for key in ("m", "k", "k1", "k2", "theta_deg", "c1", "c2", "F", "k_nl", "mu")}
-    d.update(override)
-    return d
+def params_args(p, func, **override):
+    """The keyword arguments that ``func`` takes from the model's parameters, read from the
+    ParameterSet ``p`` (``override`` wins; e.g. an array of F for a critical curve).
+
+    ``func`` is any plain function of the model's parameters: those of this module, of
+    ``models.kbm_averaging`` and ``models.stern_bearing_ref``.
+
+    >>> p = paper_parameters()
+    >>> round(critical_mu(**params_args(p, critical_mu, k_nl=0.0)), 4)
+    1.0202
+    """
+    names = [n for n in inspect.signature(func).parameters if n in MODEL_KEYS]
+    return {**{n: p[n] for n in names}, **override}
 
 
 def rhs(t, z, m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu):
     """Right-hand side of the state equations in pure sliding (sgn of the relative velocity).
 
     Only for reference and finite-difference checks: the sign is evaluated as it is, the
-    stick phase is not treated (see rig/stern_bearing.py and models.stern_bearing_ref).
+    stick phase is not treated (see rig/stern_bearing/rig.py and models.stern_bearing_ref).
     """
     st = stiffness(k, k1, theta_deg)
     x, y, vx, vy = z
@@ -328,5 +393,5 @@ def with_values(base: ParameterSet, name: str, values: dict, note: str) -> Param
     return ParameterSet(name, params, note=note)
 
 
-#: Keyword arguments of the plain functions that take a whole parameter set (KBM, reference).
-_ARG_KEYS = ("m", "k", "k1", "k2", "theta_deg", "c1", "c2", "v_b", "F", "k_nl", "mu")
+#: The model's parameters: the keyword arguments of its plain functions (see :func:`params_args`).
+MODEL_KEYS = ("m", "k", "k1", "k2", "theta_deg", "c1", "c2", "v_b", "F", "k_nl", "mu")

@@ -15,7 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from models.stern_bearing import contact_force, stiffness
+from models.numerics import SCALAR
+from models.stern_bearing import contact_force, holding_force, stiffness
 
 
 @dataclass
@@ -35,17 +36,21 @@ def simulate(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, z0, t_end, dt_ou
              rtol=1e-9, atol=1e-11) -> RefSolution:
     """Integrate from state ``z0 = (x, y, x', y')`` to ``t_end`` s; output every ``dt_out`` s."""
     st = stiffness(k, k1, theta_deg)
+    k11, kc, ks = float(st.k11), float(st.kc), float(st.ks)
 
     def required(z):
-        return c1 * v_b + st.k11 * z[0] + st.kc * z[1]
+        return holding_force(z[0], z[1], v_b, k11, kc, c1)
+
+    def normal(z):
+        return contact_force(float(z[1]), k2, k_nl, SCALAR)
 
     def vertical(z):
-        return (F - c2 * z[3] - st.kc * z[0] - st.ks * z[1] - contact_force(z[1], k2, k_nl)) / m
+        return (F - c2 * z[3] - kc * z[0] - ks * z[1] - normal(z)) / m
 
     def slip_rhs(s):
         def f(t, z):
-            n = contact_force(z[1], k2, k_nl)
-            ax = (s * mu * n - c1 * z[2] - st.k11 * z[0] - st.kc * z[1]) / m
+            n = normal(z)
+            ax = (s * mu * n - c1 * z[2] - k11 * z[0] - kc * z[1]) / m
             return [z[2], z[3], ax, vertical(z)]
         return f
 
@@ -56,14 +61,14 @@ def simulate(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, z0, t_end, dt_ou
         return v_b - z[2]
 
     def ev_unstick(t, z):
-        return mu * contact_force(z[1], k2, k_nl) - abs(required(z))
+        return mu * normal(z) - abs(required(z))
 
     ev_vrel.terminal = ev_unstick.terminal = True
     t_grid = np.arange(0.0, t_end + 0.5 * dt_out, dt_out)
     out = np.full((len(t_grid), 4), np.nan)
     flag = np.zeros(len(t_grid), bool)
     t, z = 0.0, np.asarray(z0, float)
-    sticking = _sticks(z, v_b, mu, required, k2, k_nl)
+    sticking = _sticks(z, v_b, mu, required, normal)
     sign = 1.0 if z[2] <= v_b else -1.0
     switches = 0
     while t < t_end - 1e-12:
@@ -87,7 +92,7 @@ def simulate(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, z0, t_end, dt_ou
             sign = float(np.sign(required(z))) or 1.0
         else:
             # the relative velocity reached zero: stick, or pass through to the other sign
-            sticking = _sticks(z, v_b, mu, required, k2, k_nl)
+            sticking = _sticks(z, v_b, mu, required, normal)
             sign = -sign
         if t_new - t < 1e-12 and not sticking:
             z[2] -= sign * 1e-12  # leave the switching surface on the new side
@@ -95,5 +100,5 @@ def simulate(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, z0, t_end, dt_ou
     return RefSolution(t_grid, *out.T, flag, switches)
 
 
-def _sticks(z, v_b, mu, required, k2, k_nl) -> bool:
-    return abs(z[2] - v_b) < 1e-9 and abs(required(z)) <= mu * contact_force(z[1], k2, k_nl)
+def _sticks(z, v_b, mu, required, normal) -> bool:
+    return abs(z[2] - v_b) < 1e-9 and abs(required(z)) <= mu * normal(z)

@@ -4,6 +4,7 @@ import pytest
 
 from models import stern_bearing as sb
 from models.kbm_averaging import SlowFlow, kbm_amplitudes
+from models.numerics import NUMPY, SCALAR
 from models.parameters import ParameterError
 
 BASE = dict(m=1.0, k=12.0, k1=20.0, k2=10.0, theta_deg=45.0, c1=0.1, c2=0.1)
@@ -98,9 +99,44 @@ def test_bad_parameters_give_clear_errors():
 
 
 def test_amplitude_set_is_just_above_critical():
+    """The set's sources claim a critical mu of 0.309, just below the paper's mu = 0.31."""
     p = sb.amplitude_parameters()
-    mc = sb.critical_mu(**{k: p[k] for k in ("m", "k", "k1", "k2", "theta_deg", "c1", "c2", "F", "k_nl")})
-    assert mc < 0.31 < 0.43
+    mc = sb.critical_mu(**sb.params_args(p, sb.critical_mu))
+    assert mc == pytest.approx(0.309, abs=5e-4)
+    assert mc < 0.31 < p["mu"]
+
+
+def test_params_args_takes_what_each_function_takes():
+    p = sb.amplitude_parameters()
+    assert set(sb.params_args(p, sb.critical_mu)) == {"m", "k", "k1", "k2", "theta_deg", "c1", "c2", "F", "k_nl"}
+    assert set(sb.params_args(p, kbm_amplitudes)) == set(sb.MODEL_KEYS)
+    args = sb.params_args(p, sb.equilibrium, F=np.array([5.0, 10.0]))
+    assert "c1" not in args and args["mu"] == 0.43 and list(args["F"]) == [5.0, 10.0]
+    assert sb.max_real_part(**sb.params_args(p, sb.max_real_part)) == \
+        sb.max_real_part(1.0, 12.0, 20.0, 10.0, 45.0, 0.1, 0.1, 15.0, 5.0, 0.43)
+
+
+LAW = dict(k11=26.0, kc=6.0, c1=0.1, k2=10.0, k_nl=5.0, mu=0.43, v_b=0.15, m=1.0, eta=0.02, tau=0.005)
+
+
+def test_switch_friction_is_one_law_on_every_namespace():
+    """Stick inside the band when the holding force is within mu N, else slide with mu N sgn;
+    numpy arrays and plain floats give the same numbers (to the last bits of y ** 3)."""
+    rng = np.random.default_rng(3)
+    x, y = rng.uniform(-0.1, 0.1, 400), rng.uniform(-0.2, 1.2, 400)
+    vx = LAW["v_b"] + rng.uniform(-0.05, 0.05, 400)
+    f, stick = sb.switch_friction(x, y, vx, **LAW)
+    scalar = [sb.switch_friction(float(a), float(b), float(c), **LAW, xp=SCALAR) for a, b, c in zip(x, y, vx)]
+    assert np.allclose(f, [s[0] for s in scalar], rtol=1e-14, atol=0.0)
+    assert np.array_equal(stick, [bool(s[1]) for s in scalar])
+    n = sb.contact_force(y, LAW["k2"], LAW["k_nl"], NUMPY)
+    assert np.all(np.abs(f) <= LAW["mu"] * n * (1 + 1e-12))
+    v_rel = LAW["v_b"] - vx
+    out = np.abs(v_rel) >= LAW["eta"]
+    assert not stick[out].any() and np.array_equal(f[out], LAW["mu"] * n[out] * np.sign(v_rel[out]))
+    hold = sb.holding_force(x, y, vx, LAW["k11"], LAW["kc"], LAW["c1"]) + LAW["m"] * v_rel / LAW["tau"]
+    assert stick.any() and np.array_equal(f[stick], hold[stick])
+    assert np.all(n[y < 0] == 0.0) and np.all(f[y < 0] == 0.0)  # no contact, no friction
 
 
 def test_slow_flow_growth_rate_equals_linear_real_part():

@@ -1,5 +1,23 @@
-"""The experiments of this rig, in the order ``rig list`` names them."""
-from rig import _legacy
-from rig.stern_bearing import studies
+"""The experiments of the stern-bearing rig, in the order ``rig list`` names them.
 
-EXPERIMENTS = _legacy.adapt(studies)
+``wall_s`` is the wall time of a full (not ``--quick``) run measured on the 2-core machine.
+"""
+from rig.stern_bearing import studies as s
+from rig.stern_bearing.rig import default_options
+from rig.study import Experiment
+
+GROUP = "stern-bearing"
+
+
+def _exp(name, run, parameters, default_duration, wall_s) -> Experiment:
+    return Experiment(name, s.TITLES[name], GROUP, run, parameters, default_options, default_duration, wall_s)
+
+
+EXPERIMENTS = [
+    _exp("shaft-run", s.shaft_run, s.run_parameters, 300.0, 3.0),
+    _exp("shaft-stability-map", s.stability_map, s.stability_parameters, None, 2.0),
+    _exp("shaft-critical-curves", s.critical_curves_study, s.stability_parameters, None, 4.0),
+    _exp("shaft-kbm-amplitudes", s.kbm_study, s.run_parameters, 305.0, 8.0),
+    _exp("shaft-linear-vs-numerical", s.linear_vs_numerical, s.linear_vs_numerical_parameters, 250.0, 150.0),
+    _exp("shaft-amplitudes", s.amplitudes_study, s.amplitude_parameters, 300.0, 110.0),
+]

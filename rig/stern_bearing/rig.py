@@ -6,148 +6,145 @@ is held by
 * ``CoordinateSpringDamper`` k1, c1 (horizontal spring and damper, native);
 * ``CartesianSpringDamper`` k (the oblique spring; a symbolic force function projects it on
   its axis at theta, so it acts as ``k e e^T`` exactly as in the model);
-* ``CoordinateSpringDamper`` for the rubber contact, symbolic ``max(k2 y + k_nl y^3, 0)``:
-  contact is lost where N would turn negative;
+* ``CoordinateSpringDamper`` for the rubber contact, symbolic
+  :func:`models.stern_bearing.contact_force`: contact is lost where N would turn negative;
 * ``CoordinateSpringDamper`` c2 (vertical damper) and ``LoadCoordinate`` F (preload);
 * a friction-only ``ObjectGenericODE2`` (zero mass matrix) whose symbolic force function sees
-  x, y, x' and returns the friction force of a **switch model** (Leine et al. 1998): inside
-  the band |v_b - x'| < eta the slider sticks while the force that keeps it there,
-  ``F_req = c1 x' + k11 x + kc y`` plus a relaxation term ``m (v_b - x') / tau`` that pulls
-  the velocity onto v_b, stays within mu N. Outside, or when that force exceeds mu N, it
-  slides with ``mu N sgn``. All user functions are symbolic (C++
-  evaluated; NOTES.md): no Python runs in the time loop.
+  x, y, x' and returns :func:`models.stern_bearing.switch_friction` (a switch model inside a
+  velocity band). All user functions are symbolic (evaluated in C++, docs/engine_notes.md):
+  no Python runs in the time loop.
 
-Explicit RK4 with a fixed step; sensors at ``output_step``. ``simulate`` returns a
-:class:`SternBearingResult`; ``record_rerun`` writes trajectories, phase portrait, spectra.
+Explicit RK4 with the fixed step ``h``; sensors every ``sample_period``. :func:`simulate`
+returns a :class:`rig.run.Run`; :func:`steady_amplitudes` and :func:`regime` measure it.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from models.parameters import ParameterError
-from models.stern_bearing import check_physical, contact_force, equilibrium, stiffness
+from models import stern_bearing as sb
+from models.options import Options
+from models.parameters import Parameter, ParameterError, ParameterSet
+from rig.run import Run
 
-#: Default integration settings; eta and tau are in units of h (see module docstring).
-STEP = 1e-3
-BAND_STEPS = 2.0      # eta = BAND_STEPS * (acceleration estimate) * h / 2, see _band
+RIG = "stern-bearing"
+#: The switch model's band and relaxation time, in units of the step h (see :func:`stick_band`).
+BAND_STEPS = 2.0      # eta = BAND_STEPS * (acceleration estimate) * h / 2
 RELAX_STEPS = 5.0     # tau = RELAX_STEPS * h: stable for RK4 (h / tau = 0.2)
+SOLVER = "explicit RK44, fixed step"
 
-_KEYS = ("m", "k", "k1", "k2", "theta_deg", "c1", "c2", "v_b", "F", "k_nl", "mu")
 
+class DivergedError(ParameterError):
+    """The run left the finite numbers (the message says when): the parameters or the step h
+    take it beyond what the rig integrates."""
+
+
+# --- parameters ---------------------------------------------------------------------------------
+
+def controls(h: float = 1e-3, sample_period: float = 5e-3) -> list[Parameter]:
+    """The rig's numerical controls: the RK4 step and the sensor period (s)."""
+    return [Parameter("h", h, "s", "chosen: RK4 step; error against the event-driven reference in "
+                      "docs/findings_stern_bearing.md", low=1e-5, high=5e-3,
+                      description="integration step of the rig"),
+            Parameter("sample_period", sample_period, "s", "chosen: 250 samples per limit-cycle "
+                      "period (1.25 s)", low=1e-5, high=1.0,
+                      description="sensor period; a whole multiple of h")]
+
+
+def parameters(physics: ParameterSet | None = None, *extra: Parameter, h: float = 1e-3,
+               sample_period: float = 5e-3) -> ParameterSet:
+    """A parameter set the rig runs on: ``physics`` (default: the amplitude-study set of
+    :func:`models.stern_bearing.amplitude_parameters`), then ``extra`` parameters (a study's own),
+    then the controls h and sample_period (s)."""
+    ps = sb.amplitude_parameters() if physics is None else physics
+    return ParameterSet(ps.name, [ps.parameter(k) for k in ps] + list(extra)
+                        + controls(h, sample_period), ps.note)
+
+
+def default_options() -> Options:
+    """The rig's categorical choices: none (one solver, one friction model)."""
+    return Options(RIG)
+
+
+def stick_band(params: ParameterSet) -> tuple[float, float]:
+    """Half-width eta (m/s) of the stick band and relaxation time tau (s) of the switch model.
+
+    Near a stick the velocity changes by at most about a h per step, with the acceleration
+    a ~ (1 + mu) F / m (friction plus spring forces of the order of the preload); a band of
+    half-width BAND_STEPS * a * h / 2 catches every crossing.
+    """
+    h = params["h"]
+    accel = (1.0 + params["mu"]) * params["F"] / params["m"]
+    return float(BAND_STEPS * accel * h / 2.0), RELAX_STEPS * h
+
+
+def _check(params) -> None:
+    """Raise a :class:`ParameterError` unless ``params`` is a complete, physical set."""
+    if not isinstance(params, ParameterSet):
+        raise ParameterError(f"params must be a ParameterSet (rig.stern_bearing.parameters()), "
+                             f"got {type(params).__name__}")
+    sb.check_physical(**sb.params_args(params, sb.check_physical))
+    h, period = params["h"], params["sample_period"]
+    ratio = period / h
+    if period < h or abs(ratio - round(ratio)) > 1e-9 * ratio:
+        raise ParameterError(f"parameter 'sample_period' = {period:g} s must be a whole multiple "
+                             f"of the step h = {h:g} s (the sensor grid is exact only then)")
+
+
+# --- building ------------------------------------------------------------------------------------
 
 @dataclass
-class SternBearingResult:
-    """Sensor signals of one run (2000 Hz by default) and what the run was.
+class Model:
+    """An assembled Exudyn system of the rig, ready to solve.
 
     Attributes
     ----------
-    t : ndarray
-        Time (s).
-    x, y : ndarray
-        Horizontal displacement and rubber compression (m).
-    vx, vy : ndarray
-        Velocities (m/s).
-    normal_force, friction_force : ndarray
-        Contact force N and friction force on the slider (N).
-    stick : ndarray of bool
-        Sample in a stick phase (inside the band and within the friction limit).
-    equilibrium : tuple
-        (x_e, y_e) of the static equilibrium (m).
-    parameters : dict
-        The parameter values used.
-    settings : dict
-        Step, band, relaxation time, wall time (s).
+    sc, mbs : exudyn SystemContainer and MainSystem
+    sensors : dict of str to int
+        ``pos`` (x, y), ``vel`` (x', y'), ``normal`` (contact force) sensor numbers.
+    stick_band_m_s, relax_time_s : float
+        The switch model's band half-width (m/s) and relaxation time (s).
     """
 
-    t: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    vx: np.ndarray
-    vy: np.ndarray
-    normal_force: np.ndarray
-    friction_force: np.ndarray
-    stick: np.ndarray
-    equilibrium: tuple
-    parameters: dict
-    settings: dict = field(default_factory=dict)
-
-    def signals(self) -> dict:
-        """Signals keyed with their units, for :func:`rig.output.write_signals_parquet`."""
-        return {"x_m": self.x, "y_m": self.y, "vx_m_s": self.vx, "vy_m_s": self.vy,
-                "normal_force_N": self.normal_force, "friction_force_N": self.friction_force,
-                "stick": self.stick.astype(float)}
-
-    def window(self, t_start: float) -> "SternBearingResult":
-        """The part of the run from ``t_start`` s on (e.g. the steady state)."""
-        sel = self.t >= t_start
-        arrays = {k: getattr(self, k)[sel] for k in ("t", "x", "y", "vx", "vy", "normal_force",
-                                                     "friction_force", "stick")}
-        return SternBearingResult(**arrays, equilibrium=self.equilibrium,
-                                  parameters=self.parameters, settings=self.settings)
-
-    def amplitudes(self, t_start: float | None = None) -> dict:
-        """Half peak-to-peak amplitudes of x, y, x', y' after ``t_start`` (default: last quarter)."""
-        t0 = self.t[-1] * 0.75 if t_start is None else t_start
-        w = self.window(t0)
-        return {"x": np.ptp(w.x) / 2, "y": np.ptp(w.y) / 2, "vx": np.ptp(w.vx) / 2,
-                "vy": np.ptp(w.vy) / 2, "stick_fraction": float(w.stick.mean()),
-                "contact_lost_fraction": float((w.normal_force <= 0).mean())}
+    sc: object
+    mbs: object
+    sensors: dict
+    stick_band_m_s: float
+    relax_time_s: float
 
 
-def _args(p) -> dict:
-    d = {k: float(p[k]) for k in _KEYS}
-    check_physical(**d)
-    return d
-
-
-def _band(p: dict, h: float) -> float:
-    """Half-width eta (m/s) of the stick band, wide enough that no step jumps across it.
-
-    Near a stick the velocity changes by at most about a h per step, with the acceleration
-    a ~ (1 + mu) F / m (friction plus spring forces of the order of the preload); a band
-    of half-width BAND_STEPS * a * h / 2 catches every crossing.
-    """
-    accel = (1.0 + p["mu"]) * p["F"] / p["m"]
-    return float(BAND_STEPS * accel * h / 2.0)
-
-
-def build(p, x0, y0, vx0=0.0, vy0=0.0, h=STEP, output_step=5e-4):
-    """Build the Exudyn system for parameters ``p`` with the initial state (m, m/s).
-
-    Returns
-    -------
-    (SystemContainer, MainSystem, dict of sensor numbers, dict of settings)
-    """
+def build(params: ParameterSet, options: Options | None, state0) -> Model:
+    """The Exudyn system for ``params`` (physics, h) from ``state0 = (x, y, x', y')`` (m, m/s)."""
     import exudyn as exu
     import exudyn.itemInterface as ei
 
-    from rig.engine import install_symbolic, install_symbolic_generic_ode2_force
+    from rig.engine import ESYM, install_symbolic, install_symbolic_generic_ode2_force, new_system
 
-    p = _args(p)
-    st = stiffness(p["k"], p["k1"], p["theta_deg"])
+    _check(params)
+    p = sb.params_args(params, sb.check_physical)
+    st = sb.stiffness(p["k"], p["k1"], p["theta_deg"])
     th = np.deg2rad(p["theta_deg"])
     e = (float(np.cos(th)), float(np.sin(th)))
-    eta, tau = _band(p, h), RELAX_STEPS * h
-    m, k2, k_nl, mu, v_b, c1 = p["m"], p["k2"], p["k_nl"], p["mu"], p["v_b"], p["c1"]
-    k11, kc = float(st.k11), float(st.kc)
+    eta, tau = stick_band(params)
+    k2, k_nl = p["k2"], p["k_nl"]
+    law = dict(k11=float(st.k11), kc=float(st.kc), c1=p["c1"], k2=k2, k_nl=k_nl, mu=p["mu"],
+               v_b=p["v_b"], m=p["m"], eta=eta, tau=tau)
+    x0, y0, vx0, vy0 = (float(v) for v in state0)
 
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
+    sc, mbs = new_system()
     ground = mbs.AddObject(ei.ObjectGround())
     g_node = mbs.AddNode(ei.NodePointGround())
-    node = mbs.AddNode(ei.NodePoint2D(referenceCoordinates=[0.0, 0.0],
-                                      initialCoordinates=[x0, y0],
+    node = mbs.AddNode(ei.NodePoint2D(referenceCoordinates=[0.0, 0.0], initialCoordinates=[x0, y0],
                                       initialVelocities=[vx0, vy0]))
-    mbs.AddObject(ei.MassPoint2D(nodeNumber=node, mass=m))
+    mbs.AddObject(ei.MassPoint2D(nodeNumber=node, mass=p["m"]))
     mg = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=g_node, coordinate=0))
     mx = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=node, coordinate=0))
     my = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=node, coordinate=1))
     mp_ground = mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=ground))
     mp_body = mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=node))
 
-    mbs.AddObject(ei.CoordinateSpringDamper(markerNumbers=[mg, mx], stiffness=p["k1"], damping=c1))
+    mbs.AddObject(ei.CoordinateSpringDamper(markerNumbers=[mg, mx], stiffness=p["k1"], damping=p["c1"]))
     mbs.AddObject(ei.CoordinateSpringDamper(markerNumbers=[mg, my], stiffness=0.0, damping=p["c2"]))
     mbs.AddLoad(ei.LoadCoordinate(markerNumber=my, load=p["F"]))
 
@@ -157,107 +154,124 @@ def build(p, x0, y0, vx0=0.0, vy0=0.0, h=STEP, output_step=5e-4):
         return [s * e[0], s * e[1], 0.0]
 
     def rubber(mbs_, t, itemNumber, deltaL, deltaL_t, stiffness_, damping, offset):
-        return exu.symbolic.max(k2 * deltaL + k_nl * deltaL * deltaL * deltaL, 0.0)
+        return sb.contact_force(deltaL, k2, k_nl, ESYM)
+
+    def friction(t, q, q_t):
+        f, _ = sb.switch_friction(q[0], q[1], q_t[0], **law, xp=ESYM)
+        return [f, 0.0 * f]
 
     co = mbs.AddObject(ei.CartesianSpringDamper(markerNumbers=[mp_ground, mp_body],
                                                 stiffness=[0, 0, 0], damping=[0, 0, 0]))
     install_symbolic(mbs, co, oblique, "springForceUserFunction")
     cr = mbs.AddObject(ei.CoordinateSpringDamper(markerNumbers=[mg, my], stiffness=k2))
     install_symbolic(mbs, cr, rubber, "springForceUserFunction")
-
     fric = mbs.AddObject(ei.ObjectGenericODE2(nodeNumbers=[node], massMatrix=np.zeros((2, 2)),
                                               stiffnessMatrix=np.zeros((2, 2)),
                                               dampingMatrix=np.zeros((2, 2))))
-    install_symbolic_generic_ode2_force(mbs, fric, switch_friction(k11, kc, c1, k2, k_nl, mu, v_b, m, eta, tau), 2)
+    install_symbolic_generic_ode2_force(mbs, fric, friction, 2)
 
-    s_pos = mbs.AddSensor(ei.SensorNode(nodeNumber=node, storeInternal=True,
-                                        outputVariableType=exu.OutputVariableType.Coordinates))
-    s_vel = mbs.AddSensor(ei.SensorNode(nodeNumber=node, storeInternal=True,
-                                        outputVariableType=exu.OutputVariableType.Coordinates_t))
-    s_n = mbs.AddSensor(ei.SensorObject(objectNumber=cr, storeInternal=True,
-                                        outputVariableType=exu.OutputVariableType.Force))
+    out = exu.OutputVariableType
+    sensors = {"pos": mbs.AddSensor(ei.SensorNode(nodeNumber=node, storeInternal=True,
+                                                  outputVariableType=out.Coordinates)),
+               "vel": mbs.AddSensor(ei.SensorNode(nodeNumber=node, storeInternal=True,
+                                                  outputVariableType=out.Coordinates_t)),
+               "normal": mbs.AddSensor(ei.SensorObject(objectNumber=cr, storeInternal=True,
+                                                       outputVariableType=out.Force))}
     mbs.Assemble()
-    settings = {"h_s": h, "output_step_s": output_step, "stick_band_m_s": eta, "relax_time_s": tau,
-                "solver": "explicit RK44, fixed step"}
-    return SC, mbs, {"pos": s_pos, "vel": s_vel, "normal": s_n}, settings
+    return Model(sc, mbs, sensors, eta, tau)
 
 
-def switch_friction(k11, kc, c1, k2, k_nl, mu, v_b, m, eta, tau):
-    """The switch-model friction force ``f(t, q, q_t) -> [F_x, 0]`` on q = (x, y), recorded
-    symbolically by :func:`rig.engine.install_symbolic_generic_ode2_force`."""
-    import exudyn as exu
-    esym = exu.symbolic
+# --- simulating ----------------------------------------------------------------------------------
 
-    def force(t, q, q_t):
-        x, y, vx = q[0], q[1], q_t[0]
-        normal = esym.max(k2 * y + k_nl * y * y * y, 0.0)
-        limit = mu * normal
-        v_rel = v_b - vx
-        # force that holds x' = v_b, plus the relaxation that pulls x' onto v_b; counting the
-        # relaxation in the stick test keeps a slider that only grazes the band from sticking
-        hold = c1 * vx + k11 * x + kc * y + m * v_rel / tau
-        in_band = esym.abs(v_rel) < eta
-        sticks = in_band * (esym.abs(hold) <= limit)  # both conditions (1.0 / 0.0)
-        slide_sign = esym.IfThenElse(in_band, esym.sign(hold), esym.sign(v_rel))
-        f = esym.IfThenElse(sticks, hold, limit * slide_sign)
-        return [f, 0.0 * f]
-
-    return force
-
-
-def friction_state(p, x, y, vx, eta, tau):
-    """Friction force (N) and stick flag of the switch model, evaluated on sampled states."""
-    st = stiffness(p["k"], p["k1"], p["theta_deg"])
-    n = contact_force(y, p["k2"], p["k_nl"])
-    limit = p["mu"] * n
-    v_rel = p["v_b"] - vx
-    hold = p["c1"] * vx + st.k11 * x + st.kc * y + p["m"] * v_rel / tau
-    in_band = np.abs(v_rel) < eta
-    stick = in_band & (np.abs(hold) <= limit)
-    slide = limit * np.where(in_band, np.sign(hold), np.sign(v_rel))
-    return np.where(stick, hold, slide), stick
-
-
-def simulate(p, t_end, perturbation=(0.01, 0.0), start=None, h=STEP, output_step=5e-4,
-             progress=None) -> SternBearingResult:
-    """Run the rig from the equilibrium plus ``perturbation`` (dx, dy in m), or from ``start``.
+def simulate(params: ParameterSet, options: Options | None = None, duration: float = 300.0, *,
+             release=(0.01, 0.0), start=None) -> Run:
+    """Run the rig from the equilibrium plus ``release`` (dx, dy in m), or from ``start``.
 
     Parameters
     ----------
-    p : ParameterSet or mapping
-        m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu (SI units, theta in degrees).
-    t_end : float
+    params : ParameterSet
+        m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu (SI units, theta in degrees) and the
+        controls h, sample_period (s): see :func:`parameters`.
+    options : Options, optional
+        The rig's options (:func:`default_options`; it has none).
+    duration : float
         Simulated time (s).
-    perturbation : (float, float)
-        Release from rest at (x_e + dx, y_e + dy).
+    release : (float, float)
+        Release from rest at (x_e + dx, y_e + dy) (m).
     start : (x, y, vx, vy), optional
         Absolute initial state instead (m, m/s).
-    h, output_step : float
-        Integration step and sensor period (s); output_step should be a multiple of h.
+
+    Returns
+    -------
+    Run
+        Signals x_m, y_m, vx_m_s, vy_m_s, normal_force_N, friction_force_N, stick; the context
+        holds the equilibrium (m) and the switch model's band and relaxation time.
+
+    Raises
+    ------
+    ParameterError
+        Bad parameters or duration; :class:`DivergedError` if the state turns non-finite.
     """
-    import exudyn as exu
-
     from rig.engine import solve_explicit
+    from rig.study import check_duration
 
-    if not (np.isfinite(t_end) and t_end > 0):
-        raise ParameterError(f"t_end = {t_end!r} s must be > 0")
-    pd = _args(p)
-    eq = equilibrium(pd["m"], pd["k"], pd["k1"], pd["k2"], pd["theta_deg"], pd["F"], pd["k_nl"], pd["mu"])
+    if options is not None and not isinstance(options, Options):
+        raise ParameterError(f"options must be an Options (or None), got {options!r}; "
+                             "give the duration as duration=")
+    check_duration(duration)
+    _check(params)
+    options = default_options() if options is None else options
+    eq = sb.equilibrium(**sb.params_args(params, sb.equilibrium))
     xe, ye = float(eq.x), float(eq.y)
-    z0 = start if start is not None else (xe + perturbation[0], ye + perturbation[1], 0.0, 0.0)
-    SC, mbs, sensors, settings = build(pd, *z0, h=h, output_step=max(output_step, h))
-    exu.config.printToConsole = False
-    wall = solve_explicit(mbs, t_end, h, max(output_step, h)).wall_s
-    pos = mbs.GetSensorStoredData(sensors["pos"])
-    vel = mbs.GetSensorStoredData(sensors["vel"])
-    nf = mbs.GetSensorStoredData(sensors["normal"])
-    # the sensor store may repeat the last instant; keep one sample per output step
-    keep = np.concatenate([[True], np.diff(pos[:, 0]) > 0.5 * max(output_step, h)])
+    z0 = start if start is not None else (xe + release[0], ye + release[1], 0.0, 0.0)
+    model = build(params, options, z0)
+    h, period = params["h"], params["sample_period"]
+    stats = solve_explicit(model.mbs, float(duration), h, period)
+    pos, vel, nf = (model.mbs.GetSensorStoredData(model.sensors[k]) for k in ("pos", "vel", "normal"))
+    # the sensor store may repeat the last instant; keep one sample per sensor period
+    keep = np.concatenate([[True], np.diff(pos[:, 0]) > 0.5 * period])
     pos, vel, nf = pos[keep], vel[keep], nf[keep]
-    t, x, y = pos[:, 0], pos[:, 1], pos[:, 2]
-    vx, vy = vel[:, 1], vel[:, 2]
-    fr, stick = friction_state(pd, x, y, vx, settings["stick_band_m_s"], settings["relax_time_s"])
-    settings["wall_time_s"] = wall
-    return SternBearingResult(t=t, x=x, y=y, vx=vx, vy=vy, normal_force=np.abs(nf[:, 1]),
-                              friction_force=fr, stick=stick, equilibrium=(xe, ye),
-                              parameters=pd, settings=settings)
+    t, x, y, vx, vy = pos[:, 0], pos[:, 1], pos[:, 2], vel[:, 1], vel[:, 2]
+    _check_finite(t, x, y, vx, vy, h)
+    st = sb.stiffness(params["k"], params["k1"], params["theta_deg"])
+    p = sb.params_args(params, sb.switch_friction)
+    fr, stick = sb.switch_friction(x, y, vx, k11=st.k11, kc=st.kc, **p, eta=model.stick_band_m_s,
+                                   tau=model.relax_time_s)
+    signals = {"x_m": x, "y_m": y, "vx_m_s": vx, "vy_m_s": vy, "normal_force_N": np.abs(nf[:, 1]),
+               "friction_force_N": fr, "stick": stick}
+    context = {"equilibrium_m": [xe, ye], "start": [float(v) for v in z0],
+               "stick_band_m_s": model.stick_band_m_s, "relax_time_s": model.relax_time_s,
+               "solver": SOLVER}
+    title = (f"stern bearing: mu = {params['mu']:g}, F = {params['F']:g} N, k_nl = {params['k_nl']:g} "
+             f"N/m^3, v_b = {params['v_b']:g} m/s")
+    return Run(RIG, t, signals, params, options, stats, title, context=context)
+
+
+def _check_finite(t, x, y, vx, vy, h) -> None:
+    bad = ~(np.isfinite(x) & np.isfinite(y) & np.isfinite(vx) & np.isfinite(vy))
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise DivergedError(f"the stern-bearing run diverged at t = {t[i]:.6g} s (state no longer "
+                            f"finite; last finite sample x = {x[max(i - 1, 0)]:.4g} m, y = "
+                            f"{y[max(i - 1, 0)]:.4g} m); try a smaller step h (now {h:g} s)")
+
+
+# --- measures ------------------------------------------------------------------------------------
+
+def steady_amplitudes(run: Run, t_start: float | None = None) -> dict:
+    """Half peak-to-peak amplitudes of x, y (m), x', y' (m/s) from ``t_start`` s on (default:
+    the last quarter), the fraction of samples in stick and with the contact lost."""
+    t0 = run.time_s[-1] * 0.75 if t_start is None else t_start
+    w = run.window(t0)
+    return {"x": np.ptp(w["x_m"]) / 2, "y": np.ptp(w["y_m"]) / 2, "vx": np.ptp(w["vx_m_s"]) / 2,
+            "vy": np.ptp(w["vy_m_s"]) / 2, "stick_fraction": float(w["stick"].mean()),
+            "contact_lost_fraction": float((w["normal_force_N"] <= 0).mean())}
+
+
+def regime(amp: dict) -> str:
+    """The kind of motion that :func:`steady_amplitudes` describe."""
+    if amp["x"] < 1e-6:
+        return "static equilibrium (stable)"
+    if amp["contact_lost_fraction"] > 0:
+        return "limit cycle with contact loss"
+    return "stick-slip" if amp["stick_fraction"] > 0 else "pure slip"
