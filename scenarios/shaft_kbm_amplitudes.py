@@ -13,8 +13,8 @@ from _run import main
 def report(s) -> str:
     lines = []
     for case, c in s["measured"]["cases"].items():
-        kbm = "; ".join(f"{v}: x {c[f'kbm_{v}']['x']['kbm']:.4f} ({100 * c[f'kbm_{v}']['x']['relative_error']:+.0f} %), "
-                        f"y {c[f'kbm_{v}']['y']['kbm']:.4f} ({100 * c[f'kbm_{v}']['y']['relative_error']:+.0f} %)"
+        kbm = "; ".join(f"{v}: " + ", ".join(f"{q} {c[f'kbm_{v}'][q]['kbm']:.4f} "
+                                             f"({100 * c[f'kbm_{v}'][q]['relative_error']:+.0f} %)" for q in "xy")
                         for v in ("slip", "stick-slip"))
         lines.append(f"{case}: {c['regime']}; numerical x {c['numerical']['x']:.4f} m, "
                      f"y {c['numerical']['y']:.4f} m; {kbm}")

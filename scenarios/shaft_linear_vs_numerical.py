@@ -9,9 +9,13 @@ Run: ``python scenarios/shaft_linear_vs_numerical.py [--out DIR] [--quick] [--se
 """
 from _run import main
 
+
+def report(s) -> str:
+    m = s["measured"]
+    return (f"{len(m['conflicting_points'])} conflicting grid points; red dot: linear critical mu "
+            f"{m['red_dot']['linear_critical_mu']:.3f}, numerical {m['red_dot']['numerical']}; "
+            f"{m['timing']['points']} runs in {m['timing']['wall_time_s']:.0f} s on {m['timing']['workers']} workers")
+
+
 if __name__ == "__main__":  # the sweeps start worker processes that import this file
-    main("shaft-linear-vs-numerical", {},
-         lambda s: (lambda m: f"{len(m['conflicting_points'])} conflicting grid points; red dot: linear critical mu "
-                              f"{m['red_dot']['linear_critical_mu']:.3f}, numerical {m['red_dot']['numerical']}; "
-                              f"{m['timing']['points']} runs in {m['timing']['wall_time_s']:.0f} s on "
-                              f"{m['timing']['workers']} workers")(s["measured"]))
+    main("shaft-linear-vs-numerical", {}, report)

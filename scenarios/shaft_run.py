@@ -8,9 +8,13 @@ Run: ``python scenarios/shaft_run.py [--out DIR] [--quick] [--set NAME=VALUE]``.
 """
 from _run import main
 
+
+def report(s) -> str:
+    m, amp = s["measured"], s["measured"]["steady_amplitudes"]
+    return (f"{m['regime']}: amplitudes x {amp['x']:.4f} m, y {amp['y']:.4f} m, stick "
+            f"{100 * amp['stick_fraction']:.0f} % of the time, {m['dominant_frequency_hz']:.3f} Hz "
+            f"(linear critical mu {m['critical_mu_linear']:.3f})")
+
+
 if __name__ == "__main__":  # the sweeps start worker processes that import this file
-    main("shaft-run", {},
-         lambda s: (lambda m: f"{m['regime']}: amplitudes x {m['steady_amplitudes']['x']:.4f} m, "
-                              f"y {m['steady_amplitudes']['y']:.4f} m, stick {100 * m['steady_amplitudes']['stick_fraction']:.0f} % "
-                              f"of the time, {m['dominant_frequency_hz']:.3f} Hz (linear critical mu "
-                              f"{m['critical_mu_linear']:.3f})")(s["measured"]))
+    main("shaft-run", {}, report)

@@ -8,9 +8,14 @@ Run: ``python scenarios/shaft_stability_map.py [--out DIR] [--quick] [--set NAME
 """
 from _run import main
 
+
+def report(s) -> str:
+    m = s["measured"]
+    return (f"k_nl = 0: critical mu {m['k_nl_0']['critical_mu_min']:.4f} .. {m['k_nl_0']['critical_mu_max']:.4f} "
+            f"over F (closed form {m['closed_form_mu_c_knl0']:.4f}); k_nl = 5: "
+            f"{m['k_nl_5']['critical_mu_min']:.3f} .. {m['k_nl_5']['critical_mu_max']:.3f}; "
+            f"map time {m['k_nl_5']['map_time_s']:.2f} s")
+
+
 if __name__ == "__main__":  # the sweeps start worker processes that import this file
-    main("shaft-stability-map", {},
-         lambda s: (lambda m: f"k_nl = 0: critical mu {m['k_nl_0']['critical_mu_min']:.4f} .. "
-                              f"{m['k_nl_0']['critical_mu_max']:.4f} over F (closed form {m['closed_form_mu_c_knl0']:.4f}); "
-                              f"k_nl = 5: {m['k_nl_5']['critical_mu_min']:.3f} .. {m['k_nl_5']['critical_mu_max']:.3f}; "
-                              f"map time {m['k_nl_5']['map_time_s']:.2f} s")(s["measured"]))
+    main("shaft-stability-map", {}, report)

@@ -57,7 +57,7 @@ def test_equilibrium_is_a_rest_point(F, k_nl, mu):
 @pytest.mark.parametrize("F, k_nl, mu", [(15.0, 5.0, 0.43), (35.0, 10.0, 0.87), (8.0, 0.0, 1.1)])
 def test_jacobian_and_eigenvalues_against_finite_differences(F, k_nl, mu):
     p = dict(**BASE, v_b=0.5, F=F, k_nl=k_nl, mu=mu)
-    A, eq = sb.state_matrix(**{k: p[k] for k in ("m", "k", "k1", "k2", "theta_deg", "c1", "c2", "F", "k_nl", "mu")})
+    A, eq = sb.state_matrix(**sb.params_args(p, sb.state_matrix))
     z0 = np.array([float(eq.x), float(eq.y), 0.0, 0.0])
     J = np.empty((4, 4))
     for j in range(4):
@@ -66,7 +66,7 @@ def test_jacobian_and_eigenvalues_against_finite_differences(F, k_nl, mu):
         J[:, j] = (_residual(z0 + dz, p) - _residual(z0 - dz, p)) / 2e-6
     assert np.allclose(A, J, atol=1e-7)
     lam = np.sort_complex(np.linalg.eigvals(J))
-    assert np.allclose(np.sort_complex(sb.eigenvalues(**{k: p[k] for k in ("m", "k", "k1", "k2", "theta_deg", "c1", "c2", "F", "k_nl", "mu")})), lam, atol=1e-6)
+    assert np.allclose(np.sort_complex(sb.eigenvalues(**sb.params_args(p, sb.eigenvalues))), lam, atol=1e-6)
 
 
 def test_vectorized_map_matches_pointwise():

@@ -47,8 +47,8 @@ def controls(h: float = 1e-3, sample_period: float = 5e-3) -> list[Parameter]:
     return [Parameter("h", h, "s", "chosen: RK4 step; error against the event-driven reference in "
                       "docs/findings_stern_bearing.md", low=1e-5, high=5e-3,
                       description="integration step of the rig"),
-            Parameter("sample_period", sample_period, "s", "chosen: 250 samples per limit-cycle "
-                      "period (1.25 s)", low=1e-5, high=1.0,
+            Parameter("sample_period", sample_period, "s", f"chosen: {1.25 / sample_period:.0f} samples "
+                      "per period of the 0.8 Hz limit cycle", low=1e-5, high=1.0,
                       description="sensor period; a whole multiple of h")]
 
 
@@ -263,8 +263,9 @@ def steady_amplitudes(run: Run, t_start: float | None = None) -> dict:
     the last quarter), the fraction of samples in stick and with the contact lost."""
     t0 = run.time_s[-1] * 0.75 if t_start is None else t_start
     w = run.window(t0)
-    return {"x": np.ptp(w["x_m"]) / 2, "y": np.ptp(w["y_m"]) / 2, "vx": np.ptp(w["vx_m_s"]) / 2,
-            "vy": np.ptp(w["vy_m_s"]) / 2, "stick_fraction": float(w["stick"].mean()),
+    half = {k: float(np.ptp(w[name]) / 2) for k, name in (("x", "x_m"), ("y", "y_m"), ("vx", "vx_m_s"),
+                                                          ("vy", "vy_m_s"))}
+    return {**half, "stick_fraction": float(w["stick"].mean()),
             "contact_lost_fraction": float((w["normal_force_N"] <= 0).mean())}
 
 

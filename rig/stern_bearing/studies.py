@@ -148,7 +148,8 @@ def _sweep(points: list, base: ParameterSet, duration: float, checkpoint: Path, 
         req.progress(state.fraction, f"{label}: {state}")
 
     context = {"params": base.as_dict(), "duration": duration, "kbm_duration": kbm_duration}
-    res = run_sweep(sweep_point_for(base, duration, kbm_duration), points, checkpoint, workers=WORKERS, progress=report, context=context)
+    res = run_sweep(sweep_point_for(base, duration, kbm_duration), points, checkpoint, workers=WORKERS,
+                    progress=report, context=context)
     if res.failed:
         first = "; ".join(f"{res.points[i]}: {res.errors[i]}" for i in res.failed[:3])
         raise SweepFailed(f"{label}: {len(res.failed)} of {len(points)} points failed ({first}); the "

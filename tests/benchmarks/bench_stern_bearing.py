@@ -1,6 +1,6 @@
 """Speed of the stern-bearing rig (prints figures; not part of the default test run).
 
-    /work/venv/bin/python tests/benchmarks/bench_stern_bearing.py
+    .venv/bin/python tests/benchmarks/bench_stern_bearing.py
 
 * a 200 x 200 (mu, F) eigenvalue map on one core (target < 2 s);
 * critical curve (120 F values, scan + bisection);
@@ -20,6 +20,7 @@ import numpy as np  # noqa: E402
 
 from models import stern_bearing as sb  # noqa: E402
 from models.stern_bearing_ref import simulate as reference  # noqa: E402
+from rig.sweep import run_sweep  # noqa: E402
 
 BASE = dict(m=1.0, k=12.0, k1=20.0, k2=10.0, theta_deg=45.0, c1=0.1, c2=0.1)
 
@@ -37,25 +38,28 @@ def main():
     mu = np.linspace(0, 2, 200)[None, :]
     F = np.linspace(0.25, 50, 200)[:, None]
     best, med = best_of(5, lambda: sb.eigenvalues(**BASE, F=F, k_nl=5.0, mu=mu))
-    print(f"200x200 eigenvalue map (k_nl = 5, equilibrium + eigvals): best {best:.3f} s, median {med:.3f} s (target < 2 s)")
+    print(f"200x200 eigenvalue map (k_nl = 5, equilibrium + eigvals): best {best:.3f} s, median {med:.3f} s "
+          "(target < 2 s)")
     best, med = best_of(3, lambda: sb.critical_mu(**BASE, F=np.linspace(0.25, 50, 120), k_nl=5.0))
     print(f"critical curve, 120 F values: best {best:.3f} s, median {med:.3f} s")
 
     from rig.stern_bearing import rig as rig_sb
-    p = dict(**BASE, v_b=0.15, F=15.0, k_nl=5.0, mu=0.43)
-    best, med = best_of(3, lambda: rig_sb.simulate(p, 300.0, h=1e-3, output_step=0.01))
+    from rig.stern_bearing import studies
+    p = rig_sb.parameters(sample_period=0.01)  # mu = 0.43, F = 15 N, k_nl = 5, v_b = 0.15 m/s
+    best, med = best_of(3, lambda: rig_sb.simulate(p, duration=300.0))
     print(f"Exudyn rig, 300 s stick-slip at h = 1e-3 (300k RK4 steps): best {best:.2f} s, median {med:.2f} s")
-    eq = sb.equilibrium(1, 12, 20, 10, 45, 15, 5, 0.43)
-    best, med = best_of(1, lambda: reference(**p, z0=[float(eq.x) + 0.01, float(eq.y), 0, 0], t_end=300.0))
+    eq = sb.equilibrium(**sb.params_args(p, sb.equilibrium))
+    best, med = best_of(1, lambda: reference(**sb.params_args(p, reference),
+                                             z0=[float(eq.x) + 0.01, float(eq.y), 0, 0], t_end=300.0))
     print(f"scipy event-driven reference, same run: {best:.2f} s")
 
-    from rig.stern_bearing.runs import run_points
-    tasks = [{"params": {**BASE, "v_b": 0.5, "F": f, "k_nl": 10.0, "mu": m}, "t_end": 250.0,
-              "dx0": 0.01, "h": 1e-3} for f in (5.0, 15.0, 30.0, 45.0) for m in (0.3, 0.6, 0.9, 1.2)]
+    base = studies.linear_vs_numerical_parameters()  # v_b = 0.5 m/s, k_nl = 10
+    points = [{"F": f, "mu": m} for f in (5.0, 15.0, 30.0, 45.0) for m in (0.3, 0.6, 0.9, 1.2)]
     with tempfile.TemporaryDirectory() as d:
-        res, timing = run_points(tasks, Path(d) / "cache.jsonl", lambda f, m: None, "bench")
-    print(f"numerical boundary, 16 points x 250 s on {timing['workers']} workers: wall {timing['wall_time_s']:.1f} s, "
-          f"{timing['cpu_time_in_points_s']:.1f} s summed over points")
+        res = run_sweep(studies.sweep_point_for(base, 250.0), points, Path(d) / "cache.jsonl",
+                        workers=studies.WORKERS, progress=None)
+    print(f"numerical boundary, 16 points x 250 s on {studies.WORKERS} workers: wall {res.elapsed_s:.1f} s, "
+          f"{np.nansum(res.wall_s):.1f} s summed over points ({len(res.failed)} failed)")
 
 
 if __name__ == "__main__":
