@@ -247,7 +247,7 @@ def test_amplitude_sweep_quick(tmp_path):
     assert slip["kbm_slip"]["x"] == pytest.approx(slip["numerical"]["x"], rel=0.05)  # 30 s: both still small
     table = pq.read_table(outcome.folder / "sweep.parquet").to_pylist()
     assert len(table) == 8 and all(np.isfinite(r["x"]) and r["kbm_slip_x"] > 0 for r in table)
-    assert not any((tmp_path / "shaft-amplitudes" / ".cache").iterdir())  # checkpoint removed when done
+    assert not (tmp_path / "shaft-amplitudes" / ".cache").exists()  # checkpoint removed when done
 
 
 def test_fig12_scenario_runs_with_its_worker_processes(tmp_path):

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import tempfile
 import time
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from functools import partial
 from hashlib import sha1
 from pathlib import Path
@@ -139,6 +139,8 @@ def _checkpoint(req: RunRequest, name: str, context: dict):
     path = Path(req.cache) / f"{name}-{sha1(point_key(context).encode()).hexdigest()[:12]}.jsonl"
     yield path
     path.unlink(missing_ok=True)
+    with suppress(OSError):  # the cache folder goes too once no other checkpoint is in it
+        path.parent.rmdir()
 
 
 def _sweep(points: list, base: ParameterSet, duration: float, checkpoint: Path, req: RunRequest,
@@ -325,35 +327,45 @@ def linear_vs_numerical(req: RunRequest) -> StudyResult:
         dot = _released(dot_p, t_end if req.quick else max(t_end, 300.0))
     dot.context["steady_from_s"] = 0.8 * dot.time_s[-1]
     dot_amp = steady_amplitudes(dot, dot.context["steady_from_s"])
-    def mu_c(**kw):
-        return sb.critical_mu(**sb.params_args(p, sb.critical_mu, **kw))
-
-    unstable_lin = sb.max_real_part(**sb.params_args(p, sb.max_real_part, F=F[:, None], mu=mu[None, :])) > 0
-    conflict = unstable != unstable_lin
-    ratio = np.array(grid.column("growth_ratio"), float).reshape(nF, nmu)
-    F_fine = np.linspace(1.0, 50.0, 200)
-    mc_lin, mc_grid = mu_c(F=F_fine), mu_c(F=F)
     dot.measured = {**dot_amp, "regime": regime(dot_amp)}
-    measured = {
-        "duration_s": t_end, "grid": {"F": F, "mu": mu}, "timing": _timing(grid),
-        "numerical_boundary_mu_over_F": dict(zip([f"{f:.1f}" for f in F], _numerical_boundary(mu, unstable))),
-        "linear_boundary_mu_at_grid_F": dict(zip([f"{f:.1f}" for f in F], mc_grid)),
-        "conflicting_points": [{"F": float(F[i]), "mu": float(mu[j]),
-                                "linear": "unstable" if unstable_lin[i, j] else "stable",
-                                "numerical": "unstable" if unstable[i, j] else "stable",
-                                "growth_ratio": float(ratio[i, j])} for i, j in zip(*np.nonzero(conflict))],
-        "refined_boundary": {f"{f:.1f}": {"numerical_mu_bracket": list(b), "linear_mu": mu_c(F=float(f))}
-                             for f, b in zip(F, brackets)},
-        "refine_timing": {"points": sum(len(r.points) for r in bisection),
-                          "wall_time_s": sum(r.elapsed_s for r in bisection)},
-        "red_dot": {"F": p["F"], "mu": p["mu"], "linear_critical_mu": mu_c(),
-                    "numerical": regime(dot_amp), "amplitudes": dot_amp}}
+    measured, conflict = _fig12_measures(p, F, mu, grid, unstable, brackets, bisection, dot_amp)
+    measured = {"duration_s": t_end, **measured}
+    F_fine = np.linspace(1.0, 50.0, 200)
+    mc_lin = sb.critical_mu(**sb.params_args(p, sb.critical_mu, F=F_fine))
     rows = [{**row, "round": k + 1} for k, r in enumerate(bisection) for row in r.rows()]
     return _result("shaft-linear-vs-numerical", req, measured,
                    tables={"grid": grid.to_arrow(), **({"bisection": _arrow(rows)} if rows else {})},
                    figures={"linear_vs_numerical": partial(plots.fig12_figure, F, mu, unstable, conflict,
                                                            F_fine, mc_lin, brackets.mean(axis=1), dot, p)},
                    record=partial(plots.record, dot), blueprint=plots.blueprint, runs={"red_dot": dot})
+
+
+def _fig12_measures(p, F, mu, grid, unstable, brackets, bisection, dot_amp) -> tuple[dict, np.ndarray]:
+    """Fig. 12's figures: boundaries (numerical, bisected, linear), conflicting points, red dot;
+    and the (F, mu) mask where the linear and numerical verdicts disagree."""
+    def mu_c(**kw):
+        return sb.critical_mu(**sb.params_args(p, sb.critical_mu, **kw))
+
+    unstable_lin = sb.max_real_part(**sb.params_args(p, sb.max_real_part, F=F[:, None], mu=mu[None, :])) > 0
+    conflict = unstable != unstable_lin
+    ratio = np.array(grid.column("growth_ratio"), float).reshape(unstable.shape)
+    keys = [f"{f:.1f}" for f in F]
+    measured = {
+        "grid": {"F": F, "mu": mu}, "timing": _timing(grid),
+        "numerical_boundary_mu_over_F": dict(zip(keys, _numerical_boundary(mu, unstable))),
+        "linear_boundary_mu_at_grid_F": dict(zip(keys, mu_c(F=F))),
+        "conflicting_points": [{"F": float(F[i]), "mu": float(mu[j]),
+                                "linear": "unstable" if unstable_lin[i, j] else "stable",
+                                "numerical": "unstable" if unstable[i, j] else "stable",
+                                "growth_ratio": float(ratio[i, j])} for i, j in zip(*np.nonzero(conflict))],
+        # per F on its own (the vectorized bisection runs until every element has converged)
+        "refined_boundary": {k: {"numerical_mu_bracket": list(b), "linear_mu": mu_c(F=float(f))}
+                             for k, f, b in zip(keys, F, brackets)},
+        "refine_timing": {"points": sum(len(r.points) for r in bisection),
+                          "wall_time_s": sum(r.elapsed_s for r in bisection)},
+        "red_dot": {"F": p["F"], "mu": p["mu"], "linear_critical_mu": mu_c(),
+                    "numerical": regime(dot_amp), "amplitudes": dot_amp}}
+    return measured, conflict
 
 
 def _arrow(rows):
