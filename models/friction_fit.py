@@ -135,7 +135,7 @@ def fit_stribeck(v, F, robust: bool = True, p0=None, max_iter: int = 50,
     p = _lm(v, F, w, p)
     iterations = 1
     if robust:
-        for iterations in range(2, max_iter + 2):
+        for iterations in range(2, max_iter + 2):  # noqa: B007 - the count is reported
             w = _bisquare_weights(F - steady_friction(v, *p), _jacobian(v, p), w)
             if np.sum(w > 0) <= n_par:
                 raise FitError("the robust weights leave too few points; the data do not follow eq. (5)")

@@ -39,7 +39,6 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
-
 from scipy.integrate import solve_ivp
 
 from models.angle_bar import TABLE1_J, angle_bar_inertia, mass_for_inertia
@@ -70,11 +69,13 @@ def machine_driven_chain_table1() -> ParameterSet:
         _p("m_s", 0.14, "kg", "not given; taken = Table 1's m_u (motors and disk ride on the block), M = 0.24 kg",
            description="mass of the exciter (motors, disk) on the block"),
         _p("m_u", 0.14, "kg", "Table 1", description="mass of the unbalanced rotor (eq. 3)"),
-        _p("r_un", 1.5e-6, "m", "not given; chosen so that m_u r_un w^2 = 0.33 N at 200 Hz (14% of the block weight: 'small amplitude unbalancing')",
+        _p("r_un", 1.5e-6, "m", "not given; chosen so that m_u r_un w^2 = 0.33 N at 200 Hz (14% of the block weight: "
+                                "'small amplitude unbalancing')",
            high=0.05, description="eccentricity of the rotor's centre of mass"),
         _p("J_u", 7.0e-6, "kg m^2", "not given; a 0.14 kg disk of radius 10 mm", low_open=True,
            description="rotor inertia"),
-        _p("omega_un", 0.0, "rad/s", "Table 2 'forcing on': 1256.6 rad/s (MT68 near 12,000 rpm, 200 Hz); 0 = exciter off",
+        _p("omega_un", 0.0, "rad/s", "Table 2 'forcing on': 1256.6 rad/s (MT68 near 12,000 rpm, 200 Hz); 0 = exciter "
+                                     "off",
            high=2000.0, description="rotor speed (program target)"),
         _p("d_un", 3.3e-7, "N m s", "not given; two MT68 motors, 0.21e-3 N m each over their 1267 rad/s no-load speed",
            low_open=True, description="rotor motor torque-speed slope"),
@@ -96,7 +97,8 @@ def machine_driven_chain_table1() -> ParameterSet:
         _p("gamma", 3.0, "s/m", "Table 1 (written dimensionless)", description="decay of eq. (9) with |V|"),
         _p("k_by", 1.0e6, "N/m", "not given; order of a rubber-backed belt under the block (vertical mode ~325 Hz)",
            low_open=True, description="normal stiffness of the soft base"),
-        _p("c_by", 98.0, "N s/m", "not given; damping ratio 0.1 of the vertical mode", description="normal damping of the base"),
+        _p("c_by", 98.0, "N s/m", "not given; damping ratio 0.1 of the vertical mode", description="normal damping "
+                                                                                                   "of the base"),
         _p("r_bp", 0.1, "m", "not given; chosen so that 7.2 deg/s gives 12.6 mm/s, on the falling branch of eq. (9)",
            low_open=True, description="pulley radius"),
         _p("omega_p", 7.2, "deg/s", "Table 2 / Figs. 7-14", description="pulley speed (program start)"),
@@ -107,18 +109,21 @@ def machine_driven_chain_table1() -> ParameterSet:
         _p("microstep_deg", 0.72 / 8, "deg", "sec. 4: micro-step 0.72/8 deg", low_open=True),
         _p("gear_ratio", 12.5, "-", "not given; 1000 steps/s at 0.09 deg then turn the pulley at Table 2's 7.2 deg/s",
            low_open=True, description="stepper shaft over pulley speed"),
-        _p("J_m", 5.0e-3, "kg m^2", "not given; motor rotor (~1e-5 kg m^2) through a 12.5:1 gear plus a 0.1 m pulley", low_open=True,
+        _p("J_m", 5.0e-3, "kg m^2", "not given; motor rotor (~1e-5 kg m^2) through a 12.5:1 gear plus a 0.1 m pulley",
+           low_open=True,
            description="drive inertia at the pulley (option model = full)"),
         _p("b_m", 1.0e-3, "N m s", "not given", description="gear friction b (eq. 1)"),
         _p("T_l", 0.01, "N m", "not given", description="constant load torque (eq. 1); the motor law adds it to T_e, "
            "so it cancels"),
-        _p("d_m", 5.0, "N m s", "not given; motor torque-speed slope at the pulley: ~20% speed drop under the mean friction load, a drive soft enough for the feedback to show",
+        _p("d_m", 5.0, "N m s", "not given; motor torque-speed slope at the pulley: ~20% speed drop under the mean "
+                                "friction load, a drive soft enough for the feedback to show",
            low_open=True, description="DC motor model T_e = d_m (w_ref - w) + b w_ref + T_l"),
         _p("g", G, "m/s^2", "standard gravity", low_open=True),
         _p("sensor_rate", 2000.0, "Hz", "sec. 4: laser sensors at 2000 readings/s", low=10.0, high=20000.0),
         _p("h", 2.5e-4, "s", "fixed RK4 step of the rig: 20 steps per 200 Hz rotor turn, 2 per 2000 Hz sample; "
            "0.13 um from h = 5e-5 over 4 s with the exciter on", low=1e-6, high=1e-3),
-    ], note=("Paper 001 (authors and year not in the seed text): 'Influence of weak structural vibrations on a machine-driven "
+    ], note=("Paper 001 (authors and year not in the seed text): 'Influence of weak structural vibrations on a "
+             "machine-driven "
              "chain of mechanical oscillators with friction under varying normal forces' (seed 001). "
              "k_bx is not modelled: with the regularized law (9) the belt surface is taken rigid along x."))
 
@@ -283,7 +288,8 @@ def linearized_modes(p) -> LinearModes:
     r, k2, k3, M = p["r"], p["k2"], p["k3"], p["m"] + p["m_s"]
     if p["m_a"] == 0.0:
         return LinearModes((math.sqrt((p["k1"] + k2) / M) / (2 * math.pi), math.nan), np.eye(2), 0.0)
-    grav = lambda y: p["m_a"] * p["g"] * lambda_r(y, l, r)
+    def grav(y):
+        return p["m_a"] * p["g"] * lambda_r(y, l, r)
     # static y1: (k2 + k3) y1 + m_a g lambda_r(y1) = -Q/r  (x1 = 0)
     from scipy.optimize import brentq
     y_s = brentq(lambda y: (k2 + k3) * y + grav(y) + p["Q"] / r, -0.5 * r, 0.5 * r)

@@ -57,7 +57,7 @@ class ParameterFile:
     values: dict = field(default_factory=dict)
     options: dict = field(default_factory=dict)
 
-    def apply(self, params: ParameterSet, options: Options | None = None) -> tuple[ParameterSet, Options | None]:
+    def apply(self, params: ParameterSet, options: Options) -> tuple[ParameterSet, Options]:
         """``params`` and ``options`` with the file's values; every name and value validated."""
         unknown = [k for k in self.values if k not in params]
         if unknown:
@@ -69,9 +69,6 @@ class ParameterFile:
             except ParameterError as e:
                 raise ParameterError(f"{self.path}: {e}") from None
         if self.options:
-            if options is None:
-                raise ParameterError(f"{self.path}: this experiment has no options, the file sets "
-                                     f"{', '.join(self.options)}")
             try:
                 options = options.updated(self.options)
             except ParameterError as e:

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import difflib
 import math
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, replace
 
 
@@ -196,8 +196,8 @@ class ParameterSet(Mapping):
         return plain_table(head, body, wrap=(0, 0, 0, 0, 44, 32))
 
 
-def plain_table(head: tuple[str, ...], rows: list[tuple[str, ...]],
-                wrap: tuple[int, ...] | None = None) -> str:
+def plain_table(head: Sequence[str], rows: Sequence[Sequence[str]],
+                wrap: Sequence[int] | None = None) -> str:
     """Columns aligned with spaces; a cell wider than its ``wrap`` width runs on over several lines.
 
     >>> print(plain_table(("name", "note"), [("k1", "Table 1")]))

@@ -202,7 +202,7 @@ def equilibrium(m, k, k1, k2, theta_deg, F, k_nl, mu, tol=1e-12, max_iter=60) ->
     k2, F, k_nl, mu = (np.broadcast_to(np.asarray(v, float), shape) for v in (k2, F, k_nl, mu))
     x = np.zeros(shape)
     y = np.zeros(shape)
-    for it in range(1, max_iter + 1):
+    for it in range(1, max_iter + 1):  # noqa: B007 - the count is returned
         n = k2 * y + k_nl * y ** 3
         kn = k2 + 3.0 * k_nl * y ** 2
         r1 = k11 * x + kc * y - mu * n

@@ -1,7 +1,7 @@
 """Exudyn plumbing shared by the rigs: symbolic user functions and solving.
 
 User functions are recorded once into Exudyn's symbolic expression trees and evaluated in
-C++ (NOTES.md: 3x faster than Python user functions). The formulas themselves live in
+C++ (docs/engine_notes.md section 1: 2-3x faster than Python user functions). The formulas themselves live in
 ``models`` and take an array namespace; :data:`ESYM` is the symbolic one.
 """
 from __future__ import annotations
@@ -44,7 +44,7 @@ def _install_vector_function(mbs, item, name: str, vector_args: tuple, function,
     user function ``name`` of ``item`` and install it.
 
     ``CreateSymbolicUserFunction`` records vector arguments of generic objects as empty
-    vectors (NOTES.md), so they are built here with the right size.
+    vectors (docs/engine_notes.md section 2), so they are built here with the right size.
     """
     t = esym.Real("t", 0.0)
     vectors = [esym.Vector(a, [0.0] * n) for a in vector_args]

@@ -125,9 +125,10 @@ def run(experiment: str | Experiment, settings: Mapping[str, object] | None = No
         out: str | Path = "runs", quick: bool = False, progress=progress_to_stderr) -> Outcome:
     """Prepare and run an experiment by name (as ``rig run``); see :func:`run_experiment`.
 
-    >>> outcome = run("case3", {"k1": 400}, duration=1.0, out=tmp, progress=None)  # doctest: +SKIP
-    >>> outcome.folder.name                                                         # doctest: +SKIP
-    '20261215-091500-k1=400'
+    >>> import tempfile
+    >>> outcome = run("case3", {"k1": 400}, duration=0.5, out=tempfile.mkdtemp(), progress=None)
+    >>> outcome.folder.name.endswith("-k1=400"), outcome.summary["changed"]
+    (True, {'k1': 400.0})
     """
     exp = get(experiment) if isinstance(experiment, str) else experiment
     setup = prepare(exp, settings, params_file, duration)

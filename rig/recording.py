@@ -1,9 +1,10 @@
 """Rerun recording helpers shared by all rigs.
 
 Every recording is written to a file (``rr.RecordingStream.save``); nothing opens a network
-port. Long series go in one ``send_columns`` call (see NOTES.md: ~100x faster than per-sample
-logging). Spectrograms are ``DepthImage`` s (colormapped, value in dB on hover) with the
-frequency axis upward; 2D views draw no ticks, so the axis ranges are written next to them.
+port. Long series go in one ``send_columns`` call (docs/engine_notes.md section 9: far faster
+than per-sample logging). Spectrograms are ``DepthImage`` s (colormapped, value in dB on hover)
+with the frequency axis upward; 2D views draw no ticks, so the axis ranges are written next to
+them.
 """
 from __future__ import annotations
 

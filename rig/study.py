@@ -13,6 +13,7 @@ import sys
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Protocol
 
 from models.options import Options
 from models.parameters import ParameterError, ParameterSet
@@ -58,6 +59,20 @@ class RunRequest:
         return float(quick) if self.quick and quick is not None else float(default)
 
 
+class Result(Protocol):
+    """What an experiment returns: a :class:`rig.run.Run` or a :class:`StudyResult`."""
+
+    title: str
+
+    def summary(self) -> dict: ...
+
+    def save(self, folder: str | os.PathLike) -> dict: ...
+
+    def to_rerun(self, path: str | os.PathLike) -> Path: ...
+
+    def plot(self): ...
+
+
 def no_options(name: str = "") -> Options:
     """The empty option set of an experiment that has no categorical choices."""
     return Options(name)
@@ -90,7 +105,7 @@ class Experiment:
     name: str
     title: str
     group: str
-    run: Callable[[RunRequest], object]
+    run: Callable[[RunRequest], Result]
     parameters: Callable[[], ParameterSet]
     options: Callable[[], Options] = no_options
     default_duration: float | None = None

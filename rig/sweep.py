@@ -7,7 +7,7 @@ with the same checkpoint skips the points already done. An exception in one poin
 recorded with its message and the sweep goes on.
 
 ``func`` must be a top-level (picklable) function; each worker builds its own model (Exudyn
-models with user functions cannot be pickled, NOTES.md).
+models with user functions cannot be pickled, docs/engine_notes.md section 7).
 
 >>> pts = grid(model=[0, 1], k1=[83.0, 84.0])
 >>> [(p["model"], p["k1"]) for p in pts]

@@ -8,5 +8,6 @@ Run: `python scenarios/lugre_breakaway.py [--out DIR] [--quick] [--set NAME=VALU
 """
 from _run import main
 
-main("lugre-breakaway", {},
-     lambda s: s["measured"]["critical"])
+if __name__ == "__main__":
+    main("lugre-breakaway", {},
+         lambda s: s["measured"]["critical"])

@@ -8,6 +8,7 @@ Run: `python scenarios/lugre_dynamic_response.py [--out DIR] [--quick] [--set NA
 """
 from _run import main
 
-main("lugre-dynamic-response", {},
-     lambda s: f"{({n: round(r['psd_peak_Hz'], 3) for n, r in s['measured']['runs'].items()})} Hz "
-               "(paper: 1.67, 3.33, 5.00)")
+if __name__ == "__main__":
+    main("lugre-dynamic-response", {},
+         lambda s: f"{({n: round(r['psd_peak_Hz'], 3) for n, r in s['measured']['runs'].items()})} Hz "
+                   "(paper: 1.67, 3.33, 5.00)")

@@ -8,5 +8,6 @@ Run: `python scenarios/lugre_hysteresis.py [--out DIR] [--quick] [--set NAME=VAL
 """
 from _run import main
 
-main("lugre-hysteresis", {},
-     lambda s: f"loop widths {({k: r['loop_width_mu'] for k, r in s['measured']['runs'].items()})}")
+if __name__ == "__main__":
+    main("lugre-hysteresis", {},
+         lambda s: f"loop widths {({k: r['loop_width_mu'] for k, r in s['measured']['runs'].items()})}")

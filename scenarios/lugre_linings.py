@@ -9,6 +9,7 @@ Run: `python scenarios/lugre_linings.py [--out DIR] [--quick] [--set NAME=VALUE]
 """
 from _run import main
 
-main("lugre-linings", {},
-     lambda s: "\n".join(f"{mat} steady sliding unstable at {row['unstable_sliding_speeds_m_s']} m/s"
-                          for mat, row in s["measured"]["linings"].items()))
+if __name__ == "__main__":
+    main("lugre-linings", {},
+         lambda s: "\n".join(f"{mat} steady sliding unstable at {row['unstable_sliding_speeds_m_s']} m/s"
+                              for mat, row in s["measured"]["linings"].items()))

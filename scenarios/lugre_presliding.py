@@ -8,6 +8,7 @@ Run: `python scenarios/lugre_presliding.py [--out DIR] [--quick] [--set NAME=VAL
 """
 from _run import main
 
-main("lugre-presliding", {},
-     lambda s: f"{s['measured']['max_displacement_um_alpha0.1_100rpm']} and "
-               f"{s['measured']['max_displacement_um_alpha0.9_100rpm']} um (alpha 0.1, 0.9)")
+if __name__ == "__main__":
+    main("lugre-presliding", {},
+         lambda s: f"{s['measured']['max_displacement_um_alpha0.1_100rpm']} and "
+                   f"{s['measured']['max_displacement_um_alpha0.9_100rpm']} um (alpha 0.1, 0.9)")

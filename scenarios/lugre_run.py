@@ -12,5 +12,6 @@ from rig.lugre.rig import parameters
 # m = 1 kg and k = 2 N/m are the experiment's defaults
 SETUP = canudas1995_set().differences(parameters())
 
-main("lugre-run", SETUP,
-     lambda s: f"{s['measured']['stick_fraction']:.3f} of the time stuck")
+if __name__ == "__main__":
+    main("lugre-run", SETUP,
+         lambda s: f"{s['measured']['stick_fraction']:.3f} of the time stuck")

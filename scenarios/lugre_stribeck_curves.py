@@ -7,5 +7,6 @@ Run: `python scenarios/lugre_stribeck_curves.py [--out DIR] [--quick] [--set NAM
 """
 from _run import main
 
-main("lugre-stribeck-curves", {},
-     lambda s: f"largest g: {s['measured']['largest_g']}, fastest drop: {s['measured']['fastest_g_drop']}")
+if __name__ == "__main__":
+    main("lugre-stribeck-curves", {},
+         lambda s: f"largest g: {s['measured']['largest_g']}, fastest drop: {s['measured']['fastest_g_drop']}")

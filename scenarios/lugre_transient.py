@@ -9,6 +9,7 @@ Run: `python scenarios/lugre_transient.py [--out DIR] [--quick] [--set NAME=VALU
 """
 from _run import main
 
-main("lugre-transient", {},
-     lambda s: ", ".join(f"{v} m/s: {r['settling_time_2pct_s'] * 1e6:.1f} us"
-                         for v, r in s["measured"]["speeds"].items()) + " to settle")
+if __name__ == "__main__":
+    main("lugre-transient", {},
+         lambda s: ", ".join(f"{v} m/s: {r['settling_time_2pct_s'] * 1e6:.1f} us"
+                             for v, r in s["measured"]["speeds"].items()) + " to settle")

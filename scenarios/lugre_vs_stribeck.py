@@ -8,6 +8,7 @@ Run: `python scenarios/lugre_vs_stribeck.py [--out DIR] [--quick] [--set NAME=VA
 """
 from _run import main
 
-main("lugre-vs-stribeck", {},
-     lambda s: "stick-slip period "
-               f"{ {m: round(r['stick_slip_period_s'], 3) for m, r in s['measured']['models'].items()} } s")
+if __name__ == "__main__":
+    main("lugre-vs-stribeck", {},
+         lambda s: "stick-slip period "
+                   f"{ {m: round(r['stick_slip_period_s'], 3) for m, r in s['measured']['models'].items()} } s")

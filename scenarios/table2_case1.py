@@ -13,4 +13,5 @@ from rig.lab_stand.cases import report_line
 # laser (with its errors: option noise = laser); the exciter on the block stays off (omega_un = 0);
 # the stepper turns the belt pulley at a constant 7.2 deg/s (option belt = constant).
 # Table 1 holds the rest. The experiment case1 is this set-up: the script changes nothing in it.
-main("case1", {}, report_line)
+if __name__ == "__main__":
+    main("case1", {}, report_line)

@@ -13,4 +13,5 @@ from rig.lab_stand.cases import report_line
 # 12,000 rpm (omega_un = 1256.6 rad/s: a small-amplitude 200 Hz forcing); the belt pulley turns at
 # a constant 7.2 deg/s.
 # Table 1 holds the rest. The experiment case2 is this set-up: the script changes nothing in it.
-main("case2", {}, report_line)
+if __name__ == "__main__":
+    main("case2", {}, report_line)

@@ -12,4 +12,5 @@ from rig.lab_stand.cases import report_line
 # Set-up: the self-excited block m on the belt, held by the flat springs k1 and k2, is watched by its
 # laser; the exciter stays off; the belt pulley turns at a constant 7.2 deg/s.
 # Table 1 holds the rest. The experiment case3 is this set-up: the script changes nothing in it.
-main("case3", {}, report_line)
+if __name__ == "__main__":
+    main("case3", {}, report_line)

@@ -12,4 +12,5 @@ from rig.lab_stand.cases import report_line
 # Set-up: the block m is watched by its laser while the imbalance rotor on it runs near 12,000 rpm
 # (omega_un = 1256.6 rad/s, 200 Hz); the belt pulley turns at a constant 7.2 deg/s.
 # Table 1 holds the rest. The experiment case4 is this set-up: the script changes nothing in it.
-main("case4", {}, report_line)
+if __name__ == "__main__":
+    main("case4", {}, report_line)

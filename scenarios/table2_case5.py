@@ -13,4 +13,5 @@ from rig.lab_stand.cases import report_line
 # so that the pulley speed falls linearly from 7.2 deg/s to 0 in 20 s (option belt = sweep,
 # t_sweep = 20 s); the exciter stays off.
 # Table 1 holds the rest. The experiment case5 is this set-up: the script changes nothing in it.
-main("case5", {}, report_line)
+if __name__ == "__main__":
+    main("case5", {}, report_line)

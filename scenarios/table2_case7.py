@@ -12,4 +12,5 @@ from rig.lab_stand.cases import report_line
 # Set-up: the block m is watched by its laser while the pulley speed falls linearly from 7.2 deg/s to 0
 # in 20 s; the exciter stays off.
 # Table 1 holds the rest. The experiment case7 is this set-up: the script changes nothing in it.
-main("case7", {}, report_line)
+if __name__ == "__main__":
+    main("case7", {}, report_line)

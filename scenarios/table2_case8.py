@@ -12,4 +12,5 @@ from rig.lab_stand.cases import report_line
 # Set-up: the block m is watched during the linear sweep 7.2 deg/s -> 0 in 20 s, with the imbalance
 # rotor on the block running near 12,000 rpm (200 Hz).
 # Table 1 holds the rest. The experiment case8 is this set-up: the script changes nothing in it.
-main("case8", {}, report_line)
+if __name__ == "__main__":
+    main("case8", {}, report_line)

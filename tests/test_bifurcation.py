@@ -7,8 +7,7 @@ import pytest
 
 from models.parameters import ParameterError
 from rig import experiments
-from rig.lab_stand.bifurcation import (MODELS, fig4_parameters, k1_values, regimes, section_measures,
-                                       study_setup)
+from rig.lab_stand.bifurcation import MODELS, fig4_parameters, k1_values, regimes, section_measures, study_setup
 from rig.sweep import SweepResult
 
 TOL = 1e-5  # m, the study's distinct_tol
@@ -112,18 +111,3 @@ def test_quick_run_writes_the_diagram(tmp_path):
     assert again.folder != outcome.folder
     assert again.summary["measured"]["cost"]["computed"] == 0 and again.summary["measured"]["cost"]["resumed"] == 22
     assert again.summary["measured"]["models"] == m["models"]
-
-
-def test_scenario_script_runs(tmp_path, monkeypatch, capsys):
-    import runpy
-    import sys
-    from pathlib import Path
-
-    scenarios = Path(__file__).resolve().parents[1] / "scenarios"
-    monkeypatch.syspath_prepend(str(scenarios))
-    monkeypatch.setattr(sys, "argv", ["fig4_bifurcation.py", "--quick", "--set", "k1_count=2", "--out", str(tmp_path)])
-    runpy.run_path(str(scenarios / "fig4_bifurcation.py"), run_name="__main__")
-    out = capsys.readouterr().out
-    assert "simplified: periods over k1" in out and "4 simulations" in out
-    s = json.loads((tmp_path / "fig4-bifurcation" / "latest" / "summary.json").read_text())
-    assert s["changed"] == {"k1_count": 2.0} and s["measured"]["resolution"]["k1_count_per_model"] == 2

@@ -5,10 +5,18 @@ import numpy as np
 import pytest
 
 from models.angle_bar import TABLE1_J, angle_bar_inertia, cg_distance, mass_for_inertia
-from models.friction import mu_eq9, mu_eq9_coulomb_limit, mu_eq9_peak
 from models.drive_programs import Constant, LinearSweep
-from models.lab_stand import (BaseContact, Motors, check_pendulum, default_programs, lab_stand_options, linearized_modes,
-                              machine_driven_chain_table1, pulley_speed_deg_s)
+from models.friction import mu_eq9, mu_eq9_coulomb_limit, mu_eq9_peak
+from models.lab_stand import (
+    BaseContact,
+    Motors,
+    check_pendulum,
+    default_programs,
+    lab_stand_options,
+    linearized_modes,
+    machine_driven_chain_table1,
+    pulley_speed_deg_s,
+)
 from models.numerics import NUMPY, SCALAR
 from models.parameters import ParameterError
 

@@ -10,8 +10,14 @@ import numpy as np
 import pytest
 
 from models.drive_programs import Constant
-from models.lab_stand import (BaseContact, Programs, lab_stand_options, machine_driven_chain_table1,
-                              solve_reference, static_state)
+from models.lab_stand import (
+    BaseContact,
+    Programs,
+    lab_stand_options,
+    machine_driven_chain_table1,
+    solve_reference,
+    static_state,
+)
 from models.parameters import ParameterError
 from rig import signals as an
 from rig.lab_stand import rig as rl

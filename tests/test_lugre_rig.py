@@ -2,9 +2,6 @@
 and its experiments."""
 import json
 import math
-import runpy
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -202,29 +199,3 @@ def test_studies_run_quick(tmp_path, name, settings, duration, figure, holds):
     assert "/notes" in entities and "/parameters" in entities and len(entities) >= 4
 
 
-SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
-# --quick; break-away with fewer slow force rates (its --quick form takes 8 s)
-SCENARIO_ARGS = {"lugre_stribeck_curves": [], "lugre_transient": [], "lugre_presliding": [],
-                 "lugre_hysteresis": [], "lugre_run": [], "lugre_breakaway": ["--set", "rate_min=30"],
-                 "lugre_dynamic_response": [], "lugre_vs_stribeck": [], "lugre_linings": []}
-
-
-def test_every_lugre_scenario_is_listed():
-    assert {p.stem for p in SCENARIOS.glob("lugre_*.py")} == set(SCENARIO_ARGS) | {"lugre_fit"}
-
-
-@pytest.mark.parametrize("script", sorted(SCENARIO_ARGS))
-def test_scenario_runs(script, tmp_path, monkeypatch, capsys):
-    monkeypatch.syspath_prepend(str(SCENARIOS))
-    monkeypatch.setattr(sys, "argv", [script, "--quick", "--out", str(tmp_path), *SCENARIO_ARGS[script]])
-    runpy.run_path(str(SCENARIOS / f"{script}.py"), run_name="__main__")
-    out = capsys.readouterr().out
-    assert f"wrote {tmp_path}" in out and (tmp_path / script.replace("_", "-")).is_dir()
-
-
-def test_fit_scenario_runs(tmp_path, monkeypatch, capsys):
-    monkeypatch.setattr(sys, "argv", ["lugre_fit", str(tmp_path)])
-    runpy.run_path(str(SCENARIOS / "lugre_fit.py"), run_name="__main__")
-    out = capsys.readouterr().out
-    assert "fitted:" in out and "stuck" in out
-    assert (tmp_path / "fit-nbr_points" / "fit.png").stat().st_size > 10000

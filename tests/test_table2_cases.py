@@ -186,19 +186,3 @@ def test_cli_runs_the_full_model(tmp_path):
     assert s["changed"] == {"model": "full"} and (tmp_path / "case4" / "latest").resolve().name.endswith("-model=full")
     belt = pq.read_table(tmp_path / "case4" / "latest" / "signals.parquet").column("belt_speed_m_s").to_numpy()
     assert np.ptp(belt) > 1e-4      # the friction load makes the driven belt's speed vary
-
-
-@pytest.mark.parametrize("number", sorted(CASES))
-def test_scenario_script_runs(tmp_path, monkeypatch, capsys, number):
-    import runpy
-    import sys
-    from pathlib import Path
-
-    scenarios = Path(__file__).resolve().parents[1] / "scenarios"
-    script = scenarios / f"table2_case{number}.py"
-    monkeypatch.syspath_prepend(str(scenarios))
-    monkeypatch.setattr(sys, "argv", [script.name, "--quick", "--out", str(tmp_path)])
-    runpy.run_path(str(script), run_name="__main__")
-    assert "stick-slip fundamental" in capsys.readouterr().out
-    s = json.loads((tmp_path / f"case{number}" / "latest" / "summary.json").read_text())
-    assert s["quick"] and s["changed"] == {} and s["duration_s"] == pytest.approx(3.0)

@@ -192,7 +192,8 @@ def regimes(res: SweepResult, model: str, section: str, tol: float) -> dict:
         "flip_k1_n_m": [k for k, l in zip(k1, lam) if -1.05 <= l <= -0.9],
         "k1_count_by_period": {str(p): lag.count(p) for p in periods} | {"irregular": len(irregular)},
         "regime_changes": changes,
-        "period_doublings_along_k1": [c for c in changes if c["period_from"] and c["period_to"] == 2 * c["period_from"]],
+        "period_doublings_along_k1": [c for c in changes
+                                      if c["period_from"] and c["period_to"] == 2 * c["period_from"]],
         "irregular_fraction": len(irregular) / len(rows) if rows else None,
         "irregular_k1_min_n_m": min(irregular) if irregular else None,
         "irregular_k1_max_n_m": max(irregular) if irregular else None,
@@ -318,7 +319,8 @@ def blueprint():
     return rrb.Blueprint(rrb.Horizontal(
         rrb.Vertical(rrb.Spatial2DView(origin="/diagram/poincare", name="paper's section (x: k1, y: x1)"),
                      rrb.Spatial2DView(origin="/diagram/slip", name="slip-onset section (x: k1, y: x1)"),
-                     rrb.Horizontal(*[rrb.TimeSeriesView(origin=f"/distinct/{s}", name=f"distinct {s} values over k1 [mN/m]")
+                     rrb.Horizontal(*[rrb.TimeSeriesView(origin=f"/distinct/{s}",
+                                                         name=f"distinct {s} values over k1 [mN/m]")
                                       for s in SECTIONS]),
                      row_shares=[3, 3, 2]),
         rrb.TextDocumentView(origin="/setup", name="set-up and findings"), column_shares=[3, 1]),

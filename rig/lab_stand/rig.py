@@ -33,11 +33,23 @@ from dataclasses import dataclass
 
 import exudyn as exu
 import numpy as np
-from exudyn.itemInterface import (CoordinateConstraint, CoordinateSpringDamper, LoadCoordinate,
-                                  LoadForceVector, MarkerBodyPosition, MarkerNodeCoordinate,
-                                  Node1D, NodePointGround, NodeRigidBody2D, ObjectGenericODE2,
-                                  ObjectRigidBody2D, ObjectRotationalMass1D,
-                                  SensorMarker, SensorNode, SpringDamper)
+from exudyn.itemInterface import (
+    CoordinateConstraint,
+    CoordinateSpringDamper,
+    LoadCoordinate,
+    LoadForceVector,
+    MarkerBodyPosition,
+    MarkerNodeCoordinate,
+    Node1D,
+    NodePointGround,
+    NodeRigidBody2D,
+    ObjectGenericODE2,
+    ObjectRigidBody2D,
+    ObjectRotationalMass1D,
+    SensorMarker,
+    SensorNode,
+    SpringDamper,
+)
 
 from models import lab_stand as ls
 from models.angle_bar import angle_bar_inertia
@@ -149,7 +161,8 @@ def build(params: ParameterSet, options: Options | None = None, programs: ls.Pro
     mbs.AddObject(CoordinateConstraint(markerNumbers=[ground_coord, _marker_coordinate(mbs, nb, 2)]))
     mbs.AddObject(CoordinateSpringDamper(markerNumbers=[ground_coord, _marker_coordinate(mbs, nb, 0)],
                                          stiffness=p["k1"], damping=0.0))
-    mbs.AddLoad(LoadForceVector(markerNumber=mbs.AddMarker(MarkerBodyPosition(bodyNumber=block, localPosition=[0, 0, 0])),
+    block_centre = mbs.AddMarker(MarkerBodyPosition(bodyNumber=block, localPosition=[0, 0, 0]))
+    mbs.AddLoad(LoadForceVector(markerNumber=block_centre,
                                 loadVector=[0.0, -M * g, 0.0]))
     nodes["block"] = nb
 

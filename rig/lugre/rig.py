@@ -30,8 +30,17 @@ import numpy as np
 
 from models.friction_materials import lugre_from_set
 from models.lugre import StaticStribeck, dahl
-from models.lugre_oscillator import (DRIVES, Drive, Oscillator, coordinate_names, initial_state,
-                                     n_states, rhs, signals, solve_reference)
+from models.lugre_oscillator import (
+    DRIVES,
+    Drive,
+    Oscillator,
+    coordinate_names,
+    initial_state,
+    n_states,
+    rhs,
+    signals,
+    solve_reference,
+)
 from models.options import Option, Options
 from models.parameters import Parameter, ParameterError, ParameterSet
 from rig.engine import SolveStats

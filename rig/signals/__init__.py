@@ -12,11 +12,44 @@ any uniform time grid ``t`` in seconds. Every public name is re-exported here:
 * :mod:`rig.signals.sections`: Poincare sections and their period measures;
 * :mod:`rig.signals._checks`: input checks, slicing and decimation for plots.
 """
-from rig.signals.spectra import SPECTROGRAM_CELLS, Spectrum, Spectrogram, PaperSpectra, magnitude_spectrum_db, psd, default_window_s, spectrogram_db, paper_spectra
-from rig.signals.lines import FrequencySteps, LineLevel, dominant_frequency, frequency_track, frequency_steps, spectral_peaks, line_level_db
-from rig.signals.events import StickStats, stick_phases, settling_time, longest_run
-from rig.signals.amplitudes import AmplitudeStats, envelope_slope, amplitude_range
-from rig.signals.sections import poincare_section, distinct_count, repeat_lag, map_multiplier
-from rig.signals._checks import UNIFORM_RTOL, validate_signal, sampling_rate, time_slice, decimate_for_plot, summary_dict
+from rig.signals._checks import (
+    UNIFORM_RTOL,
+    decimate_for_plot,
+    sampling_rate,
+    summary_dict,
+    time_slice,
+    validate_signal,
+)
+from rig.signals.amplitudes import AmplitudeStats, amplitude_range, envelope_slope
+from rig.signals.events import StickStats, longest_run, settling_time, stick_phases
+from rig.signals.lines import (
+    FrequencySteps,
+    LineLevel,
+    dominant_frequency,
+    frequency_steps,
+    frequency_track,
+    line_level_db,
+    spectral_peaks,
+)
+from rig.signals.sections import distinct_count, map_multiplier, poincare_section, repeat_lag
+from rig.signals.spectra import (
+    SPECTROGRAM_CELLS,
+    PaperSpectra,
+    Spectrogram,
+    Spectrum,
+    default_window_s,
+    magnitude_spectrum_db,
+    paper_spectra,
+    psd,
+    spectrogram_db,
+)
 
-__all__ = ['SPECTROGRAM_CELLS', 'Spectrum', 'Spectrogram', 'PaperSpectra', 'magnitude_spectrum_db', 'psd', 'default_window_s', 'spectrogram_db', 'paper_spectra', 'FrequencySteps', 'LineLevel', 'dominant_frequency', 'frequency_track', 'frequency_steps', 'spectral_peaks', 'line_level_db', 'StickStats', 'stick_phases', 'settling_time', 'longest_run', 'AmplitudeStats', 'envelope_slope', 'amplitude_range', 'poincare_section', 'distinct_count', 'repeat_lag', 'map_multiplier', 'UNIFORM_RTOL', 'validate_signal', 'sampling_rate', 'time_slice', 'decimate_for_plot', 'summary_dict']
+__all__ = [
+    'SPECTROGRAM_CELLS', 'Spectrum', 'Spectrogram', 'PaperSpectra', 'magnitude_spectrum_db', 'psd',
+    'default_window_s', 'spectrogram_db', 'paper_spectra', 'FrequencySteps', 'LineLevel',
+    'dominant_frequency', 'frequency_track', 'frequency_steps', 'spectral_peaks', 'line_level_db',
+    'StickStats', 'stick_phases', 'settling_time', 'longest_run', 'AmplitudeStats',
+    'envelope_slope', 'amplitude_range', 'poincare_section', 'distinct_count', 'repeat_lag',
+    'map_multiplier', 'UNIFORM_RTOL', 'validate_signal', 'sampling_rate', 'time_slice',
+    'decimate_for_plot', 'summary_dict',
+]

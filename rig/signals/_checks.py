@@ -7,7 +7,6 @@ import math
 
 import numpy as np
 
-
 #: Relative deviation of a time step from the mean step that still counts as uniform.
 UNIFORM_RTOL = 1e-3
 

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import signal as ssig
 
-from rig.signals._checks import validate_signal, sampling_rate
+from rig.signals._checks import sampling_rate, validate_signal
 from rig.signals.lines import dominant_frequency
 
 
@@ -97,7 +97,8 @@ def amplitude_range(t, y, period_s=None, f_min=None, f_max=None,
 
     Cycles are cut at local minima that lie at least ``min_separation`` dominant periods
     apart and stand out by at least ``min_prominence`` times the robust range (so that
-    ripple from a high-frequency forcing does not cut a cycle); a cycle's amplitude is half of (max - min) between two successive minima. For a
+    ripple from a high-frequency forcing does not cut a cycle); a cycle's amplitude is half of
+    (max - min) between two successive minima. For a
     sawtooth this is half the tooth height; the mean over cycles is the rig's reading of the
     paper's "average amplitude" (Fig. 5: 1.223 mm), the spread says how regular the range is.
 

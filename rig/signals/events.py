@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from rig.signals._checks import validate_signal, _runs
+from rig.signals._checks import _runs, validate_signal
 
 
 @dataclass(frozen=True)

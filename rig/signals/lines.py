@@ -9,8 +9,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import signal as ssig
 
-from rig.signals._checks import validate_signal, sampling_rate, _check_band, _band_mask, _full_chunks
-from rig.signals.spectra import Spectrum, Spectrogram, magnitude_spectrum_db
+from rig.signals._checks import _band_mask, _check_band, _full_chunks, sampling_rate, validate_signal
+from rig.signals.spectra import Spectrogram, Spectrum, magnitude_spectrum_db
 
 
 @dataclass(frozen=True)

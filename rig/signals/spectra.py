@@ -23,8 +23,7 @@ import numpy as np
 from scipy import fft as sfft
 from scipy import signal as ssig
 
-from rig.signals._checks import validate_signal, sampling_rate, _check_band, _segment_length
-
+from rig.signals._checks import _check_band, _segment_length, sampling_rate, validate_signal
 
 #: Spectrogram window for band ``f_max`` is ``SPECTROGRAM_CELLS / f_max`` seconds, so that
 #: the band is always covered by about this many frequency bins.

@@ -223,7 +223,7 @@ def critical_curves_blueprint() -> rrb.Blueprint:
 
 def record_critical_curves(rec, families: dict) -> None:
     """Every curve over one shared timeline, the grid index (its mapping in the notes)."""
-    for name, (axis, x, curves) in families.items():
+    for name, (_axis, _x, curves) in families.items():
         for label, mc in curves.items():
             ok = np.isfinite(mc)
             rec.send_columns(f"/{name}/{label.replace(' ', '')}",
