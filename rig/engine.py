@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from types import SimpleNamespace
 
 import exudyn as exu
+import numpy as np
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
 esym = exu.symbolic
@@ -75,6 +76,15 @@ def install_symbolic_generic_ode1_rhs(mbs, item, function, n: int) -> None:
     _install_vector_function(mbs, item, "rhsUserFunction", ("q",), function, n)
 
 
+class RunDiverged(RuntimeError):
+    """A run left its physical bounds or went non-finite; the message says when, where and
+    the likely cause."""
+
+
+class SolverFailed(RuntimeError):
+    """Exudyn's solver gave up (its own error message is quoted)."""
+
+
 @dataclass(frozen=True)
 class SolveStats:
     """Cost of one solve: wall time (s), steps, simulated time (s)."""
@@ -87,6 +97,13 @@ class SolveStats:
     def real_time_factor(self) -> float:
         """Simulated seconds per wall-clock second."""
         return self.simulated_s / self.wall_s if self.wall_s > 0 else float("inf")
+
+
+#: Sensors are written a hair more often than the sample period, so that float round-off of
+#: the accumulated write time can never put a sample one step late (measured: with exactly the
+#: period, h = 0.25 ms at 2000 Hz writes one step late at t = 70.72 s); :func:`samples`
+#: checks the grid.
+_WRITE_EARLY = 1e-9
 
 
 def quiet_settings(t_end: float, n_steps: int, write_period: float):
@@ -102,20 +119,146 @@ def quiet_settings(t_end: float, n_steps: int, write_period: float):
     ti.verboseMode = 0
     ti.explicit.computeEndOfStepAccelerations = False
     ss.solution.file.write = False
-    ss.solution.sensors.writePeriod = write_period
+    ss.solution.sensors.writePeriod = write_period * (1.0 - _WRITE_EARLY)
     ss.show.computationTime = False
     ss.show.statistics = False
     return ss
 
 
-def solve_explicit(mbs, t_end: float, h: float, write_period: float,
-                   solver=exu.DynamicSolverType.RK44) -> SolveStats:
-    """Integrate ``mbs`` with a fixed-step explicit solver, writing sensors every ``write_period``.
+_IMPLICIT = {"GeneralizedAlpha", "TrapezoidalIndex2"}
 
-    Console output and the solution file are switched off (:func:`quiet_settings`).
+
+def _solver_name(solver) -> str:
+    return solver if isinstance(solver, str) else str(solver).rsplit(".", 1)[-1]
+
+
+def solve(mbs, ss, solver="RK44", *, sample_period: float | None = None, check=None,
+          on_chunk=None, chunks: int = 40) -> SolveStats:
+    """Integrate ``mbs`` with the settings ``ss`` in chunks, checking its health between them.
+
+    Parameters
+    ----------
+    mbs : exudyn MainSystem
+        Assembled.
+    ss : SimulationSettings
+        From :func:`quiet_settings` (end time, steps, sensor period).
+    solver : str or DynamicSolverType
+        ``"RK44"``, ``"DOPRI5"``, ``"GeneralizedAlpha"``, ...
+    sample_period : float, optional
+        Sensor period (s) of a fixed-step solve: chunks then end one step before a sample,
+        so that the sample grid and every step are exactly those of an unchunked solve.
+    check : callable(t) -> str or None, optional
+        The rig's own health check after every chunk (a physical bound, say); a message
+        stops the run with :class:`RunDiverged`. Non-finite coordinates always stop it.
+    on_chunk : callable(t), optional
+        Called after every chunk with the simulated time reached (progress, live streaming).
+    chunks : int
+        About how many chunks (the finer, the sooner a divergence or Ctrl-C is noticed).
+        Implicit solvers run in one chunk: a restart re-initializes Exudyn's generalized-alpha
+        state (measured: a 1 % jump of the velocity at the restart of a LuGre pull test), so
+        their health is checked at the end only.
+
+    Raises
+    ------
+    RunDiverged, SolverFailed
+        With the time, the coordinate and the likely cause. Ctrl-C raises KeyboardInterrupt
+        at the end of the current chunk.
     """
-    ss = quiet_settings(t_end, int(round(t_end / h)), write_period)
-    exu.solver.solverCheckMemoryAllocationsThreshold = 1e9  # vector user functions allocate
+    name = _solver_name(solver)
+    ti = ss.timeIntegration
+    t_end, n_steps = float(ti.endTime), int(ti.numberOfSteps)
+    implicit = name in _IMPLICIT
+    chunks = 1 if implicit else max(1, int(chunks))
+    ti.solverType = getattr(exu.DynamicSolverType, name)
+    s = exu.MainSolverImplicitSecondOrder() if implicit else exu.MainSolverExplicit()
     t0 = time.perf_counter()
-    mbs.SolveDynamic(ss, solverType=solver)
-    return SolveStats(time.perf_counter() - t0, ss.timeIntegration.numberOfSteps, t_end)
+    s.InitializeSolver(mbs, ss)
+    for t_stop in _chunk_ends(t_end, n_steps, sample_period, chunks):
+        s.it.endTime = t_stop
+        ok = s.SolveSteps(mbs, ss)
+        t = float(s.it.currentTime)
+        if not ok:
+            raise SolverFailed(f"Exudyn's {name} solver stopped at t = {t:.6g} s: "
+                               f"{s.GetErrorString() or 'no reason given'}")
+        _check_finite(mbs, t)
+        msg = check(t) if check else None
+        if msg:
+            raise RunDiverged(f"run stopped at t = {t:.6g} s: {msg}")
+        if on_chunk:
+            on_chunk(t)
+    s.FinalizeSolver(mbs, ss)
+    return SolveStats(time.perf_counter() - t0, n_steps, t_end)
+
+
+def _chunk_ends(t_end: float, n_steps: int, sample_period, chunks: int) -> list[float]:
+    """The end time of each chunk, the last one ``t_end``.
+
+    For a fixed step h = t_end/n_steps and a sensor period of m steps, a chunk ends m - 1
+    steps before a sample, at the time Exudyn itself reaches there (h added step by step):
+    no step then differs from an unchunked solve, and the sample grid goes on unbroken
+    (measured: after a restart Exudyn's explicit solvers write m - 1 steps after the chunk's
+    end, then every m steps; :func:`samples` checks the grid).
+    """
+    if sample_period is None or chunks <= 1:
+        return [t_end * k / chunks for k in range(1, chunks)] + [t_end]
+    h = t_end / n_steps
+    m = max(1, int(round(sample_period / h)))
+    per = max(m, (n_steps // chunks) // m * m)   # steps per chunk, a multiple of m
+    ends, t, done = [], 0.0, 0
+    for stop in range(per - (m - 1), n_steps - 1, per):
+        t = float(np.add.accumulate(np.r_[t, np.full(stop - done, h)])[-1])
+        ends.append(t)
+        done = stop
+    return ends + [t_end]
+
+
+def _check_finite(mbs, t: float) -> None:
+    """Stop a run whose coordinates turned NaN or infinite, naming the node."""
+    sd = mbs.systemData
+    if all(np.all(np.isfinite(get())) for get in (sd.GetODE2Coordinates, sd.GetODE2Coordinates_t,
+                                                   sd.GetODE1Coordinates)):
+        return
+    for n in range(sd.NumberOfNodes()):
+        for kind in (exu.OutputVariableType.Coordinates, exu.OutputVariableType.Coordinates_t):
+            try:
+                v = np.atleast_1d(mbs.GetNodeOutput(n, kind))
+            except Exception:  # a node without this output (ground, ODE1 velocities)
+                continue
+            if not np.all(np.isfinite(v)):
+                i = int(np.argmax(~np.isfinite(v)))
+                what = "velocity" if kind == exu.OutputVariableType.Coordinates_t else "coordinate"
+                raise RunDiverged(f"run diverged at t = {t:.6g} s: {what} {i} of node "
+                                  f"'{mbs.GetNode(n)['name']}' is {v[i]} (a step too coarse for a "
+                                  "stiff part, or a parameter far outside its physical range)")
+    raise RunDiverged(f"run diverged at t = {t:.6g} s: a coordinate is not finite")
+
+
+def samples(mbs, sensor, sample_period: float, t_end: float, h: float | None = None):
+    """The stored values of ``sensor`` on the exact grid ``k * sample_period`` (s).
+
+    Returns ``(time_s, values)`` with ``time_s = k * sample_period`` (not Exudyn's
+    accumulated write time) and ``values`` of shape (n, columns). Rows written between
+    samples (the end of a chunk) and repeated rows are dropped; a missing or misplaced
+    sample raises :class:`SolverFailed` (never a silently shifted series).
+    """
+    data = np.asarray(mbs.GetSensorStoredData(sensor))
+    n = int(round(t_end / sample_period)) + 1
+    tol = 0.5 * (h if h else sample_period * 1e-3)
+    k = np.rint(data[:, 0] / sample_period)
+    on_grid = np.abs(data[:, 0] - k * sample_period) <= tol
+    k, rows = k[on_grid].astype(np.int64), data[on_grid, 1:]
+    keep = np.concatenate([[True], np.diff(k) > 0]) if len(k) else np.zeros(0, bool)
+    k, rows = k[keep], rows[keep]
+    if len(k) != n or (n and (k[0] != 0 or k[-1] != n - 1)):
+        missing = sorted(set(range(n)) - set(k.tolist()))[:3]
+        raise SolverFailed(f"sensor {sensor}: {len(k)} samples on the {sample_period:g} s grid, "
+                           f"expected {n} (first missing at t = {[m * sample_period for m in missing]} s)")
+    return k * sample_period, rows
+
+
+def solve_explicit(mbs, t_end: float, h: float, write_period: float,
+                   solver=exu.DynamicSolverType.RK44, check=None, on_chunk=None) -> SolveStats:
+    """Integrate ``mbs`` with a fixed-step explicit solver, writing sensors every
+    ``write_period`` (a multiple of h), in health-checked chunks (:func:`solve`)."""
+    ss = quiet_settings(t_end, int(round(t_end / h)), write_period)
+    return solve(mbs, ss, solver, sample_period=write_period, check=check, on_chunk=on_chunk)
