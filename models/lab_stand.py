@@ -251,6 +251,31 @@ def pulley_speed_deg_s(p) -> float:
     return p["omega_p"]
 
 
+def stiff_rates(p, full: bool) -> dict[str, float]:
+    """The fastest rate (1/s) of each stiff part of the stand, for the step check.
+
+    Oscillating parts give their natural frequency sqrt(k/m) (rad/s), damping-like parts
+    their c/m; the friction law's creep branch acts as a damper of slope
+    ``dF/dV = mu0 alpha (1 + beta) N`` at V = 0 (N: the weight plus the imbalance force).
+    A fixed explicit step h is stable and accurate only if every rate times h stays well
+    inside RK4's stability region (``rig.engine.choose_step``).
+    """
+    M, J = p["m"] + p["m_s"], pendulum_inertia(p)
+    n_max = M * p["g"] + p["m_u"] * p["r_un"] * p["omega_un"] ** 2
+    creep = p["mu0"] * p["alpha"] * (1.0 + p["beta"]) * n_max
+    rates = {"k_by": math.sqrt(p["k_by"] / M), "c_by": p["c_by"] / M,
+             "alpha": creep / M,
+             "k1": math.sqrt((p["k1"] + p["k2"] + p["k3"]) / M),
+             "d_un": p["d_un"] / p["J_u"]}
+    if p["m_a"] > 0.0:
+        rates["k2"] = math.sqrt((p["k2"] + p["k3"]) * p["r"] ** 2 / J)
+        rates["c1"] = (p["c1"] + p["c2"]) * p["r"] ** 2 / J
+    if full:
+        rates["d_m"] = (p["d_m"] + p["b_m"]) / p["J_m"]
+        rates["J_m"] = creep * p["r_bp"] ** 2 / p["J_m"]   # the friction feedback on the pulley
+    return rates
+
+
 def pendulum_inertia(p) -> float:
     """J about the pivot (kg m^2) by the paper's formula of sec. 2.2 from a, b, m_a."""
     return angle_bar_inertia(p["a"], p["b"], p["m_a"]).J

@@ -95,6 +95,8 @@ def _cmd_run(args) -> int:
             print(f"[{i}/{len(setups)}] {exp.name}: {exp.title}", file=sys.stderr, flush=True)
             outcome = experiments.run_experiment(setup, args.out, quick=args.quick)
             done.append(exp.name)
+            for note in outcome.summary.get("notes", []):
+                print(f"    note: {note}", file=sys.stderr)
             print(f"    wrote {outcome.folder}/ in {outcome.summary['wall_time_s']:.1f} s", file=sys.stderr)
     except KeyboardInterrupt:
         print(f"\ninterrupted; finished and kept: {', '.join(done) or 'none'}", file=sys.stderr)
@@ -165,10 +167,16 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    """Entry point of the ``rig`` command."""
+    """Entry point of the ``rig`` command: 0 done, 2 bad input (nothing ran), 3 a run that
+    started but failed (diverged, solver stopped; the message says when and why), 130 Ctrl-C."""
+    from rig.engine import RunFailed
+
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
     except ParameterError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    except RunFailed as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 3

@@ -6,6 +6,7 @@ C++ (docs/engine_notes.md section 1: 2-3x faster than Python user functions). Th
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 from types import SimpleNamespace
@@ -76,13 +77,19 @@ def install_symbolic_generic_ode1_rhs(mbs, item, function, n: int) -> None:
     _install_vector_function(mbs, item, "rhsUserFunction", ("q",), function, n)
 
 
-class RunDiverged(RuntimeError):
+class RunFailed(RuntimeError):
+    """A run that started could not finish right; the message says when, where and why
+    (``rig`` exits with 3)."""
+
+
+class RunDiverged(RunFailed):
     """A run left its physical bounds or went non-finite; the message says when, where and
     the likely cause."""
 
 
-class SolverFailed(RuntimeError):
-    """Exudyn's solver gave up (its own error message is quoted)."""
+class SolverFailed(RunFailed):
+    """Exudyn's solver gave up (its own error message is quoted), or its output is not what
+    was asked for."""
 
 
 @dataclass(frozen=True)
@@ -123,6 +130,56 @@ def quiet_settings(t_end: float, n_steps: int, write_period: float):
     ss.show.computationTime = False
     ss.show.statistics = False
     return ss
+
+
+#: Largest rate x step of a stiff part for a fixed-step RK4 solve: a third of RK4's stability
+#: boundary (2.79 on the negative real axis, 2.83 on the imaginary axis), so that the fastest
+#: part is resolved and not merely kept bounded (at 1.0 RK4 loses 0.6 % of an oscillation's
+#: amplitude per step and misses a decay by 2 %).
+RK4_RATE_STEP = 1.0
+
+
+def choose_step(rates: dict, h: float, period: float, h_is_default: bool,
+                what: dict | None = None, h_min: float = 0.0) -> tuple[float, str]:
+    """Check a fixed RK4 step ``h`` (s) against the rates (1/s) of the stiff parts.
+
+    Parameters
+    ----------
+    rates : dict of str to float
+        The fastest rate of each stiff part, keyed by the parameter that sets it.
+    h : float
+        The step asked for (s); it must divide ``period``.
+    period : float
+        The sensor period (s): a chosen step is ``period / n`` for a whole n.
+    h_is_default : bool
+        The user left h at its default: a step too coarse is then replaced by the largest
+        one that passes (and said so); a step the user set is refused instead.
+    what : dict, optional
+        A readable name of each part, for the message.
+    h_min : float
+        The smallest step allowed (s): a part that needs less is refused as absurd.
+
+    Returns
+    -------
+    (h, note) : the step to use (s) and a note ("" when h passes as it is).
+    """
+    name, rate = max(rates.items(), key=lambda kv: kv[1])
+    if rate * h <= RK4_RATE_STEP:
+        return h, ""
+    need = RK4_RATE_STEP / rate
+    n = math.ceil(period / need - 1e-9)
+    chosen = period / n
+    part = (what or {}).get(name, name)
+    from models.parameters import ParameterError
+    if chosen < h_min:
+        raise ParameterError(f"no step down to {h_min:g} s resolves the {part} (rate {rate:.4g} 1/s, set by "
+                             f"'{name}', needs h <= {need:.3g} s): a parameter is far outside its physical range")
+    why = (f"the {part} (rate {rate:.4g} 1/s, set by '{name}') needs h <= {need:.3g} s for RK4 "
+           f"(rate x h <= {RK4_RATE_STEP:g}); h = {h:g} s gives {rate * h:.3g}")
+    if not h_is_default:
+        raise ParameterError(f"h = {h:g} s is too coarse: {why}; use h = {chosen:.6g} s "
+                             f"(the sensor period / {n})")
+    return chosen, f"h = {chosen:.6g} s chosen by the step check: {why}"
 
 
 _IMPLICIT = {"GeneralizedAlpha", "TrapezoidalIndex2"}

@@ -19,9 +19,28 @@ from models.options import Options
 from models.parameters import ParameterError, ParameterSet
 
 
+class StderrProgress:
+    """Progress on stderr: one line rewritten in place on a terminal, else a line per tenth."""
+
+    def __init__(self):
+        self._last = -1.0
+
+    def __call__(self, fraction: float, message: str = "") -> None:
+        line = f"  [{100 * fraction:5.1f}%] {message}"
+        if sys.stderr.isatty():
+            end = "\n" if fraction >= 1.0 else ""
+            print(f"\r\033[K{line}", end=end, file=sys.stderr, flush=True)
+        elif fraction >= 1.0 or abs(fraction - self._last) >= 0.1:
+            print(line, file=sys.stderr, flush=True)
+            self._last = fraction
+
+
 def progress_to_stderr(fraction: float, message: str = "") -> None:
-    """Default progress report: one line per call on stderr."""
-    print(f"  [{100 * fraction:5.1f}%] {message}", file=sys.stderr, flush=True)
+    """Default progress report (see :class:`StderrProgress`)."""
+    _STDERR_PROGRESS(fraction, message)
+
+
+_STDERR_PROGRESS = StderrProgress()
 
 
 @dataclass

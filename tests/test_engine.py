@@ -5,8 +5,14 @@ import math
 import exudyn as exu
 import numpy as np
 import pytest
-from exudyn.itemInterface import (CoordinateSpringDamper, MarkerNodeCoordinate, Node1D, NodePointGround,
-                                  ObjectMass1D, SensorNode)
+from exudyn.itemInterface import (
+    CoordinateSpringDamper,
+    MarkerNodeCoordinate,
+    Node1D,
+    NodePointGround,
+    ObjectMass1D,
+    SensorNode,
+)
 
 from rig import engine
 
@@ -19,10 +25,10 @@ def oscillator(stiffness=(2 * math.pi) ** 2, x0=1.0, v0=0.0):
                            name="mass"))
     mbs.AddObject(ObjectMass1D(nodeNumber=n, mass=1.0))
     g = mbs.AddNode(NodePointGround())
-    mbs.AddObject(CoordinateSpringDamper(markerNumbers=[mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=g, coordinate=0)),
-                                                        mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n, coordinate=0))],
-                                         stiffness=stiffness))
-    s = mbs.AddSensor(SensorNode(nodeNumber=n, storeInternal=True, outputVariableType=exu.OutputVariableType.Coordinates))
+    ends = [mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=k, coordinate=0)) for k in (g, n)]
+    mbs.AddObject(CoordinateSpringDamper(markerNumbers=ends, stiffness=stiffness))
+    s = mbs.AddSensor(SensorNode(nodeNumber=n, storeInternal=True,
+                                 outputVariableType=exu.OutputVariableType.Coordinates))
     mbs.Assemble()
     return sc, mbs, s
 

@@ -96,10 +96,33 @@ def test_step_must_divide_sensor_period():
 
 
 def test_full_model_step_must_resolve_the_drive():
-    p = machine_driven_chain_table1().updated(J_m=1e-3)   # tau = 0.2 ms < 2 h
-    rl.simulate(p, SIMPLIFIED, 0.05)                     # no drive dynamics: accepted
-    with pytest.raises(ParameterError, match="too coarse for the drive's time constant"):
-        rl.simulate(p, FULL, 0.05)
+    p = machine_driven_chain_table1().updated(J_m=1e-3)   # drive rate (d_m + b_m)/J_m = 5000 1/s
+    assert rl.simulate(p, SIMPLIFIED, 0.05).params["h"] == 2.5e-4   # no drive dynamics: as it is
+    run = rl.simulate(p, FULL, 0.05)                     # h left at its default: a finer one chosen
+    assert run.params["h"] == 5e-4 / 3 and "'d_m'" in run.notes[0]
+    assert run.params.parameter("h").source.startswith("h = 0.000166667 s chosen by the step check")
+    with pytest.raises(ParameterError, match=r"too coarse: the drive motor .*'d_m'.*use h = 3.84615e-05 s"):
+        rl.simulate(p.updated(J_m=2e-4, h=1.25e-4), FULL, 0.05)   # a step the user set: refused
+
+
+def test_a_step_the_creep_branch_makes_unstable_is_refused():
+    """alpha = 2000 (a sharper eq. 9) at the user's h = 0.125 ms: the creep branch's rate x h is 2.1."""
+    p = machine_driven_chain_table1().updated(alpha=2000.0)
+    with pytest.raises(ParameterError, match=r"creep branch of eq. \(9\).*'alpha'"):
+        rl.simulate(p.updated(h=1.25e-4), duration=0.05)
+    assert rl.simulate(p, duration=0.05).params["h"] <= 1.0 / 16670.0   # default h: a finer one
+
+
+def test_no_step_resolves_an_absurd_part():
+    with pytest.raises(ParameterError, match=r"no step down to 1e-06 s resolves the creep branch"):
+        rl.simulate(machine_driven_chain_table1().updated(r_un=0.05, omega_un=2000.0), duration=0.05)
+
+
+def test_a_run_that_leaves_its_physical_range_stops_and_says_when_and_where():
+    from rig.engine import RunDiverged
+    p = machine_driven_chain_table1().updated(Q=5.0)   # 80 times Table 1's torque: the pendulum swings over
+    with pytest.raises(RunDiverged, match=r"t = .* s: the pendulum angle is .* \(bound 1.5708\)"):
+        rl.simulate(p, duration=1.0)
 
 
 def test_laser_errors_have_the_papers_size():

@@ -45,7 +45,7 @@ def test_pull_test_matches_reference_canudas():
     assert np.max(np.abs(res["z_m"] - z)) < 2e-2 * CANUDAS.z_bound()
     xd = res["x_dot_m_s"]
     assert xd.max() > 0.15 and np.mean(np.abs(xd) < 1e-3) > 0.2   # it does stick-slip
-    assert isinstance(res, Run) and res.rig == "lugre" and res.stats.steps == 60001
+    assert isinstance(res, Run) and res.rig == "lugre" and res.stats.steps == 60000  # 12 s / 0.2 ms
 
 
 def test_shaft_matches_reference_nbr():
@@ -86,7 +86,7 @@ def test_imposed_velocity_reaches_eq5_and_z_is_exudyn_coordinate():
     res = simulate_model(NBR, Oscillator(1.0, 0.0, 0.0), Drive("velocity", v_mean=0.2), 2e-4,
                          dt_out=1e-7, h=2.5e-8)
     assert res["friction_force_N"][-1] == pytest.approx(float(NBR.steady_force(0.2)), rel=1e-5)
-    assert res.context["solver_info"]["stored_rows"] == len(res.time_s)   # z from an Exudyn sensor
+    assert res.context["solver_info"]["step_s"] == 2.5e-8 and len(res.time_s) == 2001   # z from an Exudyn sensor
 
 
 def test_static_stribeck_variant_runs_and_agrees_with_lugre():

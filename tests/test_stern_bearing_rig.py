@@ -9,6 +9,7 @@ from models import stern_bearing as sb
 from models.kbm_averaging import kbm_amplitudes
 from models.parameters import ParameterError
 from models.stern_bearing_ref import simulate as reference
+from rig.engine import RunDiverged
 from rig.experiments import get
 from rig.experiments import run as run_experiment
 from rig.run import Run
@@ -108,13 +109,20 @@ def test_bad_input_is_a_parameter_error():
         rig_sb.simulate(sb.amplitude_parameters(), duration=1.0)
 
 
-#: m = 10 g with h = 5 ms: RK4 is unstable (h omega ~ 9 > 2.8), the state overflows
-DIVERGING = {"m": 1e-5, "h": 5e-3, "sample_period": 0.01}
+#: m = 10 g with h = 5 ms: RK4 is unstable (h omega ~ 9 > 2.8): refused before the run
+TOO_COARSE = {"m": 1e-5, "h": 5e-3, "sample_period": 0.01}
+
+
+def test_a_step_too_coarse_for_the_springs_is_refused():
+    with pytest.raises(ParameterError, match=r"h = 0.005 s is too coarse: the dampers .*set by .c1."):
+        rig_sb.simulate(STICK_SLIP.updated(TOO_COARSE), duration=20.0)
 
 
 def test_diverged_run_stops_and_says_when():
-    with pytest.raises(rig_sb.DivergedError, match=r"diverged at t = [0-9.]+ s.*smaller step h"):
-        rig_sb.simulate(STICK_SLIP.updated(DIVERGING), duration=20.0)
+    """A stiff rubber (k_nl = 1e6 N/m^3) pressed 1 m: the contact stiffens far beyond what the
+    step check saw at the equilibrium, RK4 blows up, the run stops at once and says when."""
+    with pytest.raises(RunDiverged, match=r"t = [0-9.]+ s: the slider left its range.*smaller step h"):
+        rig_sb.simulate(STICK_SLIP.updated(k_nl=1e6), duration=20.0, release=(0.0, 1.0))
 
 
 def test_run_saves_and_loads(tmp_path):
@@ -176,8 +184,8 @@ def test_interrupted_sweep_resumes_from_checkpoint(tmp_path):
 def test_failed_and_diverged_points_fail_and_are_retried(tmp_path):
     """A diverged point is a failed point (not 'stable'); the next run retries only it."""
     req = studies.RunRequest(SWEEP_BASE, rig_sb.default_options(), cache=tmp_path, **QUIET)
-    points = [{"mu": 0.2}, DIVERGING]
-    with pytest.raises(studies.SweepFailed, match="1 of 2 points failed.*DivergedError"), \
+    points = [{"mu": 0.2}, TOO_COARSE]
+    with pytest.raises(studies.SweepFailed, match="1 of 2 points failed.*too coarse"), \
             studies._checkpoint(req, "test", {"n": 1}) as path:
         studies._sweep(points, SWEEP_BASE, 20.0, path, req, "test sweep")
     records = read_checkpoint(path)

@@ -56,7 +56,7 @@ from models.angle_bar import angle_bar_inertia
 from models.numerics import NUMPY
 from models.options import Options
 from models.parameters import ParameterError, ParameterSet
-from rig.engine import ESYM, install_symbolic_generic_ode2_force, new_system, solve_explicit
+from rig.engine import ESYM, choose_step, install_symbolic_generic_ode2_force, new_system, samples, solve_explicit
 from rig.run import Run
 from rig.study import check_duration
 
@@ -242,60 +242,95 @@ def interaction_force(p, programs, full: bool, xp=ESYM):
 # --- runs -----------------------------------------------------------------------------------
 
 def simulate(params: ParameterSet, options: Options | None = None, duration: float = 10.0, *,
-             programs: ls.Programs | None = None, state0=None, seed: int = 0) -> Run:
+             programs: ls.Programs | None = None, state0=None, seed: int = 0, progress=None) -> Run:
     """Build and run the stand for ``duration`` s; return the sensor signals as a :class:`Run`.
 
     Parameters and options as in :func:`build`. Sensors are sampled at
-    ``params['sensor_rate']`` (Hz). The signals (SI units, named with them) are the block's
-    motion ``block_x_m``, ``block_y_m``, ``block_vx_m_s``, ``block_vy_m_s``; the belt speed
-    ``belt_speed_m_s`` and ``v_rel_m_s``; the contact's ``normal_force_N`` and
-    ``friction_force_N``; the rotor's ``rotor_angle_rad`` and ``rotor_speed_rad_s``; with the
-    pendulum ``pendulum_y1_m``, ``pendulum_y1_t_m_s`` and the arm end ``arm_x_m``; and the
-    laser readings ``laser_block_m`` (``laser_arm_m``), exact with ``noise = off``, with the
-    errors of sec. 4 with ``noise = laser`` (``seed`` draws the noise).
+    ``params['sensor_rate']`` (Hz) on the exact grid k / sensor_rate. The signals (SI units,
+    named with them) are the block's motion ``block_x_m``, ``block_y_m``, ``block_vx_m_s``,
+    ``block_vy_m_s``; the belt speed ``belt_speed_m_s`` and ``v_rel_m_s``; the contact's
+    ``normal_force_N`` and ``friction_force_N``; the rotor's ``rotor_angle_rad`` and
+    ``rotor_speed_rad_s``; with the pendulum ``pendulum_y1_m``, ``pendulum_y1_t_m_s`` and the
+    arm end ``arm_x_m``; and the laser readings ``laser_block_m`` (``laser_arm_m``), exact
+    with ``noise = off``, with the errors of sec. 4 with ``noise = laser`` (``seed`` draws the
+    noise). ``progress(fraction)`` is called as the solve advances.
+
+    The step h is checked against the stiff parts (:func:`models.lab_stand.stiff_rates`): a
+    step the user set too coarse is refused with the step needed; the default step is
+    replaced by one that passes, and the run's notes say so. A run that leaves its physical
+    range (:data:`BOUNDS`) stops with :class:`rig.engine.RunDiverged`.
 
     >>> from models.lab_stand import machine_driven_chain_table1
     >>> run = simulate(machine_driven_chain_table1(), duration=0.5)
-    >>> run.rig, len(run.time_s), round(run.duration_s, 9)
+    >>> run.rig, len(run.time_s), run.duration_s
     ('lab-stand', 1001, 0.5)
     """
     check_duration(duration)
     options = ls.lab_stand_options() if options is None else options
+    params, note = _checked_step(params, options)
     rate = params["sensor_rate"]
-    check_step(params, options)
     model = build(params, options, programs, state0)
-    stats = solve_explicit(model.mbs, duration, params["h"], 1.0 / rate)
-    t, signals = _signals(model, seed)
+    on_chunk = (lambda t: progress(t / duration)) if progress else None
+    stats = solve_explicit(model.mbs, duration, params["h"], 1.0 / rate, check=_bounds(model), on_chunk=on_chunk)
+    t, signals = _signals(model, duration, seed)
     title = (f"lab stand, {options['model']} model, belt {options['belt']}, "
              f"{duration:g} s")
-    return Run("lab-stand", t, signals, params, options, stats, title)
+    return Run("lab-stand", t, signals, params, options, stats, title, notes=[note] if note else [])
 
 
-def check_step(p: ParameterSet, options: Options) -> None:
-    """The step h must divide the sensor period (or the 2000 Hz grid is not exact) and, in
-    the full model, resolve the drive's time constant J_m / (d_m + b_m) (RK4 accuracy)."""
+#: Where a run of the stand has left physics (m, m, rad): the block's x and y, the pendulum's
+#: angle. The block moves millimetres and sits micrometres deep in the base.
+BOUNDS = {"block x": 0.5, "block y": 0.05, "pendulum angle": math.pi / 2}
+
+_PARTS = {"k_by": "soft base", "c_by": "soft base's damping", "alpha": "creep branch of eq. (9)",
+          "k1": "block springs", "d_un": "exciter motor", "k2": "pendulum springs",
+          "c1": "pendulum damping", "d_m": "drive motor", "J_m": "friction feedback on the drive"}
+
+
+def _checked_step(p: ParameterSet, options: Options) -> tuple[ParameterSet, str]:
+    """``p`` with a step that divides the sensor period and resolves every stiff part."""
     h, rate = p["h"], p["sensor_rate"]
-    tau = p["J_m"] / (p["d_m"] + p["b_m"])
-    if options["model"] == "full" and h > 0.5 * tau:
-        raise ParameterError(f"h = {h:g} s is too coarse for the drive's time constant J_m/(d_m+b_m) = "
-                             f"{tau:.3g} s: use h <= {0.5 * tau:.3g} s")
     steps = 1.0 / (rate * h)
     if abs(steps - round(steps)) > 1e-9 * steps or round(steps) < 1:
         raise ParameterError(f"h = {h:g} s must divide the sensor period 1/sensor_rate = {1 / rate:g} s "
                              f"(e.g. h = {1 / rate / max(1, math.ceil(steps)):g} s)")
+    default = ls.machine_driven_chain_table1().parameter("h")
+    rates = ls.stiff_rates(p, options["model"] == "full")
+    h_new, note = choose_step(rates, h, 1.0 / rate, p.parameter("h").source == default.source, _PARTS,
+                              h_min=p.parameter("h").low)
+    return (p.updated(h=h_new, source=note) if note else p), note
 
 
-def _column(mbs, sensor, col=1):
-    return mbs.GetSensorStoredData(sensor)[:, col]
+def _bounds(model: LabStandModel):
+    """The health check of a run: the block and the pendulum within :data:`BOUNDS`."""
+    mbs, nodes = model.mbs, model.nodes
+    rates = ls.stiff_rates(model.params, model.full)
+    fastest = max(rates, key=rates.get)
+    hint = (f"the fastest part is the {_PARTS.get(fastest, fastest)} ('{fastest}': rate x h = "
+            f"{rates[fastest] * model.params['h']:.2f}); check the parameters far from Table 1")
+
+    def check(t):
+        x, y, _ = mbs.GetNodeOutput(nodes["block"], OVT.Coordinates)
+        values = {"block x": x, "block y": y}
+        if "pendulum" in nodes:
+            values["pendulum angle"] = mbs.GetNodeOutput(nodes["pendulum"], OVT.Coordinates)
+        for name, v in values.items():
+            if abs(v) > BOUNDS[name]:
+                return f"the {name} is {v:.4g} (bound {BOUNDS[name]:g}); {hint}"
+        return None
+
+    return check
 
 
-def _signals(model: LabStandModel, seed):
+def _signals(model: LabStandModel, duration: float, seed):
     mbs, sens, p = model.mbs, model.sensors, model.params
-    t = mbs.GetSensorStoredData(sens["block"])[:, 0]
-    x, y = _column(mbs, sens["block"], 1), _column(mbs, sens["block"], 2)
-    xt, yt = _column(mbs, sens["block_t"], 1), _column(mbs, sens["block_t"], 2)
-    th, wu = _column(mbs, sens["rotor"]), _column(mbs, sens["rotor_t"])
-    v_b = p["r_bp"] * _column(mbs, sens["pulley_t"]) if model.full else model.programs.belt(t, NUMPY) + 0 * t
+    period, h = 1.0 / p["sensor_rate"], p["h"]
+    t, data = None, {}
+    for name, sensor in sens.items():
+        t, data[name] = samples(mbs, sensor, period, duration, h)
+    (x, y), (xt, yt) = data["block"][:, :2].T, data["block_t"][:, :2].T
+    th, wu = data["rotor"][:, 0], data["rotor_t"][:, 0]
+    v_b = p["r_bp"] * data["pulley_t"][:, 0] if model.full else model.programs.belt(t, NUMPY) + 0 * t
     contact = ls.BaseContact.of(p)
     normal = contact.normal_force(y, yt)
     friction = contact.friction_force(xt - v_b, normal)
@@ -304,9 +339,9 @@ def _signals(model: LabStandModel, seed):
            "friction_force_N": friction, "rotor_angle_rad": th, "rotor_speed_rad_s": wu}
     if "pendulum" in model.nodes:
         r = p["r"]
-        sig["pendulum_y1_m"] = -r * _column(mbs, sens["pendulum"])
-        sig["pendulum_y1_t_m_s"] = -r * _column(mbs, sens["pendulum_t"])
-        sig["arm_x_m"] = _column(mbs, sens["arm"], 1) - (model.geometry.pivot[0] + model.geometry.arm_T1[0])
+        sig["pendulum_y1_m"] = -r * data["pendulum"][:, 0]
+        sig["pendulum_y1_t_m_s"] = -r * data["pendulum_t"][:, 0]
+        sig["arm_x_m"] = data["arm"][:, 0] - (model.geometry.pivot[0] + model.geometry.arm_T1[0])
     noisy = model.options["noise"] == "laser"
     sig["laser_block_m"] = _laser(x, noisy, seed)
     if "arm_x_m" in sig:

@@ -21,9 +21,7 @@ Two levels, one result (:class:`rig.run.Run`):
 """
 from __future__ import annotations
 
-import contextlib
 import math
-import time
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -43,7 +41,7 @@ from models.lugre_oscillator import (
 )
 from models.options import Option, Options
 from models.parameters import Parameter, ParameterError, ParameterSet
-from rig.engine import SolveStats
+from rig.engine import SolverFailed, SolveStats, samples, solve
 from rig.lugre.parameters import RUN_SET
 from rig.run import Run
 
@@ -205,7 +203,6 @@ def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
     params, options : optional
         What the run records as its parameters and options (default: the models' own values).
     """
-    import exudyn as exu
 
     if solver not in SOLVERS:
         raise ParameterError(f"solver {solver!r} is not one of: {', '.join(SOLVERS)}")
@@ -219,48 +216,29 @@ def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
     h = dt_out / math.ceil(dt_out / h - 1e-9)
     system = build_model(friction, body, drive, z0)
     ss = _settings(solver, duration, h, dt_out, rtol)
-    t0 = time.perf_counter()
-    with _no_allocation_hint():
-        ok = exu.SolveDynamic(system.mbs, ss, solverType=getattr(exu.DynamicSolverType, solver))
-    wall = time.perf_counter() - t0
-    data = system.mbs.GetSensorStoredData(system.sensor)
-    _check_solution(ok, data, solver, duration)
-    t = np.arange(0.0, duration + 0.5 * dt_out, dt_out)
-    y = np.vstack([np.interp(t, data[:, 0], data[:, i + 1]) for i in range(data.shape[1] - 1)])
-    steps = int(system.mbs.sys["dynamicSolver"].it.currentStepIndex)
-    info = {"solver": solver, "step_s": h if solver != "DOPRI5" else None,
-            "rtol": rtol if solver == "DOPRI5" else None, "stored_rows": int(len(data))}
+    fixed = solver != "DOPRI5"
+    stats = solve(system.mbs, ss, solver, sample_period=dt_out if fixed else None)
+    if fixed:  # on the exact output grid, checked
+        t, values = samples(system.mbs, system.sensor, dt_out, duration, h)
+        y = values.T
+    else:      # adaptive steps: interpolated onto the output grid
+        data = system.mbs.GetSensorStoredData(system.sensor)
+        _check_solution(data, solver, duration)
+        t = np.arange(0.0, duration + 0.5 * dt_out, dt_out)
+        y = np.vstack([np.interp(t, data[:, 0], data[:, i + 1]) for i in range(data.shape[1] - 1)])
+    info = {"solver": solver, "step_s": h if fixed else None, "rtol": None if fixed else rtol}
     options = options or _model_options(friction, body, drive, OPTIONS[2], solver)
-    return _run(t, y, friction, body, drive, SolveStats(wall, steps, duration),
+    return _run(t, y, friction, body, drive, stats,
                 f"Exudyn {solver}", info, params, options)
 
 
-@contextlib.contextmanager
-def _no_allocation_hint():
-    """Exudyn hints that vector user functions allocate memory in every step
-    (docs/engine_notes.md); the symbolic right-hand side does, by design. Silence the hint
-    for this solve only, leaving Exudyn's settings as they were."""
-    import exudyn.solver as solver_module
-
-    was = solver_module.solverCheckMemoryAllocationsThreshold
-    solver_module.solverCheckMemoryAllocationsThreshold = math.inf
-    try:
-        yield
-    finally:
-        solver_module.solverCheckMemoryAllocationsThreshold = was
-
-
-def _check_solution(ok: bool, data, solver: str, duration: float) -> None:
-    """Raise, saying when and why, if the solve failed or diverged (no silent wrong run)."""
-    finite = np.all(np.isfinite(data), axis=1)
-    if ok and finite.all() and len(data) and data[-1, 0] >= duration * (1 - 1e-9):
+def _check_solution(data, solver: str, duration: float) -> None:
+    """Raise, saying when and why, if an adaptive solve stopped short (no silent wrong run)."""
+    if len(data) and data[-1, 0] >= duration * (1 - 1e-9):
         return
-    bad = int(np.argmin(finite)) if not finite.all() else len(data) - 1
-    t_bad = float(data[bad, 0]) if len(data) else 0.0
-    why = "non-finite state" if not finite.all() else "the solver stopped"
-    raise RuntimeError(f"Exudyn {solver} failed at t = {t_bad:.6g} s of {duration:g} s ({why}); "
-                       f"last finite state {data[max(bad - 1, 0), 1:].tolist() if len(data) else []}: "
-                       "reduce the step h or the output period dt_out")
+    t_bad = float(data[-1, 0]) if len(data) else 0.0
+    raise SolverFailed(f"Exudyn {solver} stopped at t = {t_bad:.6g} s of {duration:g} s: "
+                       "reduce the tolerance or the output period dt_out")
 
 
 def solve_scipy(friction, body: Oscillator, drive: Drive, duration: float,

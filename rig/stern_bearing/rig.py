@@ -35,9 +35,8 @@ RELAX_STEPS = 5.0     # tau = RELAX_STEPS * h: stable for RK4 (h / tau = 0.2)
 SOLVER = "explicit RK44, fixed step"
 
 
-class DivergedError(ParameterError):
-    """The run left the finite numbers (the message says when): the parameters or the step h
-    take it beyond what the rig integrates."""
+#: Where a run has left physics (m): the slider moves centimetres to metres.
+BOUND_M = 100.0
 
 
 # --- parameters ---------------------------------------------------------------------------------
@@ -105,6 +104,8 @@ class Model:
         ``pos`` (x, y), ``vel`` (x', y'), ``normal`` (contact force) sensor numbers.
     stick_band_m_s, relax_time_s : float
         The switch model's band half-width (m/s) and relaxation time (s).
+    node : int
+        The slider's node (x, y).
     """
 
     sc: object
@@ -112,6 +113,7 @@ class Model:
     sensors: dict
     stick_band_m_s: float
     relax_time_s: float
+    node: int
 
 
 def build(params: ParameterSet, options: Options | None, state0) -> Model:
@@ -178,7 +180,7 @@ def build(params: ParameterSet, options: Options | None, state0) -> Model:
                "normal": mbs.AddSensor(ei.SensorObject(objectNumber=cr, storeInternal=True,
                                                        outputVariableType=out.Force))}
     mbs.Assemble()
-    return Model(sc, mbs, sensors, eta, tau)
+    return Model(sc, mbs, sensors, eta, tau, node)
 
 
 # --- simulating ----------------------------------------------------------------------------------
@@ -210,9 +212,14 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     Raises
     ------
     ParameterError
-        Bad parameters or duration; :class:`DivergedError` if the state turns non-finite.
+        Bad parameters or duration, or a step h too coarse for the springs
+        (:func:`rig.engine.choose_step`).
+    rig.engine.RunDiverged
+        If the state turns non-finite or leaves |x|, |y| <= :data:`BOUND_M` (says when).
     """
-    from rig.engine import solve_explicit
+    import exudyn as exu
+
+    from rig.engine import choose_step, samples, solve_explicit
     from rig.study import check_duration
 
     if options is not None and not isinstance(options, Options):
@@ -224,20 +231,28 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     eq = sb.equilibrium(**sb.params_args(params, sb.equilibrium))
     xe, ye = float(eq.x), float(eq.y)
     z0 = start if start is not None else (xe + release[0], ye + release[1], 0.0, 0.0)
-    model = build(params, options, z0)
     h, period = params["h"], params["sample_period"]
-    stats = solve_explicit(model.mbs, float(duration), h, period)
-    pos, vel, nf = (model.mbs.GetSensorStoredData(model.sensors[k]) for k in ("pos", "vel", "normal"))
-    # the sensor store may repeat the last instant; keep one sample per sensor period
-    keep = np.concatenate([[True], np.diff(pos[:, 0]) > 0.5 * period])
-    pos, vel, nf = pos[keep], vel[keep], nf[keep]
-    t, x, y, vx, vy = pos[:, 0], pos[:, 1], pos[:, 2], vel[:, 1], vel[:, 2]
-    _check_finite(t, x, y, vx, vy, h)
     st = sb.stiffness(params["k"], params["k1"], params["theta_deg"])
+    k_n = float(eq.k_n)
+    rates = {"k2": float(np.sqrt((st.k11 + st.ks + k_n) / params["m"])),
+             "c1": (params["c1"] + params["c2"]) / params["m"]}
+    choose_step(rates, h, period, False, {"k2": "springs and rubber contact", "c1": "dampers"})
+    model = build(params, options, z0)
+
+    def check(t):
+        x, y = model.mbs.GetNodeOutput(model.node, exu.OutputVariableType.Coordinates)
+        if max(abs(x), abs(y)) > BOUND_M:
+            return (f"the slider left its range (x = {x:.4g} m, y = {y:.4g} m, bound {BOUND_M:g} m); "
+                    f"try a smaller step h (now {h:g} s)")
+        return None
+    stats = solve_explicit(model.mbs, float(duration), h, period, check=check)
+    t, pos = samples(model.mbs, model.sensors["pos"], period, float(duration), h)
+    vel, nf = (samples(model.mbs, model.sensors[k], period, float(duration), h)[1] for k in ("vel", "normal"))
+    x, y, vx, vy = pos[:, 0], pos[:, 1], vel[:, 0], vel[:, 1]
     p = sb.params_args(params, sb.switch_friction)
     fr, stick = sb.switch_friction(x, y, vx, k11=st.k11, kc=st.kc, **p, eta=model.stick_band_m_s,
                                    tau=model.relax_time_s)
-    signals = {"x_m": x, "y_m": y, "vx_m_s": vx, "vy_m_s": vy, "normal_force_N": np.abs(nf[:, 1]),
+    signals = {"x_m": x, "y_m": y, "vx_m_s": vx, "vy_m_s": vy, "normal_force_N": np.abs(nf[:, 0]),
                "friction_force_N": fr, "stick": stick}
     context = {"equilibrium_m": [xe, ye], "start": [float(v) for v in z0],
                "stick_band_m_s": model.stick_band_m_s, "relax_time_s": model.relax_time_s,
@@ -245,15 +260,6 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     title = (f"stern bearing: mu = {params['mu']:g}, F = {params['F']:g} N, k_nl = {params['k_nl']:g} "
              f"N/m^3, v_b = {params['v_b']:g} m/s")
     return Run(RIG, t, signals, params, options, stats, title, context=context)
-
-
-def _check_finite(t, x, y, vx, vy, h) -> None:
-    bad = ~(np.isfinite(x) & np.isfinite(y) & np.isfinite(vx) & np.isfinite(vy))
-    if bad.any():
-        i = int(np.argmax(bad))
-        raise DivergedError(f"the stern-bearing run diverged at t = {t[i]:.6g} s (state no longer "
-                            f"finite; last finite sample x = {x[max(i - 1, 0)]:.4g} m, y = "
-                            f"{y[max(i - 1, 0)]:.4g} m); try a smaller step h (now {h:g} s)")
 
 
 # --- measures ------------------------------------------------------------------------------------

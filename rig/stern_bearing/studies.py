@@ -26,10 +26,11 @@ import numpy as np
 from models import stern_bearing as sb
 from models.kbm_averaging import VARIANTS, kbm_amplitudes
 from models.parameters import Parameter, ParameterSet
+from rig.engine import RunDiverged, RunFailed
 from rig.run import Run
 from rig.signals import dominant_frequency, envelope_slope
 from rig.stern_bearing import plots
-from rig.stern_bearing.rig import DivergedError, parameters, regime, simulate, steady_amplitudes
+from rig.stern_bearing.rig import parameters, regime, simulate, steady_amplitudes
 from rig.study import RunRequest, StudyResult
 from rig.sweep import point_key, run_sweep
 
@@ -47,7 +48,7 @@ TITLES = {
 }
 
 
-class SweepFailed(RuntimeError):
+class SweepFailed(RunFailed):
     """Points of a sweep failed; the others are kept in its checkpoint for the next run."""
 
 
@@ -103,14 +104,14 @@ def sweep_point(point: dict, base: ParameterSet, duration: float, kbm_duration: 
 
     Raises
     ------
-    DivergedError
+    rig.engine.RunDiverged
         If the run, or its amplitudes, are not finite: such a point fails, it is not stable.
     """
     p = base.updated(point, source="sweep point")
     run = _released(p, duration)
     out = {k: float(v) for k, v in steady_amplitudes(run, 0.8 * duration).items()}
     if not all(np.isfinite(list(out.values()))):
-        raise DivergedError(f"non-finite amplitudes at {point}: {out}")
+        raise RunDiverged(f"non-finite amplitudes at {point}: {out}")
     out["growth_ratio"] = out["x"] / p["dx0"]
     out["envelope_slope_1_s"] = envelope_slope(run.time_s, run["x_m"], duration)
     out["unstable"] = bool(out["growth_ratio"] > 1.5 or out["envelope_slope_1_s"] > 0.0)
