@@ -449,3 +449,59 @@ def test_amplitude_of_a_drifting_sawtooth():
     assert stats.period_s == pytest.approx(0.25, rel=1e-3)
     assert stats.n_cycles == 78
     assert stats.mean_cycle_amplitude == pytest.approx(1.223, rel=0.03)
+
+
+# ---------------------------------------------------------------- a line under stick-slip, the end of stick-slip
+def test_band_passed_amplitude_of_a_line_under_a_large_slow_sawtooth():
+    """A 1 um line at 200 Hz under a 1.25 mm, 3.1 Hz sawtooth (a stick-slip cycle, its harmonics
+    1.6 Hz either side of the line): within 2 % -- where a plain lock-in over the record reads
+    the sawtooth's leakage, not the line."""
+    t = grid(8.0)
+    theta = 2 * np.pi * 200.0 * t + 0.4          # e.g. the rotor angle that makes the line
+    y = sawtooth(t, 3.1, 1.25e-3) + 1e-6 * np.cos(theta)
+    assert an.line_amplitude(t, y, 200.0, phase=theta) == pytest.approx(1e-6, rel=0.02)
+    assert an.line_amplitude(t, y, 200.0) == pytest.approx(1e-6, rel=0.02)    # phase 2 pi f t: the same line
+    plain = 2 * abs(np.mean((y - y.mean()) * np.exp(-1j * theta)))
+    assert abs(plain - 1e-6) > 0.1e-6          # the leakage this measure removes
+    kept = an.band_pass(t, y, 150.0, 250.0)     # the line and the sawtooth's harmonics near it
+    assert np.max(np.abs(kept)) < 1e-5 < 1e-3 < np.ptp(y) / 2
+    with pytest.raises(ValueError, match="inside the band"):
+        an.line_amplitude(t, y, 200.0, band_hz=(250.0, 300.0))
+    with pytest.raises(ValueError, match="Nyquist"):
+        an.band_pass(t, y, 150.0, 1000.0)
+
+
+def _stick_slip_then(t, t_end, after):
+    """V_rel of a stick-slip cycle at 3 Hz (slips of 30 mm/s) until ``t_end``, then ``after``."""
+    cycles = np.where(np.sin(2 * np.pi * 3.0 * t) > 0.5, 0.03, 0.0)
+    return np.where(t < t_end, cycles, after)
+
+
+def test_stick_slip_end_where_the_last_slip_ends():
+    t = grid(20.0)
+    tol = 0.007
+    last_slip_end = 10.0 - 1 / 3 + 5 / 36          # the last slip before 10 s ends here
+    ringing = 0.009 * np.exp(-(t - 10.0) / 0.5) * np.sin(2 * np.pi * 10.0 * t)   # grazes the threshold
+    v = _stick_slip_then(t, 10.0, ringing)
+    assert np.max(np.abs(ringing[(t > 10.0) & (t < 10.5)])) > tol            # it would count as a slip
+    assert an.stick_slip_end(t, v, tol, 2e-3) == pytest.approx(last_slip_end, abs=2e-3)
+    # ... or into steady sliding: it ends where the last stick phase ends
+    slide = _stick_slip_then(t, 10.0, 0.02)
+    assert an.stick_slip_end(t, slide, tol, 2e-3) == pytest.approx(10.0, abs=2e-3)      # a stick until 10 s
+    # still going at the end of the record, or no stick-slip at all
+    assert an.stick_slip_end(t, _stick_slip_then(t, 30.0, 0.0), tol, 2e-3) == t[-1]
+    assert an.stick_slip_end(t, np.zeros_like(t), tol) == t[0]
+    assert an.stick_slip_end(t, np.full_like(t, 0.02), tol) == t[0]
+
+
+def test_frequency_track_ends_where_stick_slip_ends():
+    t = grid(20.0)
+    v = _stick_slip_then(t, 10.0, 0.0)
+    x = np.where(t < 10.0, np.sin(2 * np.pi * 3.0 * t), 0.0) + 0.2 * np.sin(2 * np.pi * 1.2 * t)  # creep after
+    sg = an.spectrogram_db(t, x, f_max=50.0, window_s=1.0)
+    end = an.stick_slip_end(t, v, 0.007, 2e-3)
+    times, f = an.frequency_track(sg, 1.0, 50.0, until_s=end)
+    assert np.all(np.isnan(f[times + 0.5 > end])) and np.isfinite(f[times + 0.5 <= end]).all()
+    assert np.nanmedian(f) == pytest.approx(3.0, abs=0.3)
+    _, everything = an.frequency_track(sg, 1.0, 50.0)
+    assert np.nanmin(everything) < 1.5                              # without the end: the creep's 1.2 Hz

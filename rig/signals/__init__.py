@@ -6,8 +6,10 @@ any uniform time grid ``t`` in seconds. Every public name is re-exported here:
 ``from rig import signals; signals.dominant_frequency(t, y, 0.5, 50.0)``.
 
 * :mod:`rig.signals.spectra`: magnitude spectra, PSDs, spectrograms, the paper's two bands;
-* :mod:`rig.signals.lines`: dominant frequencies, peaks, line levels, frequency tracks and steps;
-* :mod:`rig.signals.events`: stick phases, settling, runs of a flag;
+* :mod:`rig.signals.lines`: dominant frequencies, peaks, line levels and amplitudes, frequency
+  tracks and steps;
+* :mod:`rig.signals.filters`: the zero-phase band-pass;
+* :mod:`rig.signals.events`: stick phases, where stick-slip ends, settling, runs of a flag;
 * :mod:`rig.signals.amplitudes`: cycle amplitudes, envelope growth;
 * :mod:`rig.signals.sections`: Poincare sections and their period measures;
 * :mod:`rig.signals._checks`: input checks, slicing and decimation for plots.
@@ -21,13 +23,15 @@ from rig.signals._checks import (
     validate_signal,
 )
 from rig.signals.amplitudes import AmplitudeStats, amplitude_range, envelope_slope
-from rig.signals.events import StickStats, longest_run, settling_time, stick_phases
+from rig.signals.events import StickStats, longest_run, settling_time, stick_phases, stick_slip_end
+from rig.signals.filters import band_pass
 from rig.signals.lines import (
     FrequencySteps,
     LineLevel,
     dominant_frequency,
     frequency_steps,
     frequency_track,
+    line_amplitude,
     line_level_db,
     spectral_peaks,
 )
@@ -48,8 +52,8 @@ __all__ = [
     'SPECTROGRAM_CELLS', 'Spectrum', 'Spectrogram', 'PaperSpectra', 'magnitude_spectrum_db', 'psd',
     'default_window_s', 'spectrogram_db', 'paper_spectra', 'FrequencySteps', 'LineLevel',
     'dominant_frequency', 'frequency_track', 'frequency_steps', 'spectral_peaks', 'line_level_db',
-    'StickStats', 'stick_phases', 'settling_time', 'longest_run', 'AmplitudeStats',
-    'envelope_slope', 'amplitude_range', 'poincare_section', 'distinct_count', 'repeat_lag',
+    'line_amplitude', 'band_pass', 'StickStats', 'stick_phases', 'stick_slip_end', 'settling_time',
+    'longest_run', 'AmplitudeStats', 'envelope_slope', 'amplitude_range', 'poincare_section', 'distinct_count', 'repeat_lag',
     'map_multiplier', 'UNIFORM_RTOL', 'validate_signal', 'sampling_rate', 'time_slice',
     'decimate_for_plot', 'summary_dict',
 ]

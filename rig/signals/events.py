@@ -1,4 +1,4 @@
-"""Events in time: stick phases, settling, the longest run of a flag.
+"""Events in time: stick phases, where stick-slip ends, settling, the longest run of a flag.
 """
 from __future__ import annotations
 
@@ -93,6 +93,63 @@ def stick_phases(t, v_rel, v_tol, min_duration_s: float = 0.0) -> StickStats:
         mean = float(np.mean(durations))
     return StickStats(float(np.sum(durations) / (t[-1] - t[0])), mean, int(durations.size),
                       np.column_stack([starts, ends]).reshape(-1, 2), truncated)
+
+
+def stick_slip_end(t, v_rel, v_tol, min_duration_s: float = 0.0, min_slip=None,
+                   min_quiet_s: float = 1.0) -> float:
+    """Time [s] where stick-slip ends: the record's end while it goes on.
+
+    Stick-slip is a sequence of stick phases (:func:`stick_phases`: ``|v_rel| < v_tol`` for
+    at least ``min_duration_s``) and slips between them. A slip counts only if its
+    ``|v_rel|`` reaches ``min_slip`` (default ``2 v_tol``): a decaying ringing that merely
+    grazes the threshold is no slip. Stick-slip has ended when the contact then stays in one
+    state to the end of the record for at least ``min_quiet_s``:
+
+    * stuck or creeping with the belt (no counted slip any more): it ends where the stick
+      phase after the last counted slip starts;
+    * sliding (no stick phase any more): it ends where the last stick phase ends.
+
+    Returns ``t[0]`` when the record holds no stick-slip at all (no stick phase, or no
+    counted slip), ``t[-1]`` when it goes on to the end (or ends less than ``min_quiet_s``
+    before it).
+
+    Parameters
+    ----------
+    t, v_rel : array_like
+        Sample times [s] and the sliding velocity [m/s].
+    v_tol : float
+        Stick threshold [m/s], as for :func:`stick_phases`.
+    min_duration_s : float
+        Shortest stick phase [s].
+    min_slip : float, optional
+        Least peak ``|v_rel|`` of a slip [m/s]; default ``2 v_tol``.
+    min_quiet_s : float
+        How long the final state must last [s].
+
+    >>> t = np.arange(0.0, 10.0, 1e-3)
+    >>> cycles = np.where(np.sin(2 * np.pi * 3 * t) > 0.5, 0.03, 0.0)   # slips at 3 Hz
+    >>> round(stick_slip_end(t, np.where(t < 6.0, cycles, 0.0), 0.005), 3)   # then stuck
+    5.806
+    """
+    t, v = validate_signal(t, v_rel, "v_rel")
+    if not v_tol > 0:
+        raise ValueError(f"v_tol must be > 0 m/s, got {v_tol}")
+    min_slip = 2.0 * v_tol if min_slip is None else float(min_slip)
+    sticks = stick_phases(t, v, v_tol, min_duration_s).intervals
+    if not len(sticks):
+        return float(t[0])
+    speed = np.abs(v)
+    gaps = np.column_stack([sticks[:-1, 1], sticks[1:, 0]])           # the slips between sticks
+    real = [i for i, (a, b) in enumerate(gaps) if np.max(speed[(t >= a) & (t <= b)], initial=0.0) >= min_slip]
+    tail = (t > sticks[-1, 1]) if sticks[-1, 1] < t[-1] else np.zeros(t.size, bool)
+    if tail.any() and t[-1] - sticks[-1, 1] >= min_quiet_s and np.max(speed[tail]) >= min_slip:
+        return float(sticks[-1, 1]) if real else float(t[0])          # ends sliding
+    if not real:
+        return float(t[0])
+    end = float(gaps[real[-1], 1])                                     # the stick after the last slip
+    if tail.any() and np.max(speed[tail]) >= min_slip:                 # a slip still under way at the end
+        return float(t[-1])
+    return end if t[-1] - end >= min_quiet_s else float(t[-1])
 
 
 def _zero_crossing_time(t: np.ndarray, d: np.ndarray, i: int) -> float:

@@ -1,5 +1,5 @@
 """Lines and tracks: dominant frequencies, spectral peaks, the level of a line above its floor,
-the frequency track of a spectrogram and its plateaus.
+the amplitude of a line, the frequency track of a spectrogram and its plateaus.
 """
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ import numpy as np
 from scipy import signal as ssig
 
 from rig.signals._checks import _band_mask, _check_band, _full_chunks, sampling_rate, validate_signal
+from rig.signals.filters import band_pass
 from rig.signals.spectra import Spectrogram, Spectrum, magnitude_spectrum_db
 
 
@@ -68,11 +69,15 @@ def _interpolated_peak(freqs: np.ndarray, level: np.ndarray, mask: np.ndarray):
 
 
 def _refine_peak(freqs: np.ndarray, level: np.ndarray, i: int):
-    """Parabolic refinement of the peak at bin i: (frequency, level)."""
+    """Parabolic refinement of the peak at bin i: (frequency, level). Only a true local
+    maximum is refined (the vertex then lies within half a bin); a bin that is the highest
+    of a window only because the spectrum falls through it (the window's edge on a slope)
+    is returned as it is: a parabola through three nearly collinear levels puts its vertex
+    anywhere."""
     if 0 < i < len(level) - 1:
         a, b, c = level[i - 1], level[i], level[i + 1]
         denom = a - 2 * b + c
-        if denom < 0:
+        if denom < 0 and b >= a and b >= c:
             p = 0.5 * (a - c) / denom
             df = freqs[i + 1] - freqs[i]
             return float(freqs[i] + p * df), float(b - 0.25 * (a - c) * p)
@@ -93,7 +98,7 @@ def dominant_frequency(t, y, f_min, f_max, zero_pad: int = 4) -> float:
     return _interpolated_peak(spec.freqs_hz, spec.level_db, mask)[0]
 
 
-def frequency_track(spectrogram: Spectrogram, f_min, f_max, min_above_median_db=None):
+def frequency_track(spectrogram: Spectrogram, f_min, f_max, min_above_median_db=None, until_s=None):
     """Dominant frequency of each spectrogram column within ``[f_min, f_max]``.
 
     Parameters
@@ -104,6 +109,10 @@ def frequency_track(spectrogram: Spectrogram, f_min, f_max, min_above_median_db=
     min_above_median_db : float, optional
         If given, columns whose peak is less than this many dB above the column's median in
         the band get NaN (no clear line there).
+    until_s : float, optional
+        End of the phenomenon tracked [s] (e.g. where stick-slip ends,
+        :func:`rig.signals.stick_slip_end`): columns whose window reaches past it get NaN,
+        so that the track does not follow what comes after (creep, a decaying ringing).
 
     Returns
     -------
@@ -119,7 +128,49 @@ def frequency_track(spectrogram: Spectrogram, f_min, f_max, min_above_median_db=
         if min_above_median_db is not None and lj - np.median(col[mask]) < min_above_median_db:
             fj = math.nan
         out[j] = fj
+    if until_s is not None:
+        out[spectrogram.times_s + 0.5 * spectrogram.window_s > until_s] = math.nan
     return spectrogram.times_s.copy(), out
+
+
+def line_amplitude(t, y, f_line, phase=None, band_hz=None) -> float:
+    """Amplitude of the line at ``f_line`` (Hz) in ``y`` [unit of y].
+
+    ``y`` is first band-passed around the line (:func:`rig.signals.band_pass`, default band
+    ``f_line / sqrt 2`` to ``f_line sqrt 2``), then locked in on the line's phase with a
+    Hann window: ``2 |sum(w y e^{-i phase})| / sum(w)``. The band-pass keeps a large slow
+    motion (a stick-slip sawtooth of millimetres) from leaking into a line of micrometres,
+    which a plain lock-in over a rectangular window does (its sidelobes fall only as
+    1 / (pi df T)); the window keeps neighbouring lines (harmonics of the slow motion near
+    ``f_line``) out.
+
+    Parameters
+    ----------
+    t, y : array_like
+        Uniform sample times [s] and the signal.
+    f_line : float
+        The line's frequency [Hz].
+    phase : array_like, optional
+        The line's phase at each sample [rad] (e.g. the angle of the rotor that makes it);
+        default ``2 pi f_line t``.
+    band_hz : (float, float), optional
+        The band-pass edges [Hz].
+
+    >>> t = np.arange(0, 8, 1 / 2000)
+    >>> y = 1e-3 * np.sin(2 * np.pi * 3.1 * t) + 1e-6 * np.cos(2 * np.pi * 200 * t + 0.3)
+    >>> round(line_amplitude(t, y, 200.0) * 1e6, 4)
+    1.0
+    """
+    t, y = validate_signal(t, y)
+    f_line = float(f_line)
+    lo, hi = band_hz if band_hz is not None else (f_line / math.sqrt(2.0), f_line * math.sqrt(2.0))
+    if not lo < f_line < hi:
+        raise ValueError(f"f_line = {f_line:g} Hz must lie inside the band ({lo:g}, {hi:g}) Hz")
+    phi = 2.0 * math.pi * f_line * t if phase is None else np.asarray(phase, dtype=float)
+    if phi.shape != t.shape:
+        raise ValueError(f"phase has {phi.size} samples but t has {t.size}")
+    w = np.hanning(t.size)
+    return float(2.0 * abs(np.sum(w * band_pass(t, y, lo, hi) * np.exp(-1j * phi))) / np.sum(w))
 
 
 def frequency_steps(times, freqs, tol_hz: float = 0.5, min_duration_s: float = 1.0,
