@@ -505,3 +505,13 @@ def test_frequency_track_ends_where_stick_slip_ends():
     assert np.nanmedian(f) == pytest.approx(3.0, abs=0.3)
     _, everything = an.frequency_track(sg, 1.0, 50.0)
     assert np.nanmin(everything) < 1.5                              # without the end: the creep's 1.2 Hz
+
+
+def test_line_level_on_a_falling_spectrum_stays_in_its_window():
+    """No line, a spectrum falling through the window (the floor of a stick-slip record): the
+    window's highest bin is its edge, not a peak; the level is that bin's, the frequency in the
+    window (a parabola through three nearly collinear levels once put it at -74 Hz, 24 dB up)."""
+    f = np.arange(0.0, 1000.0, 1000.0 / 600)
+    spec = an.Spectrum(f, -130.0 - 0.25 * f - 1e-6 * f**2, "magnitude", 2.5)   # falls, ever so slightly bent
+    line = an.line_level_db(spec, 100.0, half_width_hz=3.0, floor_band_hz=40.0)
+    assert 97.0 <= line.f_peak <= 103.0 and abs(line.above_floor_db) < 1.0
