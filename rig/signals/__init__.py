@@ -53,7 +53,7 @@ __all__ = [
     'default_window_s', 'spectrogram_db', 'paper_spectra', 'FrequencySteps', 'LineLevel',
     'dominant_frequency', 'frequency_track', 'frequency_steps', 'spectral_peaks', 'line_level_db',
     'line_amplitude', 'band_pass', 'StickStats', 'stick_phases', 'stick_slip_end', 'settling_time',
-    'longest_run', 'AmplitudeStats', 'envelope_slope', 'amplitude_range', 'poincare_section', 'distinct_count', 'repeat_lag',
-    'map_multiplier', 'UNIFORM_RTOL', 'validate_signal', 'sampling_rate', 'time_slice',
+    'longest_run', 'AmplitudeStats', 'envelope_slope', 'amplitude_range', 'poincare_section',
+    'distinct_count', 'repeat_lag', 'map_multiplier', 'UNIFORM_RTOL', 'validate_signal', 'sampling_rate', 'time_slice',
     'decimate_for_plot', 'summary_dict',
 ]
