@@ -57,6 +57,30 @@ def _p(name, value, unit, source, low=0.0, high=_INF, low_open=False, descriptio
     return Parameter(name, value, unit, source, low, high, low_open, False, description)
 
 
+#: The default frame (option ``frame = compliant``): mass (kg), mount mode (Hz), damping ratio.
+FRAME_MASS, FRAME_MODE_HZ, FRAME_DAMPING_RATIO = 2.0, 210.0, 0.05
+
+
+def mount(mass: float, mode_hz: float, damping_ratio: float) -> tuple[float, float]:
+    """Stiffness (N/m) and damping (N s/m) of a mount that gives ``mass`` (kg) the mode
+    ``mode_hz`` (Hz) with ``damping_ratio`` (-): k = m (2 pi f)^2, c = 2 zeta sqrt(k m).
+
+    >>> k, c = mount(2.0, 210.0, 0.05)
+    >>> round(k), round(c, 1)
+    (3481996, 263.9)
+    """
+    k = mass * (2.0 * math.pi * mode_hz) ** 2
+    return k, 2.0 * damping_ratio * math.sqrt(k * mass)
+
+
+def _mount_k(mode_hz):
+    return round(mount(FRAME_MASS, mode_hz, FRAME_DAMPING_RATIO)[0], -3)
+
+
+def _mount_c(mode_hz):
+    return round(mount(FRAME_MASS, mode_hz, FRAME_DAMPING_RATIO)[1], 1)
+
+
 def machine_driven_chain_table1() -> ParameterSet:
     """The lab stand's parameter set: Table 1 of paper 001 and the values it leaves out.
 
@@ -99,6 +123,21 @@ def machine_driven_chain_table1() -> ParameterSet:
            low_open=True, description="normal stiffness of the soft base"),
         _p("c_by", 98.0, "N s/m", "not given; damping ratio 0.1 of the vertical mode", description="normal damping "
                                                                                                    "of the base"),
+        _p("m_f", FRAME_MASS, "kg", "not given; the part of the stand that moves on its mount (frame, belt base, "
+           "drive, pendulum support), the order of a table-top aluminium frame", low_open=True,
+           description="frame mass (option frame = compliant)"),
+        _p("k_fx", _mount_k(FRAME_MODE_HZ), "N/m", f"not given; mount mode sqrt(k_fx/m_f) = {FRAME_MODE_HZ:g} Hz: "
+           "the stand stands on polystyrene boards (sec. 5), a few kg on foam ring at some hundred Hz (Fig. 7: "
+           "structure lines at 300-850 Hz); put near the exciter's 200 Hz so that the pendulum shows the exciter "
+           "as in Fig. 8 (the level against the mode: docs/lab_stand_frame.md)",
+           description="mount stiffness along the belt (option frame = compliant)"),
+        _p("k_fy", _mount_k(FRAME_MODE_HZ), "N/m", f"not given; as k_fx (vertical mount mode {FRAME_MODE_HZ:g} Hz)",
+           low_open=True, description="mount stiffness normal to the belt (option frame = compliant)"),
+        _p("c_fx", _mount_c(FRAME_MODE_HZ), "N s/m", f"not given; damping ratio {FRAME_DAMPING_RATIO:g} of the "
+           "mount mode (foam boards: loss factor ~0.1)",
+           description="mount damping along the belt (option frame = compliant)"),
+        _p("c_fy", _mount_c(FRAME_MODE_HZ), "N s/m", f"not given; damping ratio {FRAME_DAMPING_RATIO:g}, as c_fx",
+           description="mount damping normal to the belt (option frame = compliant)"),
         _p("r_bp", 0.1, "m", "not given; chosen so that 7.2 deg/s gives 12.6 mm/s, on the falling branch of eq. (9)",
            low_open=True, description="pulley radius"),
         _p("omega_p", 7.2, "deg/s", "Table 2 / Figs. 7-14", description="pulley speed (program start)"),
@@ -125,7 +164,10 @@ def machine_driven_chain_table1() -> ParameterSet:
     ], note=("Paper 001 (authors and year not in the seed text): 'Influence of weak structural vibrations on a "
              "machine-driven "
              "chain of mechanical oscillators with friction under varying normal forces' (seed 001). "
-             "k_bx is not modelled: with the regularized law (9) the belt surface is taken rigid along x."))
+             "k_bx is not modelled: with the regularized law (9) the belt surface is taken rigid along x. "
+             "The lasers (sec. 4) stand on the floor and read x relative to the room: the block laser the block's "
+             "centre, the arm laser the pendulum arm's k2 end T1 (r below the pivot); with frame = compliant the "
+             "frame's motion is in both readings."))
 
 
 def lab_stand_options(**defaults: str) -> Options:
@@ -136,7 +178,11 @@ def lab_stand_options(**defaults: str) -> Options:
     * ``noise``: ``off`` (the laser signals are the exact displacements) or ``laser`` (with the
       errors of sec. 4: repeatability 0.8 um as noise, linearity 12 um as a bow);
     * ``belt``: the belt speed program, ``constant`` (from ``omega_p``, or ``steps_per_s``) or
-      ``sweep`` (linear from that speed to 0 in ``t_sweep``, Figs. 11-14).
+      ``sweep`` (linear from that speed to 0 in ``t_sweep``, Figs. 11-14);
+    * ``frame``: ``rigid`` (the pendulum's pivot, the k1 anchor, the belt base and the drive are
+      fixed to the room, as eq. 7 has it) or ``compliant`` (they sit on a frame body of mass
+      ``m_f`` on a mount ``k_fx``, ``k_fy``, ``c_fx``, ``c_fy``: the exciter's vibration reaches
+      the pendulum through the structure, docs/lab_stand_frame.md).
 
     ``defaults`` makes other choices the defaults (an experiment's own set-up), e.g.
     ``lab_stand_options(noise="laser")``; a wrong choice fails with the list of choices.
@@ -153,6 +199,9 @@ def lab_stand_options(**defaults: str) -> Options:
                "off: exact laser signals; laser: the lasers' errors of sec. 4 (0.8 um noise, 12 um bow)"),
         Option("belt", ("constant", "sweep"), "constant",
                "belt speed program: constant (omega_p or steps_per_s), or a linear sweep to 0 in t_sweep"),
+        Option("frame", ("rigid", "compliant"), "rigid",
+               "rigid: pendulum pivot, k1 anchor, belt base and drive fixed to the room (eq. 7); compliant: they sit "
+               "on a frame of mass m_f held by a mount k_fx, k_fy, c_fx, c_fy (the structure-borne path)"),
     ]
     unknown = set(defaults) - {o.name for o in options}
     if unknown:
@@ -251,29 +300,50 @@ def pulley_speed_deg_s(p) -> float:
     return p["omega_p"]
 
 
-def stiff_rates(p, full: bool) -> dict[str, float]:
+def stiff_rates(p, options: Options | None = None) -> dict[str, float]:
     """The fastest rate (1/s) of each stiff part of the stand, for the step check.
 
     Oscillating parts give their natural frequency sqrt(k/m) (rad/s), damping-like parts
     their c/m; the friction law's creep branch acts as a damper of slope
     ``dF/dV = mu0 alpha (1 + beta) N`` at V = 0 (N: the weight plus the imbalance force).
-    A fixed explicit step h is stable and accurate only if every rate times h stays well
-    inside RK4's stability region (``rig.engine.choose_step``).
+    With ``frame = compliant`` the base, the creep branch and the mount act between the
+    block and the frame (two masses: the block's M and the frame's m_f), the pendulum turns
+    about a pivot that moves (its inertia about its centre of gravity bounds the rate), and
+    the frame's mount adds its own rates; the hinge is an exact joint (no stiffness of its
+    own). A fixed explicit step h is stable and accurate only if every rate times h stays
+    well inside RK4's stability region (``rig.engine.choose_step``).
     """
-    M, J = p["m"] + p["m_s"], pendulum_inertia(p)
+    options = lab_stand_options() if options is None else options
+    compliant = options["frame"] == "compliant"
+    M = p["m"] + p["m_s"]
     n_max = M * p["g"] + p["m_u"] * p["r_un"] * p["omega_un"] ** 2
     creep = p["mu0"] * p["alpha"] * (1.0 + p["beta"]) * n_max
-    rates = {"k_by": math.sqrt(p["k_by"] / M), "c_by": p["c_by"] / M,
-             "alpha": creep / M,
+
+    def across(x):   # x over the mass of a part between the block and the frame (or the room)
+        return x * (1.0 / M + 1.0 / p["m_f"]) if compliant else x / M
+
+    rates = {"k_by": math.sqrt(across(p["k_by"])), "c_by": across(p["c_by"]), "alpha": across(creep),
              "k1": math.sqrt((p["k1"] + p["k2"] + p["k3"]) / M),
              "d_un": p["d_un"] / p["J_u"]}
+    if compliant:
+        rates["k_fx"] = math.sqrt(p["k_fx"] / p["m_f"])
+        rates["k_fy"] = math.sqrt(_largest_eigenvalue([[p["k_by"] / M, -p["k_by"] / M],
+                                                       [-p["k_by"] / p["m_f"], (p["k_by"] + p["k_fy"]) / p["m_f"]]]))
+        rates["c_fx"], rates["c_fy"] = p["c_fx"] / p["m_f"], (p["c_fy"] + p["c_by"]) / p["m_f"]
     if p["m_a"] > 0.0:
+        bar = angle_bar_inertia(p["a"], p["b"], p["m_a"])
+        J = bar.J - p["m_a"] * bar.l ** 2 if compliant else bar.J    # about the c.g. when the pivot moves
         rates["k2"] = math.sqrt((p["k2"] + p["k3"]) * p["r"] ** 2 / J)
         rates["c1"] = (p["c1"] + p["c2"]) * p["r"] ** 2 / J
-    if full:
+    if options["model"] == "full":
         rates["d_m"] = (p["d_m"] + p["b_m"]) / p["J_m"]
         rates["J_m"] = creep * p["r_bp"] ** 2 / p["J_m"]   # the friction feedback on the pulley
     return rates
+
+
+def _largest_eigenvalue(a) -> float:
+    """Largest eigenvalue (real part) of the small matrix ``a``."""
+    return float(np.max(np.linalg.eigvals(np.asarray(a, float)).real))
 
 
 def pendulum_inertia(p) -> float:
@@ -356,16 +426,33 @@ def default_programs(p, options: Options | None = None) -> Programs:
     return Programs(belt=belt, rotor=Constant(p["omega_un"]))
 
 
-def reference_rhs(p, options: Options | None = None, programs: Programs | None = None):
+#: Which equations the reference solves (:func:`reference_rhs`): the project's reading of
+#: eqs. (7)-(8), or the equations as printed.
+READING = Option("reading", ("project", "literal"), "project",
+                 "project: eqs. (7a)-(7c) with a soft base (vertical block dynamics, N its contact force), "
+                 "m_a g lambda_r in (7b), no m_a g lambda_r in N; literal: (7a)-(7c) and (8) as printed "
+                 "(rigid base, M g lambda_r in (7b), N = M g + m_a g lambda_r - k3 (y1 + x1^2/2r) - c2 y1' + F_uy)")
+
+
+def reference_rhs(p, options: Options | None = None, programs: Programs | None = None,
+                  reading: str = "project"):
     """Right-hand side f(t, s) of the reduced equations, state order :data:`STATE`.
 
     Positions x1, y1 (pendulum arc at radius r), y_b (block vertical), th_u (rotor angle),
     phi_p (pulley angle); then their velocities. ``options`` (default
     :func:`lab_stand_options`) chooses the model; ``programs`` default to
     :func:`default_programs`. In the simplified model the pulley follows the belt program
-    exactly.
+    exactly. ``reading`` (:data:`READING`) chooses the equations:
+
+    * ``project`` (the rig's reading, the module docstring): the block rides on the soft
+      base (y_b, N its unilateral contact force), the pendulum's gravity torque is its own
+      weight m_a g lambda_r r, the pendulum's weight is not in N;
+    * ``literal``: eqs. (7a)-(7c) and (8) as printed: a rigid base (y_b stays 0), ``M g
+      lambda_r`` in (7b) with M = m + m_s, and the normal force of (8), ``M g + m_a g
+      lambda_r - k3 (y1 + x1^2/2r) - c2 y1' + F_uy``, as it stands (not clipped at 0).
     """
     options = lab_stand_options() if options is None else options
+    literal = READING.check(reading, "the reference") == "literal"
     programs = default_programs(p, options) if programs is None else programs
     M = p["m"] + p["m_s"]
     J = pendulum_inertia(p)
@@ -376,23 +463,29 @@ def reference_rhs(p, options: Options | None = None, programs: Programs | None =
     full = options["model"] == "full"
     r_bp = p["r_bp"]
     belt, rotor = programs.belt, programs.rotor
+    weight_torque = (M if literal else p["m_a"]) * g     # times lambda_r, in (7b)
 
     def rhs(t, s):
         x1, y1, yb, th, _phi, x1t, y1t, ybt, wu, wp = s
         vb = r_bp * wp if full else belt(t, SCALAR)
         s3 = y1 - yb + x1 * x1 / (2.0 * r)
         s3t = y1t - ybt + x1 * x1t / r
-        T3 = k3 * s3 + c2 * s3t                         # tension of k3 (pulls the block up)
-        z1, z1t = x1 + y1, x1t + y1t
-        N = contact.normal_force(yb, ybt, SCALAR)
-        F = contact.friction_force(x1t - vb, N, SCALAR)
         fux, fuy = motors.imbalance_force(th, wu, SCALAR)
+        lam = lambda_r(y1, l, r) if attached else 0.0
+        if literal:   # (7a), (7b), (8) as printed: rigid base, c2 on y1' only
+            T3, T3_pend = k3 * s3, k3 * s3 + c2 * y1t
+            N = M * g + p["m_a"] * g * lam - k3 * s3 - c2 * y1t + fuy
+        else:
+            T3 = T3_pend = k3 * s3 + c2 * s3t                # tension of k3 (pulls the block up)
+            N = contact.normal_force(yb, ybt, SCALAR)
+        z1, z1t = x1 + y1, x1t + y1t
+        F = contact.friction_force(x1t - vb, N, SCALAR)
         x1tt = (-k1 * x1 - k2 * z1 - c1 * z1t - T3 * x1 / r - F + fux) / M
         if attached:
-            y1tt = (-k2 * z1 - c1 * z1t - T3 - p["m_a"] * g * lambda_r(y1, l, r) - p["Q"] / r) * r * r / J
+            y1tt = (-k2 * z1 - c1 * z1t - T3_pend - weight_torque * lam - p["Q"] / r) * r * r / J
         else:
             y1tt = 0.0
-        ybtt = (N - M * g + T3 + fuy) / M
+        ybtt = 0.0 if literal else (N - M * g + T3 + fuy) / M
         wut = motors.exciter_torque(rotor(t, SCALAR), wu) / p["J_u"]
         if full:   # F < 0 drags the belt back
             wpt = (motors.drive_torque(belt(t, SCALAR) / r_bp, wp) + r_bp * F) / p["J_m"]
@@ -404,40 +497,42 @@ def reference_rhs(p, options: Options | None = None, programs: Programs | None =
 
 
 def static_state(p, options: Options | None = None, programs: Programs | None = None,
-                 t0: float = 0.0) -> np.ndarray:
+                 t0: float = 0.0, reading: str = "project") -> np.ndarray:
     """A start on the static equilibrium (x1 = 0 moving with nothing, block resting on the
     base, pendulum balanced, rotor and pulley at their program speeds), in :data:`STATE`
-    order (SI units)."""
+    order (SI units), for the equations of ``reading`` (:func:`reference_rhs`)."""
     from scipy.optimize import fsolve
     programs = default_programs(p, options) if programs is None else programs
+    literal = READING.check(reading, "the reference") == "literal"
     M = p["m"] + p["m_s"]
     s = np.zeros(len(STATE))
     s[STATE.index("w_u")] = programs.rotor(t0, SCALAR)
     s[STATE.index("w_p")] = programs.belt(t0, SCALAR) / p["r_bp"]
     quiet = p.updated(m_u=0.0, mu0=0.0)
-    f = reference_rhs(quiet, options, programs)
+    f = reference_rhs(quiet, options, programs, reading)
     idx = [STATE.index(k) for k in ("x1", "y1", "y_b")]
     acc = [STATE.index(k) for k in ("x1_t", "y1_t", "y_b_t")]
-    attached = p["m_a"] > 0.0
+    fixed = ([] if p["m_a"] > 0.0 else [1]) + ([2] if literal else [])   # coordinates that stay 0
 
     def res(q):
         s2 = s.copy()
         s2[idx] = q
         a = np.array(f(t0, s2))[acc]
-        return a if attached else [a[0], q[1], a[2]]
+        return [q[i] if i in fixed else a[i] for i in range(3)]
 
-    q0 = [0.0, 0.0, -M * p["g"] / p["k_by"]]
+    q0 = [0.0, 0.0, 0.0 if literal else -M * p["g"] / p["k_by"]]
     s[idx] = fsolve(res, q0, xtol=1e-13)
     return s
 
 
 def solve_reference(p, options: Options | None = None, t_end: float = 10.0, programs: Programs | None = None,
                     rate_hz: float = 2000.0, state0=None, rtol: float = 1e-8, atol: float = 1e-10,
-                    method: str = "RK45"):
+                    method: str = "RK45", reading: str = "project"):
     """Integrate the reduced equations with scipy's ``solve_ivp`` for ``t_end`` s.
 
-    ``options`` and ``programs`` as in :func:`reference_rhs`; ``state0`` (default
-    :func:`static_state`) in :data:`STATE` order.
+    ``options``, ``programs`` and ``reading`` (``project`` or ``literal``, :data:`READING`)
+    as in :func:`reference_rhs`; ``state0`` (default :func:`static_state`) in
+    :data:`STATE` order.
 
     Returns
     -------
@@ -445,9 +540,9 @@ def solve_reference(p, options: Options | None = None, t_end: float = 10.0, prog
     states : ndarray (len(t), len(STATE)), SI units in :data:`STATE` order
     """
     programs = default_programs(p, options) if programs is None else programs
-    s0 = static_state(p, options, programs) if state0 is None else np.asarray(state0, float)
+    s0 = static_state(p, options, programs, reading=reading) if state0 is None else np.asarray(state0, float)
     t_eval = np.arange(0.0, t_end + 0.5 / rate_hz, 1.0 / rate_hz)
-    sol = solve_ivp(reference_rhs(p, options, programs), (0.0, t_end), s0, method=method,
+    sol = solve_ivp(reference_rhs(p, options, programs, reading), (0.0, t_end), s0, method=method,
                     t_eval=t_eval, rtol=rtol, atol=atol, max_step=2e-3)
     if not sol.success:
         raise RuntimeError(f"reference ODE failed: {sol.message}")

@@ -40,7 +40,7 @@ def test_case_writes_the_four_files(runs, number):
         "case": number, "figure": number + 6, "observed": case.observed, "forcing": case.forcing,
         "sweep": case.sweep}
     assert {o["name"]: o["value"] for o in s["options"]} == {
-        "model": "simplified", "noise": "laser", "belt": "sweep" if case.sweep else "constant"}
+        "model": "simplified", "noise": "laser", "belt": "sweep" if case.sweep else "constant", "frame": "compliant"}
     m = s["measured"]
     assert 1.0 < m["block_dominant_hz"] < 20.0
     assert s["solve"]["real_time_factor"] > 1.0
@@ -66,16 +66,6 @@ def test_forcing_puts_a_200_hz_line_in_the_block(runs):
     m_on = _summary(runs, "case4")["measured"]
     assert m_on["clean_imbalance_line_hz"] == pytest.approx(200.0, abs=1.0)
     assert m_on["clean_line_200hz_above_floor_db"] > m_off["clean_line_200hz_above_floor_db"] + 10.0
-
-
-def test_synchronous_response_follows_the_imbalance_force(runs):
-    m = _summary(runs, "case2")["measured"]
-    # block: at most F_x / (M w^2) = m_u r_un / M (a free mass at 200 Hz); the friction's steep
-    # rising branch damps it while the block creeps, so it is somewhat less
-    free = 1e6 * 0.14 * 1.5e-6 / 0.24
-    assert 0.5 * free < m["block_x_synchronous_amplitude_um"] < 1.02 * free
-    # the pendulum arm, behind the soft springs, moves less at 200 Hz than the block
-    assert 0.0 < m["arm_x_synchronous_amplitude_um"] < 0.5 * m["block_x_synchronous_amplitude_um"]
 
 
 def test_block_laser_sees_the_200_hz_line(runs):

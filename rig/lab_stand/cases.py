@@ -60,8 +60,10 @@ class Table2Case:
                                                           "(MT68 near 12,000 rpm)")
 
     def options(self) -> Options:
-        """The stand's options with this case's set-up: laser errors on, belt swept or constant."""
-        return ls.lab_stand_options(noise="laser", belt="sweep" if self.sweep else "constant")
+        """The stand's options with this case's set-up: laser errors on, belt swept or constant,
+        the stand on its compliant frame (the experiments' structure; ``frame = rigid`` is
+        the paper's eq. 7)."""
+        return ls.lab_stand_options(noise="laser", belt="sweep" if self.sweep else "constant", frame="compliant")
 
     def context(self) -> dict:
         """What a run of this case is (for its summary and its view)."""

@@ -59,10 +59,12 @@ def _lines(t, y, reading: str, f_rot: float) -> dict:
     return out
 
 
-def synchronous_amplitude(y: np.ndarray, theta: np.ndarray) -> float:
-    """Amplitude of the part of ``y`` that turns with the rotor angle ``theta`` (lock-in:
-    2 |mean((y - mean y) e^{-i theta})|); other frequencies average out over many turns."""
-    return float(2.0 * abs(np.mean((y - y.mean()) * np.exp(-1j * theta))))
+def synchronous_amplitude(t: np.ndarray, y: np.ndarray, theta: np.ndarray, f_rot: float) -> float:
+    """Amplitude of the part of ``y`` that turns with the rotor angle ``theta`` (rad) at the
+    rotor frequency ``f_rot`` (Hz): ``y`` band-passed around ``f_rot``, then locked in on
+    ``theta`` (:func:`rig.signals.line_amplitude`). Without the band-pass the mm-scale
+    stick-slip leaks into the lock-in more than the um-scale line it measures."""
+    return an.line_amplitude(t, y, f_rot, phase=theta)
 
 
 def observed(run: Run) -> str:
@@ -71,6 +73,7 @@ def observed(run: Run) -> str:
 
 
 SWEEP_WINDOW_S = 1.0  # window of the spectrogram that tracks the frequency during a sweep
+STICK_MIN_S = 2e-3    # shortest stick phase counted (a slip passing through V_rel = 0 is no stick)
 
 
 def _swept(run: Run) -> bool:
@@ -85,10 +88,13 @@ def measure(run: Run) -> dict:
     """The paper's figures of merit, measured on the settled part of ``run``.
 
     Returns a JSON-ready dict: dominant (stick-slip) frequency of the block and of the
-    observed signal, stick fraction and mean stick duration, block amplitude statistics,
-    levels of the lines at 100 and 200 Hz above the floor in the observed laser signal and in
-    the noise-free signal behind it, and (for belt-speed sweeps, option ``belt = sweep``) the
-    plateaus of the block's frequency track.
+    observed signal, stick fraction and mean stick duration, where stick-slip ends
+    (``stick_slip_end_s``, :func:`rig.signals.stick_slip_end`: the end of the record while
+    it goes on), block amplitude statistics, levels of the lines at 100 and 200 Hz above the
+    floor in the observed laser signal and in the noise-free signal behind it, the amplitude
+    of the motion synchronous with the rotor (band-passed, ``*_synchronous_amplitude_um``),
+    and (for belt-speed sweeps, option ``belt = sweep``) the plateaus of the block's
+    frequency track, which ends where stick-slip ends.
     """
     p, t = run.params, run.time_s
     t0 = settle_time(t[-1])
@@ -101,9 +107,11 @@ def measure(run: Run) -> dict:
     out["block_dominant_hz"] = an.dominant_frequency(tk, x, 0.5, 50.0)
     out["observed_dominant_hz"] = an.dominant_frequency(tk, obs, 0.5, 50.0)
     v_tol = stick_threshold(p)
-    st = an.stick_phases(tk, run["v_rel_m_s"][keep], v_tol, min_duration_s=2e-3)
+    v_rel = run["v_rel_m_s"][keep]
+    st = an.stick_phases(tk, v_rel, v_tol, min_duration_s=STICK_MIN_S)
     out.update(stick_threshold_m_s=v_tol, stick_fraction=st.stick_fraction,
-               mean_stick_s=st.mean_stick_s, n_sticks=st.n_sticks)
+               mean_stick_s=st.mean_stick_s, n_sticks=st.n_sticks,
+               stick_slip_end_s=an.stick_slip_end(tk, v_rel, v_tol, STICK_MIN_S, min_quiet_s=SWEEP_WINDOW_S))
     amp = an.amplitude_range(tk, x, f_min=0.5, f_max=50.0)
     out.update(block_peak_to_peak_mm=1e3 * amp.peak_to_peak, block_robust_range_mm=1e3 * amp.robust_range,
                block_mean_cycle_amplitude_mm=1e3 * amp.mean_cycle_amplitude,
@@ -113,15 +121,17 @@ def measure(run: Run) -> dict:
     for reading, y in (("laser", obs), ("clean", clean)):
         out.update(_lines(tk, y, reading, f_rot))
     theta = run["rotor_angle_rad"][keep]
-    for name in ("block_x_m", "block_y_m", "arm_x_m"):
+    for name in ("block_x_m", "block_y_m", "arm_x_m", "frame_x_m", "frame_y_m"):
         if name in run.signals and f_rot > 1.0:
-            out[f"{name[:-2]}_synchronous_amplitude_um"] = 1e6 * synchronous_amplitude(run[name][keep], theta)
+            out[f"{name[:-2]}_synchronous_amplitude_um"] = 1e6 * synchronous_amplitude(tk, run[name][keep], theta,
+                                                                                        f_rot)
     out["rotor_frequency_hz"] = f_rot
     out["normal_force_range_N"] = [float(run["normal_force_N"][keep].min()), float(run["normal_force_N"][keep].max())]
     out["contact_lost_fraction"] = float(np.mean(run["normal_force_N"][keep] <= 0.0))
-    if _swept(run):   # track the frequency
+    if _swept(run):   # track the frequency while stick-slip lasts
         sg = an.spectrogram_db(t, run["block_x_m"], f_max=50.0, window_s=SWEEP_WINDOW_S)
-        times, freqs = an.frequency_track(sg, 1.0, 50.0, min_above_median_db=10.0)
+        times, freqs = an.frequency_track(sg, 1.0, 50.0, min_above_median_db=10.0,
+                                          until_s=out["stick_slip_end_s"])
         steps = an.frequency_steps(times, freqs, tol_hz=1.0, min_duration_s=1.0)
         out["sweep_track_times_s"] = times
         out["sweep_track_hz"] = freqs

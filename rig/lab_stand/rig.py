@@ -4,9 +4,16 @@ Parts (global frame: x along the belt, y up; block node at the origin at rest):
 
 * **block** C: ``RigidBody2D`` of mass M = m + m_s, rotation locked by a ground coordinate
   constraint, free in x and y; its weight, the soft base and friction act on it;
-* **pendulum** D: ``RotationalMass1D`` about the pivot O with inertia J (sec. 2.2), arms to the
-  left (k3 end T2) and downward (k2 end T1), weight m_a g at its centre of gravity on the
-  diagonal, constant torque Q;
+* **frame** (option ``frame``): ``rigid`` -- the pendulum's pivot, the k1 anchor, the belt base
+  and the drive are fixed to the room (eq. 7); ``compliant`` -- they sit on a frame body of
+  mass m_f held by a mount (spring-dampers k_fx/c_fx, k_fy/c_fy to the room): the frame and the
+  pendulum hinged to it are one ``ObjectKinematicTree`` (two prismatic joints, then the
+  revolute hinge at O: an exact joint in minimal coordinates, which the explicit solver
+  accepts; :class:`Frame`);
+* **pendulum** D: inertia J about the pivot O (sec. 2.2), arms to the left (k3 end T2) and
+  downward (k2 end T1), weight m_a g at its centre of gravity on the diagonal, constant torque
+  Q; on the rigid frame a ``RotationalMass1D`` about O, on the compliant one the tree's link
+  hinged to the frame (mass m_a at its centre of gravity, inertia J - m_a l^2 about it);
 * **springs**: k1 (block-frame, a coordinate spring along x, as the flat beam bends), k2/c1
   (horizontal, T1 to block point B), k3/c2 (vertical, T2 to block point A, length r) as
   ``SpringDamper`` connectors with exact geometry;
@@ -14,17 +21,19 @@ Parts (global frame: x along the belt, y up; block node at the origin at rest):
   program; its imbalance m_u r_un acts on the block;
 * **belt** B: speed program (simplified model) or a pulley ``RotationalMass1D`` driven by a
   DC motor and braked by the friction force (full model, eq. 1);
-* **interaction**: an ``ObjectGenericODE2`` over the block, rotor and pulley nodes whose
-  symbolic force function gives the base's normal force (unilateral, k_by/c_by), the friction
-  force of eq. (9) times that normal force, its reaction on the pulley, the imbalance force
-  and the two motor torques (one symbolic function per step: a symbolic connector per motor
-  cost 40% more time).
+* **interaction**: an ``ObjectGenericODE2`` over the block, rotor, pulley (and frame) nodes
+  whose symbolic force function gives the base's normal force (unilateral, k_by/c_by), the
+  friction force of eq. (9) times that normal force, its reaction on the pulley (and on the
+  frame), the imbalance force and the two motor torques (one symbolic function per step: a
+  symbolic connector per motor cost 40% more time);
+* **lasers** stand on the floor (sec. 4): the block laser reads the block's x, the arm laser
+  the x of the arm end T1, both relative to the room.
 
 Everything that depends on parameters is built from a ``ParameterSet``
 (``models.lab_stand.machine_driven_chain_table1``) and the options
-(``models.lab_stand.lab_stand_options``: model, noise, belt); the speed programs default to
+(``models.lab_stand.lab_stand_options``: model, noise, belt, frame); the speed programs default to
 ``models.lab_stand.default_programs`` and may be any ``f(t, xp)``. :func:`simulate` returns a
-:class:`rig.run.Run`.
+:class:`rig.run.Run`; :func:`build` (``parts=``) lets a user add parts of their own.
 """
 from __future__ import annotations
 
@@ -39,11 +48,14 @@ from exudyn.itemInterface import (
     LoadCoordinate,
     LoadForceVector,
     MarkerBodyPosition,
+    MarkerKinematicTreeRigid,
     MarkerNodeCoordinate,
     Node1D,
+    NodeGenericODE2,
     NodePointGround,
     NodeRigidBody2D,
     ObjectGenericODE2,
+    ObjectKinematicTree,
     ObjectRigidBody2D,
     ObjectRotationalMass1D,
     SensorMarker,
@@ -99,8 +111,9 @@ class LabStandModel:
     geometry: Geometry
     nodes: dict
     sensors: dict
-    contact: int            # the ObjectGenericODE2 of the interaction forces
-    contact_order: list     # its nodes, in the order of its coordinates
+    interaction: list       # the ObjectGenericODE2s of the interaction forces, each with its nodes
+    bodies: dict            # the block's body; the marker of the room's coordinate
+    frame: "Frame | None"   # the compliant frame and the pendulum hinged to it (None: rigid)
 
     @property
     def full(self) -> bool:
@@ -123,7 +136,7 @@ def _rotor(mbs, inertia, position, w0):
 
 
 def build(params: ParameterSet, options: Options | None = None, programs: ls.Programs | None = None,
-          state0=None) -> LabStandModel:
+          state0=None, parts=None) -> LabStandModel:
     """Assemble the stand (not yet solved).
 
     Parameters
@@ -131,13 +144,16 @@ def build(params: ParameterSet, options: Options | None = None, programs: ls.Pro
     params : ParameterSet
         ``models.lab_stand.machine_driven_chain_table1()`` or a variant of it.
     options : Options, optional
-        ``models.lab_stand.lab_stand_options()`` (the default) or a variant: model, belt.
+        ``models.lab_stand.lab_stand_options()`` (the default) or a variant: model, belt, frame.
     programs : models.lab_stand.Programs, optional
         Belt speed (m/s) and rotor speed (rad/s) as functions ``f(t, xp)``; default
         ``models.lab_stand.default_programs(params, options)``.
     state0 : array, optional
         A reference-ODE state (``models.lab_stand.STATE``, SI units) to start from; default:
         the static equilibrium on the moving belt.
+    parts : callable(LabStandModel), optional
+        Adds the user's own parts (items on ``model.mbs``, attached to ``model.bodies`` and
+        ``model.frame``) before the model is assembled.
     """
     p = params
     options = ls.lab_stand_options() if options is None else options
@@ -148,88 +164,194 @@ def build(params: ParameterSet, options: Options | None = None, programs: ls.Pro
     geo = geometry(p)
     full = options["model"] == "full"
     M, g = p["m"] + p["m_s"], p["g"]
+    compliant = options["frame"] == "compliant"
     sc, mbs = new_system()
     ground_coord = _marker_coordinate(mbs, mbs.AddNode(NodePointGround()))
     nodes, sensors = {}, {}
+    frame = _frame(mbs, p, geo, st, ground_coord) if compliant else None
+    y_frame = frame_static_y(p) if compliant else 0.0
 
     # block: planar rigid body, rotation locked (the beams keep it level)
     nb = mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[0, 0, 0],
-                                     initialCoordinates=[st["x1"], st["y_b"], 0.0],
+                                     initialCoordinates=[st["x1"], st["y_b"] + y_frame, 0.0],
                                      initialVelocities=[st["x1_t"], st["y_b_t"], 0.0]))
     block = mbs.AddObject(ObjectRigidBody2D(nodeNumber=nb, mass=M,
                                             inertia=M * (4 * BLOCK_HALF[0] ** 2) / 12))
     mbs.AddObject(CoordinateConstraint(markerNumbers=[ground_coord, _marker_coordinate(mbs, nb, 2)]))
-    mbs.AddObject(CoordinateSpringDamper(markerNumbers=[ground_coord, _marker_coordinate(mbs, nb, 0)],
+    anchor = ground_coord if frame is None else _marker_coordinate(mbs, frame.node, 0)   # k1's fixed end
+    mbs.AddObject(CoordinateSpringDamper(markerNumbers=[anchor, _marker_coordinate(mbs, nb, 0)],
                                          stiffness=p["k1"], damping=0.0))
     block_centre = mbs.AddMarker(MarkerBodyPosition(bodyNumber=block, localPosition=[0, 0, 0]))
     mbs.AddLoad(LoadForceVector(markerNumber=block_centre,
                                 loadVector=[0.0, -M * g, 0.0]))
     nodes["block"] = nb
 
-    if p["m_a"] > 0.0:
+    if p["m_a"] > 0.0 and frame is None:
         nodes["pendulum"] = _pendulum(mbs, p, geo, block, st, sensors)
+    elif p["m_a"] > 0.0:
+        def on_pendulum(local):
+            return mbs.AddMarker(MarkerKinematicTreeRigid(objectNumber=frame.tree, linkNumber=frame.pendulum_link,
+                                                          localPosition=list(local) + [0.0]))
+        t1 = _pendulum_springs(mbs, p, geo, block, on_pendulum)
+        sensors["arm"] = mbs.AddSensor(SensorMarker(markerNumber=t1, storeInternal=True,
+                                                    outputVariableType=OVT.Position))
 
     nodes["rotor"] = _rotor(mbs, p["J_u"], geo.block_A, st["w_u"])
     if full:
         nodes["pulley"] = _rotor(mbs, p["J_m"], (-0.3, -0.05), st["w_p"])
-    contact, order = _interaction(mbs, p, programs, nodes, full)
+    if frame is not None:
+        nodes["frame"] = frame.node
+    interaction = _interaction(mbs, p, programs, nodes, full)
 
     for name, node in nodes.items():
         sensors[name] = mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True,
                                                  outputVariableType=OVT.Coordinates))
         sensors[name + "_t"] = mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True,
                                                         outputVariableType=OVT.Coordinates_t))
+    model = LabStandModel(sc, mbs, p, options, programs, geo, nodes, sensors, interaction,
+                          {"block": block, "ground_coordinate": ground_coord}, frame)
+    if parts is not None:
+        parts(model)
     mbs.Assemble()
-    return LabStandModel(sc, mbs, p, options, programs, geo, nodes, sensors, contact, order)
+    return model
+
+
+def _at(mbs, body, local):
+    return mbs.AddMarker(MarkerBodyPosition(bodyNumber=body, localPosition=list(local) + [0.0]))
+
+
+def _pendulum_springs(mbs, p, geo, block, on_pendulum):
+    """The springs k2/c1 (arm end T1 to block point B) and k3/c2 (block point A to arm end
+    T2) of the pendulum; ``on_pendulum(local)`` makes a marker on the pendulum at ``local``
+    (relative to its pivot). Returns the marker at T1 (the arm laser's point)."""
+    t1, t2 = on_pendulum(geo.arm_T1), on_pendulum(geo.arm_T2)
+    mbs.AddObject(SpringDamper(markerNumbers=[t1, _at(mbs, block, geo.block_B)], referenceLength=L2,
+                               stiffness=p["k2"], damping=p["c1"]))
+    mbs.AddObject(SpringDamper(markerNumbers=[_at(mbs, block, geo.block_A), t2], referenceLength=p["r"],
+                               stiffness=p["k3"], damping=p["c2"]))
+    return t1
 
 
 def _pendulum(mbs, p, geo, block, st, sensors):
-    """The angle-bar pendulum with its springs, weight and torque Q; returns its node."""
+    """The angle-bar pendulum hinged to the room (rigid frame): a rotor about the pivot with
+    its springs, weight and torque Q; returns its node."""
     r = p["r"]
     J = ls.pendulum_inertia(p)
     n = mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialCoordinates=[-st["y1"] / r],
                            initialVelocities=[-st["y1_t"] / r]))
     pend = mbs.AddObject(ObjectRotationalMass1D(nodeNumber=n, inertia=J,
                                                 referencePosition=list(geo.pivot) + [0.0]))
-
-    def at(body, local):
-        return mbs.AddMarker(MarkerBodyPosition(bodyNumber=body, localPosition=list(local) + [0.0]))
-
-    t1, t2 = at(pend, geo.arm_T1), at(pend, geo.arm_T2)
-    mbs.AddObject(SpringDamper(markerNumbers=[t1, at(block, geo.block_B)], referenceLength=L2,
-                               stiffness=p["k2"], damping=p["c1"]))
-    mbs.AddObject(SpringDamper(markerNumbers=[at(block, geo.block_A), t2], referenceLength=r,
-                               stiffness=p["k3"], damping=p["c2"]))
-    mbs.AddLoad(LoadForceVector(markerNumber=at(pend, geo.cg), loadVector=[0.0, -p["m_a"] * p["g"], 0.0]))
+    t1 = _pendulum_springs(mbs, p, geo, block, lambda local: _at(mbs, pend, local))
+    mbs.AddLoad(LoadForceVector(markerNumber=_at(mbs, pend, geo.cg), loadVector=[0.0, -p["m_a"] * p["g"], 0.0]))
     mbs.AddLoad(LoadCoordinate(markerNumber=_marker_coordinate(mbs, n), load=p["Q"]))  # CCW = -y1 direction
     sensors["arm"] = mbs.AddSensor(SensorMarker(markerNumber=t1, storeInternal=True, outputVariableType=OVT.Position))
     return n
 
 
+@dataclass(frozen=True)
+class Frame:
+    """The compliant frame: one ``ObjectKinematicTree`` whose node holds the frame's x and y
+    (two prismatic joints on the mount) and, with the pendulum, its angle (a revolute joint at
+    the pivot: the hinge is exact, in minimal coordinates, which an explicit solver accepts).
+    Markers on the frame: ``MarkerKinematicTreeRigid(tree, frame_link)``, on the pendulum
+    ``(tree, pendulum_link)``; coordinates: ``MarkerNodeCoordinate(node, 0 | 1 | 2)``."""
+
+    node: int
+    tree: int
+    frame_link: int
+    pendulum_link: int | None
+
+
+def frame_static_y(p) -> float:
+    """The frame's vertical position (m) at rest: its mount carries the frame, the pendulum
+    and the block, -(m_f + m_a + M) g / k_fy."""
+    return -(p["m_f"] + p["m_a"] + p["m"] + p["m_s"]) * p["g"] / p["k_fy"]
+
+
+def _frame(mbs, p, geo, st, ground_coord) -> Frame:
+    """The frame on its mount (springs-dampers k_fx/c_fx, k_fy/c_fy to the room) with the
+    pendulum hinged to it at the pivot O; gravity on both, the torque Q on the hinge."""
+    eye, zero = np.eye(3), np.zeros((3, 3))
+    types, masses, coms, inertias = [exu.JointType.PrismaticX, exu.JointType.PrismaticY], [0.0, p["m_f"]], \
+        [[0.0, 0.0, 0.0]] * 2, [zero, zero]     # link 0 a massless carriage in x, link 1 the frame
+    offsets, q0, v0, forces = [[0.0, 0.0, 0.0]] * 2, [0.0, frame_static_y(p)], [0.0, 0.0], [0.0, 0.0]
+    pendulum = None
+    if p["m_a"] > 0.0:
+        bar = angle_bar_inertia(p["a"], p["b"], p["m_a"])
+        pendulum = 2
+        types.append(exu.JointType.RevoluteZ)
+        masses.append(p["m_a"])
+        coms.append(list(geo.cg) + [0.0])
+        inertias.append(np.diag([0.0, 0.0, bar.J - p["m_a"] * bar.l ** 2]))   # about the c.g.: J about O
+        offsets.append(list(geo.pivot) + [0.0])
+        q0.append(-st["y1"] / p["r"])
+        v0.append(-st["y1_t"] / p["r"])
+        forces.append(p["Q"])                                                  # CCW = -y1 direction
+    n = len(types)
+    node = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0] * n, initialCoordinates=q0,
+                                       initialCoordinates_t=v0, numberOfODE2Coordinates=n))
+    tree = mbs.AddObject(ObjectKinematicTree(
+        nodeNumber=node, jointTypes=types, linkParents=list(range(-1, n - 1)),
+        jointTransformations=exu.Matrix3DList([eye] * n), jointOffsets=exu.Vector3DList(offsets),
+        linkInertiasCOM=exu.Matrix3DList(inertias), linkCOMs=exu.Vector3DList(coms), linkMasses=masses,
+        gravity=[0.0, -p["g"], 0.0], jointForceVector=forces))
+    for i, (k, c) in enumerate(((p["k_fx"], p["c_fx"]), (p["k_fy"], p["c_fy"]))):
+        mbs.AddObject(CoordinateSpringDamper(markerNumbers=[ground_coord, _marker_coordinate(mbs, node, i)],
+                                             stiffness=k, damping=c))
+    return Frame(node, tree, 1, pendulum)
+
+
 def _interaction(mbs, p, programs, nodes, full):
-    """The forces that couple block, rotor and pulley, as one symbolic ObjectGenericODE2."""
-    order = ["block", "rotor"] + (["pulley"] if full else [])
-    obj = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[nodes[k] for k in order]))
-    install_symbolic_generic_ode2_force(mbs, obj, interaction_force(p, programs, full), len(order) + 2)
-    return obj, order
+    """The forces that couple block, rotor, pulley (and frame), as symbolic ObjectGenericODE2s:
+    one on the rigid frame; on the compliant frame two, the contact (block, pulley, frame) and
+    the motors (block, rotor, pulley), since Exudyn's symbolic vectors hold at most 7
+    coordinates (8 abort: docs/engine_notes.md). Returns the objects and their nodes."""
+    if "frame" not in nodes:
+        order = ["block", "rotor"] + (["pulley"] if full else [])
+        objects = [(order, interaction_force(p, programs, full))]
+    else:
+        n_frame = len(np.atleast_1d(mbs.GetNode(nodes["frame"])["referenceCoordinates"]))
+        objects = [(["block"] + (["pulley"] if full else []) + ["frame"], framed_contact_force(p, programs, full,
+                                                                                            n_frame)),
+                   (["block", "rotor"] + (["pulley"] if full else []), motor_force(p, programs, full))]
+    made = []
+    for order, force in objects:
+        obj = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[nodes[k] for k in order]))
+        n = sum(len(np.atleast_1d(mbs.GetNode(nodes[k])["referenceCoordinates"])) for k in order)
+        install_symbolic_generic_ode2_force(mbs, obj, force, n)
+        made.append((obj, order))
+    return made
+
+
+def _contact_law(p, programs, full, xp):
+    """``law(t, y, y_t, v_x, w_p) -> (N, F)``: the soft base's normal force N and the friction
+    force F of eq. (9) (``models.lab_stand.BaseContact``) for the block at height ``y`` and
+    vertical velocity ``y_t`` over the base, moving at ``v_x`` over the belt's frame, the
+    belt at its program speed or (full model) at the pulley speed ``w_p``."""
+    contact, r_bp, belt = ls.BaseContact.of(p), p["r_bp"], programs.belt
+
+    def law(t, y, y_t, v_x, w_p):
+        normal = contact.normal_force(y, y_t, xp)
+        v_b = r_bp * w_p if full else belt(t, xp)
+        return normal, contact.friction_force(v_x - v_b, normal, xp)
+
+    return law
 
 
 def interaction_force(p, programs, full: bool, xp=ESYM):
-    """The coupling forces ``f(t, q, q_t) -> list`` on q = (block x, y, angle, rotor angle
-    [, pulley angle]), evaluated with ``xp`` (symbolic by default):
+    """The coupling forces on the rigid frame, ``f(t, q, q_t) -> list`` on q = (block x, y,
+    angle, rotor angle [, pulley angle]), evaluated with ``xp`` (symbolic by default):
 
     * the soft base's normal force N and the friction force mu(V_rel) N of eq. (9)
-      (``models.lab_stand.BaseContact``), with its reaction on the pulley (full model);
+      (:func:`_contact_law`), with its reaction on the pulley (full model);
     * the imbalance force on the block and the two motors' torques, eqs. (1), (3), (6)
       (``models.lab_stand.Motors``).
     """
-    contact, motors, r_bp = ls.BaseContact.of(p), ls.Motors.of(p), p["r_bp"]
+    law, motors, r_bp = _contact_law(p, programs, full, xp), ls.Motors.of(p), p["r_bp"]
     belt, rotor = programs.belt, programs.rotor
 
     def force(t, q, q_t):
-        normal = contact.normal_force(q[1], q_t[1], xp)
-        v_b = r_bp * q_t[4] if full else belt(t, xp)
-        friction = contact.friction_force(q_t[0] - v_b, normal, xp)
+        normal, friction = law(t, q[1], q_t[1], q_t[0], q_t[4] if full else None)
         f_x, f_y = motors.imbalance_force(q[3], q_t[3], xp)
         out = [f_x - friction, normal + f_y, 0.0 * t, motors.exciter_torque(rotor(t, xp), q_t[3])]
         if full:
@@ -239,10 +361,43 @@ def interaction_force(p, programs, full: bool, xp=ESYM):
     return force
 
 
+def framed_contact_force(p, programs, full: bool, n_frame: int, xp=ESYM):
+    """The contact on the compliant frame, ``f(t, q, q_t) -> list`` on q = (block x, y, angle
+    [, pulley angle], frame x, frame y [, pendulum angle]) (``n_frame`` frame coordinates):
+    the base and the belt sit on the frame, so N and V_rel are taken relative to it, and the
+    frame takes the contact's reaction (the belt's drive is on it too)."""
+    law, r_bp = _contact_law(p, programs, full, xp), p["r_bp"]
+    f = 4 if full else 3                                   # the frame's x among the coordinates
+
+    def force(t, q, q_t):
+        normal, friction = law(t, q[1] - q[f + 1], q_t[1] - q_t[f + 1], q_t[0] - q_t[f], q_t[3] if full else None)
+        return ([-friction, normal, 0.0 * t] + ([r_bp * friction] if full else [])
+                + [friction, -normal] + [0.0 * t] * (n_frame - 2))
+
+    return force
+
+
+def motor_force(p, programs, full: bool, xp=ESYM):
+    """The motors on the compliant frame, ``f(t, q, q_t) -> list`` on q = (block x, y, angle,
+    rotor angle [, pulley angle]): the imbalance force on the block, the exciter's torque on
+    the rotor, the drive's on the pulley (eqs. 1, 3, 6; ``models.lab_stand.Motors``)."""
+    motors, r_bp, belt, rotor = ls.Motors.of(p), p["r_bp"], programs.belt, programs.rotor
+
+    def force(t, q, q_t):
+        f_x, f_y = motors.imbalance_force(q[3], q_t[3], xp)
+        out = [f_x, f_y, 0.0 * t, motors.exciter_torque(rotor(t, xp), q_t[3])]
+        if full:
+            out.append(motors.drive_torque(belt(t, xp) / r_bp, q_t[4]))
+        return out
+
+    return force
+
+
 # --- runs -----------------------------------------------------------------------------------
 
 def simulate(params: ParameterSet, options: Options | None = None, duration: float = 10.0, *,
-             programs: ls.Programs | None = None, state0=None, seed: int = 0, progress=None) -> Run:
+             programs: ls.Programs | None = None, state0=None, seed: int = 0, progress=None,
+             parts=None) -> Run:
     """Build and run the stand for ``duration`` s; return the sensor signals as a :class:`Run`.
 
     Parameters and options as in :func:`build`. Sensors are sampled at
@@ -253,7 +408,11 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     ``rotor_speed_rad_s``; with the pendulum ``pendulum_y1_m``, ``pendulum_y1_t_m_s`` and the
     arm end ``arm_x_m``; and the laser readings ``laser_block_m`` (``laser_arm_m``), exact
     with ``noise = off``, with the errors of sec. 4 with ``noise = laser`` (``seed`` draws the
-    noise). ``progress(fraction)`` is called as the solve advances.
+    noise). With ``frame = compliant`` the frame's ``frame_x_m``, ``frame_y_m``,
+    ``frame_vx_m_s``, ``frame_vy_m_s`` too; the block's motion and the lasers are then
+    relative to the room, ``belt_speed_m_s`` and ``v_rel_m_s`` to the frame (the belt's
+    drive sits on it). ``progress(fraction)`` is called as the solve advances; ``parts``
+    adds the user's own parts (:func:`build`).
 
     The step h is checked against the stiff parts (:func:`models.lab_stand.stiff_rates`): a
     step the user set too coarse is refused with the step needed; the default step is
@@ -269,22 +428,25 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     options = ls.lab_stand_options() if options is None else options
     params, note = _checked_step(params, options)
     rate = params["sensor_rate"]
-    model = build(params, options, programs, state0)
+    model = build(params, options, programs, state0, parts)
     on_chunk = (lambda t: progress(t / duration)) if progress else None
     stats = solve_explicit(model.mbs, duration, params["h"], 1.0 / rate, check=_bounds(model), on_chunk=on_chunk)
     t, signals = _signals(model, duration, seed)
-    title = (f"lab stand, {options['model']} model, belt {options['belt']}, "
-             f"{duration:g} s")
+    frame = ", compliant frame" if options["frame"] == "compliant" else ""
+    title = f"lab stand, {options['model']} model, belt {options['belt']}{frame}, {duration:g} s"
     return Run("lab-stand", t, signals, params, options, stats, title, notes=[note] if note else [])
 
 
-#: Where a run of the stand has left physics (m, m, rad): the block's x and y, the pendulum's
-#: angle. The block moves millimetres and sits micrometres deep in the base.
-BOUNDS = {"block x": 0.5, "block y": 0.05, "pendulum angle": math.pi / 2}
+#: Where a run of the stand has left physics (m, m, rad, m, m): the block's x and y, the
+#: pendulum's angle, the frame's x and y. The block moves millimetres and sits micrometres
+#: deep in the base; the frame moves micrometres on its mount.
+BOUNDS = {"block x": 0.5, "block y": 0.05, "pendulum angle": math.pi / 2, "frame x": 0.01, "frame y": 0.01}
 
 _PARTS = {"k_by": "soft base", "c_by": "soft base's damping", "alpha": "creep branch of eq. (9)",
           "k1": "block springs", "d_un": "exciter motor", "k2": "pendulum springs",
-          "c1": "pendulum damping", "d_m": "drive motor", "J_m": "friction feedback on the drive"}
+          "c1": "pendulum damping", "d_m": "drive motor", "J_m": "friction feedback on the drive",
+          "k_fx": "frame's mount along the belt", "k_fy": "frame's mount normal to the belt (with the base)",
+          "c_fx": "frame's mount damping along the belt", "c_fy": "frame's mount damping normal to the belt"}
 
 
 def _checked_step(p: ParameterSet, options: Options) -> tuple[ParameterSet, str]:
@@ -295,7 +457,7 @@ def _checked_step(p: ParameterSet, options: Options) -> tuple[ParameterSet, str]
         raise ParameterError(f"h = {h:g} s must divide the sensor period 1/sensor_rate = {1 / rate:g} s "
                              f"(e.g. h = {1 / rate / max(1, math.ceil(steps)):g} s)")
     default = ls.machine_driven_chain_table1().parameter("h")
-    rates = ls.stiff_rates(p, options["model"] == "full")
+    rates = ls.stiff_rates(p, options)
     h_new, note = choose_step(rates, h, 1.0 / rate, p.parameter("h").source == default.source, _PARTS,
                               h_min=p.parameter("h").low)
     return (p.updated(h=h_new, source=note) if note else p), note
@@ -304,7 +466,7 @@ def _checked_step(p: ParameterSet, options: Options) -> tuple[ParameterSet, str]
 def _bounds(model: LabStandModel):
     """The health check of a run: the block and the pendulum within :data:`BOUNDS`."""
     mbs, nodes = model.mbs, model.nodes
-    rates = ls.stiff_rates(model.params, model.full)
+    rates = ls.stiff_rates(model.params, model.options)
     fastest = max(rates, key=rates.get)
     hint = (f"the fastest part is the {_PARTS.get(fastest, fastest)} ('{fastest}': rate x h = "
             f"{rates[fastest] * model.params['h']:.2f}); check the parameters far from Table 1")
@@ -314,6 +476,9 @@ def _bounds(model: LabStandModel):
         values = {"block x": x, "block y": y}
         if "pendulum" in nodes:
             values["pendulum angle"] = mbs.GetNodeOutput(nodes["pendulum"], OVT.Coordinates)
+        if "frame" in nodes:
+            q = mbs.GetNodeOutput(nodes["frame"], OVT.Coordinates)
+            values.update({"frame x": q[0], "frame y": q[1]}, **({"pendulum angle": q[2]} if len(q) > 2 else {}))
         for name, v in values.items():
             if abs(v) > BOUNDS[name]:
                 return f"the {name} is {v:.4g} (bound {BOUNDS[name]:g}); {hint}"
@@ -332,15 +497,24 @@ def _signals(model: LabStandModel, duration: float, seed):
     th, wu = data["rotor"][:, 0], data["rotor_t"][:, 0]
     v_b = p["r_bp"] * data["pulley_t"][:, 0] if model.full else model.programs.belt(t, NUMPY) + 0 * t
     contact = ls.BaseContact.of(p)
-    normal = contact.normal_force(y, yt)
-    friction = contact.friction_force(xt - v_b, normal)
+    framed = "frame" in model.nodes
+    if framed:   # the base and the belt sit on the frame
+        (xf, yf), (xft, yft) = data["frame"][:, :2].T, data["frame_t"][:, :2].T
+        v_rel, normal = xt - xft - v_b, contact.normal_force(y - yf, yt - yft)
+    else:
+        v_rel, normal = xt - v_b, contact.normal_force(y, yt)
+    friction = contact.friction_force(v_rel, normal)
     sig = {"block_x_m": x, "block_y_m": y, "block_vx_m_s": xt, "block_vy_m_s": yt,
-           "belt_speed_m_s": v_b, "v_rel_m_s": xt - v_b, "normal_force_N": normal,
+           "belt_speed_m_s": v_b, "v_rel_m_s": v_rel, "normal_force_N": normal,
            "friction_force_N": friction, "rotor_angle_rad": th, "rotor_speed_rad_s": wu}
-    if "pendulum" in model.nodes:
+    if framed:
+        sig.update(frame_x_m=xf, frame_y_m=yf, frame_vx_m_s=xft, frame_vy_m_s=yft)
+    if p["m_a"] > 0.0:
         r = p["r"]
-        sig["pendulum_y1_m"] = -r * data["pendulum"][:, 0]
-        sig["pendulum_y1_t_m_s"] = -r * data["pendulum_t"][:, 0]
+        angle, rate = ((data["frame"][:, 2], data["frame_t"][:, 2]) if framed else
+                       (data["pendulum"][:, 0], data["pendulum_t"][:, 0]))
+        sig["pendulum_y1_m"] = -r * angle
+        sig["pendulum_y1_t_m_s"] = -r * rate
         sig["arm_x_m"] = data["arm"][:, 0] - (model.geometry.pivot[0] + model.geometry.arm_T1[0])
     noisy = model.options["noise"] == "laser"
     sig["laser_block_m"] = _laser(x, noisy, seed)

@@ -3,7 +3,9 @@
 Run: ``python tests/benchmarks/bench_lab_stand.py [--repeat 3] [--duration 20]``.
 Prints medians of ``--repeat`` runs, measured side by side in this process:
 
-* the Exudyn rig (symbolic interaction function, RK4, h from the parameter set);
+* the Exudyn rig on the rigid frame (symbolic interaction function, RK4, h from the parameter
+  set), and on the compliant frame (the case's default: a kinematic tree for the frame and the
+  pendulum, two symbolic interaction functions);
 * the same rig with the interaction function replaced by a constant force (the floor: native
   bodies, connectors, motors, sensors) and by the same formula as a Python function (the
   slow path that symbolic functions avoid);
@@ -49,7 +51,7 @@ def _solve_with(p, options, duration, replace=None):
 
 def _python_interaction(model):
     f = rl.interaction_force(model.params, model.programs, model.full, xp=SCALAR)
-    model.mbs.SetObjectParameter(model.contact, "forceUserFunction",
+    model.mbs.SetObjectParameter(model.interaction[0][0], "forceUserFunction",
                                  lambda mbs, t, itemNumber, q, q_t: f(t, q, q_t))
 
 
@@ -57,8 +59,9 @@ def _constant_interaction(model):
     """Only the weight balance: no friction, imbalance or motors (the cost of everything else)."""
     from rig.engine import install_symbolic_generic_ode2_force
     weight = (model.params["m"] + model.params["m_s"]) * model.params["g"]
-    n = len(model.contact_order) + 2
-    install_symbolic_generic_ode2_force(model.mbs, model.contact,
+    obj, order = model.interaction[0]
+    n = len(order) + 2
+    install_symbolic_generic_ode2_force(model.mbs, obj,
                                         lambda t, q, q_t: [0.0 * t, weight + 0.0 * t] + [0.0 * t] * (n - 2), n)
 
 
@@ -68,12 +71,14 @@ def main(argv=None) -> int:
     ap.add_argument("--duration", type=float, default=20.0)
     a = ap.parse_args(argv)
     case = CASES[4]
-    p, options = case.parameters(), case.options()
+    p, compliant = case.parameters(), case.options()
+    options = compliant.updated(frame="rigid")
     T, R = a.duration, a.repeat
 
     rows = {}
     rows["build (assembly, symbolic recording)"] = _median_time(lambda: rl.build(p, options), R)
     rows["rig solve: symbolic interaction"] = statistics.median(_solve_with(p, options, T) for _ in range(R))
+    rows["rig solve: compliant frame"] = statistics.median(_solve_with(p, compliant, T) for _ in range(R))
     rows["rig solve: no interaction forces (floor)"] = _solve_with(p, options, T, _constant_interaction)
     rows["rig solve: Python interaction"] = _solve_with(p, options, T, _python_interaction)
     run = rl.simulate(p, options, T)

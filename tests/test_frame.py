@@ -1,0 +1,150 @@
+"""The lab stand's frame: the rigid one gives the signals of the code before the frame existed; the
+compliant one keeps Newton's third law, rests on its mount, passes the exciter to the pendulum laser
+(the quick form of the target of docs/lab_stand_frame.md) and is refused a step too coarse for it."""
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from models import lab_stand as ls
+from models.parameters import ParameterError
+from rig.lab_stand import rig as rl
+from rig.lab_stand.cases import CASES
+from rig.lab_stand.report import measure
+from rig.run import Run
+
+DATA = Path(__file__).resolve().parent / "data" / "lab_stand_rigid_frame.json"
+RIGID, COMPLIANT = ls.lab_stand_options(), ls.lab_stand_options(frame="compliant")
+QUIET = {"mu0": 0.0, "omega_un": 0.0}     # no friction, no exciter: the stand at rest
+
+
+@pytest.mark.parametrize("name", sorted(json.loads(DATA.read_text())["cases"]))
+def test_rigid_frame_gives_the_signals_of_the_code_before_the_frame(name):
+    case = json.loads(DATA.read_text())["cases"][name]
+    p = ls.machine_driven_chain_table1().updated(case["params"]) if case["params"] else ls.machine_driven_chain_table1()
+    run = rl.simulate(p, ls.lab_stand_options(**case["options"], frame="rigid"), case["duration_s"])
+    every = case["every"]
+    np.testing.assert_array_equal(run.time_s[::every], case["time_s"])
+    for signal in set(case) - {"params", "options", "duration_s", "every", "time_s"}:
+        old = np.array(case[signal])
+        assert np.max(np.abs(run[signal][::every] - old)) <= 1e-12 * max(np.ptp(old), 1e-300), signal
+
+
+def _pendulum_cg_vx(run, p):
+    """x velocity of the pendulum's centre of gravity in the room (m/s), from the signals."""
+    cx, cy = rl.geometry(p).cg
+    phi, phi_t = -run["pendulum_y1_m"] / p["r"], -run["pendulum_y1_t_m_s"] / p["r"]
+    return run["frame_vx_m_s"] + phi_t * (-np.sin(phi) * cx - np.cos(phi) * cy)
+
+
+def test_a_free_frame_keeps_the_momentum_along_the_belt():
+    """With no mount along the belt, friction, k1 and the hinge are inner forces of block, frame
+    and pendulum: their momentum stays zero while the block sticks and slips (RK4 keeps linear
+    invariants), which holds only if every reaction reaches the frame."""
+    p = ls.machine_driven_chain_table1().updated(k_fx=0.0, c_fx=0.0)
+    run = rl.simulate(p, COMPLIANT, 1.0)
+    M = p["m"] + p["m_s"]
+    block = M * run["block_vx_m_s"]
+    total = block + p["m_f"] * run["frame_vx_m_s"] + p["m_a"] * _pendulum_cg_vx(run, p)
+    assert np.ptp(run["block_x_m"]) > 1e-3 and np.max(np.abs(run["frame_vx_m_s"])) > 1e-4   # it moves
+    assert np.max(np.abs(total)) < 1e-9 * np.max(np.abs(block))
+
+
+def test_the_frame_rests_on_its_mount_and_carries_the_stand():
+    p = ls.machine_driven_chain_table1().updated(QUIET)
+    run = rl.simulate(p, COMPLIANT, 0.5)
+    y0 = -(p["m_f"] + p["m_a"] + p["m"] + p["m_s"]) * p["g"] / p["k_fy"]    # every weight on the mount
+    assert run["frame_y_m"][0] == pytest.approx(y0, rel=1e-12)
+    assert np.max(np.abs(run["frame_y_m"] - y0)) < 1e-3 * abs(y0)
+    assert np.max(np.abs(run["frame_x_m"])) < 1e-3 * abs(y0)    # the rig's exact geometry settles a little
+    assert run["normal_force_N"].mean() == pytest.approx(
+        rl.simulate(p, RIGID, 0.5)["normal_force_N"].mean(), rel=1e-6)        # the same load on the base
+
+
+def test_the_lasers_read_the_room():
+    """The arm laser reads the arm end T1 relative to the floor: the frame's motion plus the
+    pendulum's turn about its (moving) pivot; the block laser the block's x in the room."""
+    c = CASES[2]
+    run = rl.simulate(c.parameters(), COMPLIANT, 0.5)
+    geo = rl.geometry(c.parameters())
+    phi = -run["pendulum_y1_m"] / c.parameters()["r"]
+    tx, ty = geo.arm_T1
+    turned = np.cos(phi) * tx - np.sin(phi) * ty - tx
+    np.testing.assert_allclose(run["laser_arm_m"], run["frame_x_m"] + turned, rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(run["laser_block_m"], run["block_x_m"])
+    assert np.ptp(run["frame_x_m"]) > 1e-7                       # the frame does move
+
+
+def test_a_heavy_stiff_mount_is_the_rigid_frame():
+    k, c = ls.mount(1e4, 400.0, 0.05)        # 10 t on a 400 Hz mount: the exciter moves it by picometres
+    heavy = CASES[2].parameters().updated(m_f=1e4, k_fx=k, k_fy=k, c_fx=c, c_fy=c)
+    rigid, framed = rl.simulate(heavy, RIGID, 1.0), rl.simulate(heavy, COMPLIANT, 1.0)
+    for name in ("block_x_m", "pendulum_y1_m", "normal_force_N"):
+        assert np.max(np.abs(framed[name] - rigid[name])) < 1e-4 * np.ptp(rigid[name]), name
+
+
+def test_a_user_adds_a_part_to_the_frame():
+    """``parts``: the user's own items, here a steady 1 N push on the frame along the belt."""
+    from exudyn.itemInterface import LoadCoordinate, MarkerNodeCoordinate
+
+    def push(model):
+        marker = model.mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=model.frame.node, coordinate=0))
+        model.mbs.AddLoad(LoadCoordinate(markerNumber=marker, load=1.0))
+
+    p = ls.machine_driven_chain_table1().updated(QUIET)
+    run = rl.simulate(p, COMPLIANT, 0.5, parts=push)
+    assert np.mean(run["frame_x_m"][run.time_s > 0.25]) == pytest.approx(1.0 / p["k_fx"], rel=0.05)
+
+
+@pytest.fixture(scope="module")
+def quick_cases():
+    """Cases 1 and 2 in their quick form (3 s) on the default (compliant) frame, case 2 on the rigid one."""
+    out = {}
+    for key, number, frame in (("case1", 1, "compliant"), ("case2", 2, "compliant"), ("case2 rigid", 2, "rigid")):
+        case = CASES[number]
+        run = rl.simulate(case.parameters(), case.options().updated(frame=frame), 3.0)
+        run.context = case.context()
+        block = Run(run.rig, run.time_s, run.signals, run.params, run.options, run.stats,
+                       context={**case.context(), "observed": "block"})
+        out[key] = (measure(run), measure(block))
+    return out
+
+
+def test_the_default_frame_passes_the_exciter_to_the_pendulum_laser(quick_cases):
+    """docs/lab_stand_frame.md's target, quick form: case 2's pendulum laser (sec. 4's errors)
+    shows the 200 Hz line at least 15 dB above its floor, case 1's (exciter off) less than 3 dB;
+    the rigid frame isolates the pendulum (the line is lost in the laser's noise)."""
+    case1, case2, rigid = (quick_cases[k][0] for k in ("case1", "case2", "case2 rigid"))
+    assert case2["laser_line_200hz_above_floor_db"] >= 15.0
+    assert case1["laser_line_200hz_above_floor_db"] < 3.0
+    assert rigid["laser_line_200hz_above_floor_db"] < 3.0
+    assert quick_cases["case2"][1]["laser_line_200hz_above_floor_db"] >= 15.0          # the block's laser too
+
+
+def test_the_200_hz_motion_goes_through_the_frame(quick_cases):
+    m, rigid = quick_cases["case2"][0], quick_cases["case2 rigid"][0]
+    p = CASES[2].parameters()
+    M, w = p["m"] + p["m_s"], 2 * math.pi * m["rotor_frequency_hz"]
+    free = 1e6 * p["m_u"] * p["r_un"] / M          # um: a free mass under the imbalance force alone
+    # rigid frame: the block moves about as a free mass (the friction's 200 Hz share adds up to
+    # mu_peak times the normal force's 200 Hz swing, k_by y_b); the soft springs isolate the arm
+    swing = p["k_by"] * 1e-6 * rigid["block_y_synchronous_amplitude_um"]
+    assert 0.5 * free < rigid["block_x_synchronous_amplitude_um"] < free + 1e6 * 0.6 * swing / (M * w**2)
+    assert rigid["arm_x_synchronous_amplitude_um"] < 0.005 * rigid["block_x_synchronous_amplitude_um"]
+    # compliant frame: the pivot moves with the frame, the arm follows it (and turns with it)
+    assert m["arm_x_synchronous_amplitude_um"] > 100 * rigid["arm_x_synchronous_amplitude_um"]
+    assert m["arm_x_synchronous_amplitude_um"] > 0.5 * m["frame_x_synchronous_amplitude_um"] > 0.0
+
+
+def test_the_step_check_knows_the_frame():
+    p = ls.machine_driven_chain_table1().updated(k_fx=1e10)        # a mount of 11 kHz on 2 kg
+    rates = ls.stiff_rates(p, COMPLIANT)
+    assert rates["k_fx"] == pytest.approx(math.sqrt(1e10 / 2.0)) and "k_fx" not in ls.stiff_rates(p, RIGID)
+    assert rates["k_by"] > ls.stiff_rates(p, RIGID)["k_by"]       # the base between block and frame
+    with pytest.raises(ParameterError, match=r"too coarse: the frame's mount along the belt .*'k_fx'.*use h ="):
+        rl.simulate(p.updated(h=1.25e-4), COMPLIANT, 0.01)
+    run = rl.simulate(p, COMPLIANT, 0.01)                          # default h: a finer one, said so
+    assert run.params["h"] * rates["k_fx"] <= 1.0 and "'k_fx'" in run.notes[0]
+    assert rl.simulate(p, RIGID, 0.01).params["h"] == 2.5e-4       # the rigid frame has no mount
