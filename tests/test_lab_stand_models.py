@@ -185,3 +185,28 @@ def test_motors_follow_eq_1_and_the_imbalance_force():
     T_e = p["d_m"] * (w_ref - w) + p["b_m"] * w_ref + p["T_l"]      # the motor law
     assert motors.drive_torque(w_ref, w) == pytest.approx(T_e - p["b_m"] * w - p["T_l"], rel=1e-12)  # eq. (1)
     assert motors.exciter_torque(1256.6, 1256.6) == 0.0 and motors.exciter_torque(1.0, 0.0) == p["d_un"]
+
+
+def test_the_reference_solves_either_reading():
+    """reading = literal: eqs. (7a)-(8) as printed (rigid base, M g lambda_r in 7b, N of eq. 8);
+    project: the rig's reading (soft base, m_a g lambda_r in 7b, N the base's contact force)."""
+    from models.lab_stand import STATE, angle_bar_inertia, lambda_r, solve_reference, static_state
+    p = machine_driven_chain_table1()
+    M, r, l = p["m"] + p["m_s"], p["r"], angle_bar_inertia(p["a"], p["b"], p["m_a"]).l
+    x1, y1, yb = (STATE.index(k) for k in ("x1", "y1", "y_b"))
+    for reading, weight in (("project", p["m_a"]), ("literal", M)):
+        s = static_state(p, reading=reading)
+        s3 = s[y1] - s[yb] + s[x1] ** 2 / (2 * r)              # k3's stretch
+        # (7b) at rest: k2 z1 + k3 s3 + weight g lambda_r(y1) = -Q / r, z1 = x1 + y1
+        assert p["k2"] * (s[x1] + s[y1]) + p["k3"] * s3 + weight * p["g"] * lambda_r(s[y1], l, r) == pytest.approx(
+            -p["Q"] / r, rel=1e-9)
+    literal = static_state(p, reading="literal")
+    assert literal[yb] == 0.0 and literal[y1] < static_state(p)[y1] < 0.0   # three times the weight torque
+    t, project_run = solve_reference(p, t_end=1.0)
+    _, literal_run = solve_reference(p, t_end=1.0, reading="literal")
+    assert np.all(literal_run[:, yb] == 0.0) and np.all(np.isfinite(literal_run))
+    assert np.ptp(literal_run[:, 0]) > 1e-3                                   # it sticks and slips too
+    assert np.max(np.abs(literal_run[:, 0] - project_run[:, 0])) > 0.05 * np.ptp(project_run[:, 0])
+    with pytest.raises(ParameterError, match=r"option 'reading' of the reference = 'printed' is not one of: "
+                                             r"project, literal"):
+        solve_reference(p, t_end=0.1, reading="printed")
