@@ -346,6 +346,16 @@ def _largest_eigenvalue(a) -> float:
     return float(np.max(np.linalg.eigvals(np.asarray(a, float)).real))
 
 
+def frame_rest_y(p) -> float:
+    """The compliant frame's height at rest (m, from the unloaded mount): its mount carries
+    the frame, the pendulum and the block, -(m_f + m_a + M) g / k_fy.
+
+    >>> round(1e6 * frame_rest_y(machine_driven_chain_table1()), 2)
+    -6.53
+    """
+    return -(p["m_f"] + p["m_a"] + p["m"] + p["m_s"]) * p["g"] / p["k_fy"]
+
+
 def pendulum_inertia(p) -> float:
     """J about the pivot (kg m^2) by the paper's formula of sec. 2.2 from a, b, m_a."""
     return angle_bar_inertia(p["a"], p["b"], p["m_a"]).J

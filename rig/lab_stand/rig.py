@@ -169,7 +169,7 @@ def build(params: ParameterSet, options: Options | None = None, programs: ls.Pro
     ground_coord = _marker_coordinate(mbs, mbs.AddNode(NodePointGround()))
     nodes, sensors = {}, {}
     frame = _frame(mbs, p, geo, st, ground_coord) if compliant else None
-    y_frame = frame_static_y(p) if compliant else 0.0
+    y_frame = ls.frame_rest_y(p) if compliant else 0.0
 
     # block: planar rigid body, rotation locked (the beams keep it level)
     nb = mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[0, 0, 0],
@@ -189,12 +189,7 @@ def build(params: ParameterSet, options: Options | None = None, programs: ls.Pro
     if p["m_a"] > 0.0 and frame is None:
         nodes["pendulum"] = _pendulum(mbs, p, geo, block, st, sensors)
     elif p["m_a"] > 0.0:
-        def on_pendulum(local):
-            return mbs.AddMarker(MarkerKinematicTreeRigid(objectNumber=frame.tree, linkNumber=frame.pendulum_link,
-                                                          localPosition=list(local) + [0.0]))
-        t1 = _pendulum_springs(mbs, p, geo, block, on_pendulum)
-        sensors["arm"] = mbs.AddSensor(SensorMarker(markerNumber=t1, storeInternal=True,
-                                                    outputVariableType=OVT.Position))
+        _springs_on_frame(mbs, p, geo, block, frame, sensors)
 
     nodes["rotor"] = _rotor(mbs, p["J_u"], geo.block_A, st["w_u"])
     if full:
@@ -248,6 +243,16 @@ def _pendulum(mbs, p, geo, block, st, sensors):
     return n
 
 
+def _springs_on_frame(mbs, p, geo, block, frame, sensors) -> None:
+    """The pendulum's springs and the arm laser's point on the compliant frame's pendulum link
+    (its weight and the torque Q are the tree's own: :func:`_frame`)."""
+    def on_pendulum(local):
+        return mbs.AddMarker(MarkerKinematicTreeRigid(objectNumber=frame.tree, linkNumber=frame.pendulum_link,
+                                                      localPosition=list(local) + [0.0]))
+    t1 = _pendulum_springs(mbs, p, geo, block, on_pendulum)
+    sensors["arm"] = mbs.AddSensor(SensorMarker(markerNumber=t1, storeInternal=True, outputVariableType=OVT.Position))
+
+
 @dataclass(frozen=True)
 class Frame:
     """The compliant frame: one ``ObjectKinematicTree`` whose node holds the frame's x and y
@@ -262,19 +267,13 @@ class Frame:
     pendulum_link: int | None
 
 
-def frame_static_y(p) -> float:
-    """The frame's vertical position (m) at rest: its mount carries the frame, the pendulum
-    and the block, -(m_f + m_a + M) g / k_fy."""
-    return -(p["m_f"] + p["m_a"] + p["m"] + p["m_s"]) * p["g"] / p["k_fy"]
-
-
 def _frame(mbs, p, geo, st, ground_coord) -> Frame:
     """The frame on its mount (springs-dampers k_fx/c_fx, k_fy/c_fy to the room) with the
     pendulum hinged to it at the pivot O; gravity on both, the torque Q on the hinge."""
     eye, zero = np.eye(3), np.zeros((3, 3))
     types, masses, coms, inertias = [exu.JointType.PrismaticX, exu.JointType.PrismaticY], [0.0, p["m_f"]], \
         [[0.0, 0.0, 0.0]] * 2, [zero, zero]     # link 0 a massless carriage in x, link 1 the frame
-    offsets, q0, v0, forces = [[0.0, 0.0, 0.0]] * 2, [0.0, frame_static_y(p)], [0.0, 0.0], [0.0, 0.0]
+    offsets, q0, v0, forces = [[0.0, 0.0, 0.0]] * 2, [0.0, ls.frame_rest_y(p)], [0.0, 0.0], [0.0, 0.0]
     pendulum = None
     if p["m_a"] > 0.0:
         bar = angle_bar_inertia(p["a"], p["b"], p["m_a"])
