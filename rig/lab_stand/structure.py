@@ -66,9 +66,10 @@ def _measured(run: Run, context: dict) -> dict:
 # --- frame-mode-sweep ------------------------------------------------------------------------
 
 def sweep_parameters() -> ParameterSet:
-    """Case 2's parameters (Table 1, exciter on, the default frame) and the sweep of the mount mode."""
+    """Case 2's parameters (Table 1, exciter on, the frame's mass) and the sweep of the mount
+    mode; the mount's stiffness and damping are the sweep's (not parameters of the study)."""
     p, _, _ = _case(2)
-    return ParameterSet("MachineDrivenChain_FrameModeSweep", [p.parameter(k) for k in p] + [
+    return ParameterSet("MachineDrivenChain_FrameModeSweep", [p.parameter(k) for k in p if k not in MOUNT] + [
         Parameter("mode_min_hz", 100.0, "Hz", "chosen: an octave below the exciter's 200 Hz", 10.0, 2000.0,
                   description="lowest mount mode sqrt(k_f / m_f) / 2 pi of the sweep"),
         Parameter("mode_max_hz", 400.0, "Hz", "chosen: an octave above it", 10.0, 2000.0,
@@ -78,6 +79,9 @@ def sweep_parameters() -> ParameterSet:
         Parameter("mode_damping_ratio", ls.FRAME_DAMPING_RATIO, "-", "the default frame's (k_fx's source)",
                   0.0, 1.0, description="damping ratio of the mount at every mode"),
     ], note=p.note)
+
+
+MOUNT = ("k_fx", "k_fy", "c_fx", "c_fy")   # set by each point's mode and the study's damping ratio
 
 
 def modes_hz(p) -> np.ndarray:
@@ -108,6 +112,9 @@ def mode_point(fixed: dict, point: dict) -> dict:
 def run_sweep_study(req: RunRequest) -> StudyResult:
     """The ``frame-mode-sweep`` experiment."""
     p = req.params
+    if req.options["frame"] != "compliant":
+        raise ParameterError("frame-mode-sweep sweeps the mount of the compliant frame: option 'frame' must be "
+                             f"'compliant', got {req.options['frame']!r}")
     if req.quick:
         mine = p.differences(sweep_parameters())
         p = p.updated({k: v for k, v in QUICK_SWEEP.items() if k not in mine},
@@ -272,6 +279,9 @@ def run_mechanisms(req: RunRequest) -> StudyResult:
     """The ``line-100hz`` experiment: each mechanism, one case 2 run, measured at 100 Hz."""
     from rig.lab_stand.rig import simulate
     p, options, context = req.params, req.options, CASES[2].context()
+    if options["frame"] != "compliant":
+        raise ParameterError("line-100hz tries a 100 Hz mode of the compliant frame among its mechanisms: option "
+                             f"'frame' must be 'compliant', got {options['frame']!r}")
     duration = req.duration_or(CASES[2].default_duration, QUICK_MECHANISM_S)
     variants = mechanisms(p)
     rows = []
