@@ -148,3 +148,19 @@ def test_the_step_check_knows_the_frame():
     run = rl.simulate(p, COMPLIANT, 0.01)                          # default h: a finer one, said so
     assert run.params["h"] * rates["k_fx"] <= 1.0 and "'k_fx'" in run.notes[0]
     assert rl.simulate(p, RIGID, 0.01).params["h"] == 2.5e-4       # the rigid frame has no mount
+
+
+def test_the_mode_sweep_finds_the_line_near_the_exciter(tmp_path):
+    """frame-mode-sweep, quick form (mounts of 200 and 250 Hz, 1.5 s runs): the exciter's line
+    stands out in the pendulum laser only with the exciter on; the mount's own parameters belong
+    to the sweep, and a rigid frame has no mount to sweep."""
+    from rig import experiments
+    m = experiments.run("frame-mode-sweep", {}, out=tmp_path, quick=True, progress=None).summary["measured"]
+    assert m["mode_hz"] == [200.0, 250.0]
+    on, off = m["exciter_on"]["arm_laser_200hz_db"], m["exciter_off"]["arm_laser_200hz_db"]
+    assert min(on) > max(off) + 8.0 and max(off) < 3.0
+    with pytest.raises(ParameterError, match="unknown parameter 'k_fx'"):
+        experiments.run("frame-mode-sweep", {"k_fx": "1e6"}, out=tmp_path, quick=True, progress=None)
+    for name in ("frame-mode-sweep", "line-100hz"):
+        with pytest.raises(ParameterError, match="option 'frame' must be 'compliant'"):
+            experiments.run(name, {"frame": "rigid"}, out=tmp_path, quick=True, progress=None)
