@@ -115,10 +115,12 @@ def test_recording_holds_signals_spectra_and_stand(runs):
     x_mm = 1e3 * _signal(runs, "case4", "block_x_m")
     assert values.shape == (len(x_mm), 2)
     np.testing.assert_allclose(np.sort(values[:, 0]), np.sort(x_mm), rtol=1e-5)
-    # the springs: one strip of two points per sample
+    # the springs: one strip of two points per animation frame (rig.recording.FRAME_RATE)
+    from rig.recording import frame_indices
     strips = [s for c in store.stream().filter(content="/stand/k2") for b in [c.to_record_batch()]
               for n in b.schema.names if n.endswith(":strips") for s in b.column(n).to_pylist()]
-    assert len(strips) >= len(x_mm) and all(len(s) == 1 and len(s[0]) == 2 for s in strips[-10:])
+    frames = len(frame_indices(_signal(runs, "case4", "time_s")))
+    assert len(strips) == frames < len(x_mm) and all(len(s) == 1 and len(s[0]) == 2 for s in strips)
 
 
 def test_run_save_load_round_trip(tmp_path):

@@ -312,15 +312,28 @@ def plot(res: SweepResult, summary: dict):
     return fig
 
 
+#: Canvas sizes of the recording's charts (about their panels' pixels in a 1600 x 1000 window).
+DIAGRAM = dict(width=1000.0, height=230.0)
+DISTINCT = dict(width=420.0, height=140.0)
+
+
+def _chart(k1_range, y_range, y_label: str, size: dict, log_y: bool = False):
+    from rig import recording as rec_
+
+    return rec_.Chart(tuple(k1_range), tuple(y_range), "k1 [N/m]", y_label, log_y=log_y, **size)
+
+
 def blueprint():
-    """The recording's layout: both sections as 2D diagrams, the period measure, the set-up."""
+    """The recording's layout: both sections as diagrams over k1 (N/m) and x1 (mm), the
+    count of distinct section values over k1, the set-up."""
     import rerun.blueprint as rrb
 
+    diagram, distinct = _chart((0, 1), (0, 1), "", DIAGRAM), _chart((0, 1), (1, 10), "", DISTINCT, True)
     return rrb.Blueprint(rrb.Horizontal(
-        rrb.Vertical(rrb.Spatial2DView(origin="/diagram/poincare", name="paper's section (x: k1, y: x1)"),
-                     rrb.Spatial2DView(origin="/diagram/slip", name="slip-onset section (x: k1, y: x1)"),
-                     rrb.Horizontal(*[rrb.TimeSeriesView(origin=f"/distinct/{s}",
-                                                         name=f"distinct {s} values over k1 [mN/m]")
+        rrb.Vertical(diagram.view("/diagram/poincare", "paper's section: x1 [mm] over k1 [N/m] "
+                                  "(blue: simplified model, red: full model)"),
+                     diagram.view("/diagram/slip", "slip-onset section: x1 [mm] over k1 [N/m]"),
+                     rrb.Horizontal(*[distinct.view(f"/distinct/{s}", f"distinct {s} values over k1 [N/m]")
                                       for s in SECTIONS]),
                      row_shares=[3, 3, 2]),
         rrb.TextDocumentView(origin="/setup", name="set-up and findings"), column_shares=[3, 1]),
@@ -328,36 +341,35 @@ def blueprint():
 
 
 def record(res: SweepResult, summary: dict, rec, setup_md: str) -> None:
-    """Log the study into the recording stream ``rec``: both sections as 2D points, the period
-    measure over k1, the set-up."""
-    import rerun as rr
-
+    """Log the study into the recording stream ``rec``: both sections as diagrams (k1 in N/m
+    across, x1 in mm up, a marker per section point), the count of distinct section values
+    over k1, the paper's chaos ends as vertical lines, the set-up."""
     from rig import recording as rec_
 
     k1 = np.array([pt["k1"] for pt in res.points])
+    k1_range = rec_.padded(k1.min(), k1.max(), 0.02)
     for s in SECTIONS:
-        scale, span_mm = _diagram_scale(res, k1, s)
-        for m in MODELS:
+        xs = np.concatenate([1e3 * _section_points(res, m, s)[1] for m in MODELS])
+        c = _chart(k1_range, rec_.padded(*(xs.min(), xs.max()) if len(xs) else (0.0, 1.0)), "x1 [mm]", DIAGRAM)
+        counts = [np.array(summary["models"][m][s]["n_distinct"], float) for m in MODELS]
+        top = max([float(v.max()) for v in counts if len(v)] + [2.0])
+        d = _chart(k1_range, (0.8, 10 ** math.ceil(math.log10(top + 1))), "distinct values", DISTINCT, True)
+        c.log_axes(rec, f"/diagram/{s}")
+        d.log_axes(rec, f"/distinct/{s}")
+        entries = []
+        for m, n in zip(MODELS, counts):
             k, x = _section_points(res, m, s)
-            pos = np.column_stack([(k - k1.min()) * scale, -1e3 * x])  # 2D views point y down
-            rec.log(f"/diagram/{s}/{m}", rr.Points2D(pos, colors=[COLORS[m]], radii=0.0025 * span_mm), static=True)
+            c.log_points(rec, f"/diagram/{s}/{m}", k, 1e3 * x, COLORS[m], 1.5)
+            end = summary["models"][m]["paper_chaos_end_n_m"]
+            if k1_range[0] <= end <= k1_range[1]:
+                c.log_line(rec, f"/diagram/{s}/paper_end_{m}", [end, end], c.y_range, COLORS[m], 1.0)
+            entries.append((f"{m} model" + (f"; line: paper's chaos end {end:g} N/m"
+                                            if k1_range[0] <= end <= k1_range[1] else ""), COLORS[m]))
             reg = summary["models"][m][s]
-            ent = f"/distinct/{s}/{m}"
-            rec.log(ent, rr.SeriesLines(names=[f"{m}, {s}"], colors=[COLORS[m]]), static=True)
-            seq = np.round(1e3 * np.array(reg["k1_n_m"])).astype(np.int64)
-            rec.send_columns(ent, indexes=[rr.TimeColumn("k1_mN_per_m", sequence=seq)],
-                             columns=rr.Scalars.columns(scalars=np.array(reg["n_distinct"], float)))
-        rec.log(f"/diagram/{s}/axes", rr.TextDocument(
-            f"{SECTIONS[s]}. x: k1 from {k1.min():g} (left) to {k1.max():g} N/m (right), {scale:.3g} units "
-            "per N/m; y: block displacement in mm (up); blue: simplified model, red: full model."), static=True)
+            d.log_line(rec, f"/distinct/{s}/{m}", np.array(reg["k1_n_m"], float), n, COLORS[m], 1.5)
+            d.log_points(rec, f"/distinct/{s}/{m}/points", np.array(reg["k1_n_m"], float), n, COLORS[m], 2.0)
+        c.log_legend(rec, f"/diagram/{s}/legend", entries)
     rec_.log_markdown(rec, "/setup", setup_md)
-
-
-def _diagram_scale(res: SweepResult, k1: np.ndarray, section: str) -> tuple[float, float]:
-    """Units per N/m that give a diagram an aspect of about 3:2 in mm of x1; the span in mm."""
-    xs = [x for r in res.results if r for x in r[f"{section}_x_m"]]
-    span_mm = max(1e3 * (max(xs) - min(xs)) if xs else 1.0, 1e-6)
-    return 1.5 * span_mm / max(float(k1.max() - k1.min()), 1e-9), span_mm
 
 
 def setup_markdown(summary: dict) -> str:

@@ -147,48 +147,83 @@ def figure(run: Run):
                         overlay=(t, 1e3 * run["belt_speed_m_s"], "belt speed", "mm/s"))
 
 
+def stuck(run: Run) -> np.ndarray:
+    """Where the block sticks to the belt: |V_rel| below :func:`stick_threshold` for at least
+    2 ms (the phases :func:`measure` counts), as a mask on ``run.time_s``."""
+    st = an.stick_phases(run.time_s, run["v_rel_m_s"], stick_threshold(run.params), min_duration_s=2e-3)
+    return rec_.phase_mask(run.time_s, st.intervals)
+
+
+#: Canvas sizes (about the pixels of their panels in a 1600 x 1000 window).
+SPECTROGRAM = dict(width=270.0, height=220.0)
+SPECTRUM = dict(width=250.0, height=220.0)
+
+
+def _spectrum_views(run: Run) -> list:
+    """The two spectrograms, each beside the spectrum at the time cursor."""
+    t_range = (float(run.time_s[0]), float(run.time_s[-1]))
+    views = []
+    for band, f_max in (("high", 1000.0), ("low", 50.0)):
+        views.append(rec_.spectrogram_chart(t_range, f_max, **SPECTROGRAM).view(
+            f"/spectrogram/{band}", f"spectrogram 0-{f_max:g} Hz (dB re 1 mm)"))
+        views.append(rec_.spectrum_chart(f_max, **SPECTRUM).view(
+            f"/spectrum/{band}", f"spectrum 0-{f_max:g} Hz (dB re 1 mm)"))
+    return views
+
+
 def blueprint(run: Run) -> rrb.Blueprint:
-    """The layout the recording opens in: signals and the animated stand, forces and speeds,
-    both spectrograms with their spectra, the summary and the parameters."""
+    """The layout the recording opens in: displacements and the animated stand, forces and
+    speeds (stick phases as a red band), both spectrograms with the spectrum at the time
+    cursor, the summary, the parameters and the stick/slip events."""
+    hy = BLOCK_HALF[1]
+    top = geometry(run.params).pivot[1] + 0.03
     return rrb.Blueprint(rrb.Vertical(
         rrb.Horizontal(
             rrb.TimeSeriesView(origin="/signals/displacement", name="displacements (mm)"),
-            rrb.Spatial3DView(origin="/stand", name=f"stand, side view (motion x{ANIMATION_GAIN:g})",
-                              eye_controls=rrb.archetypes.EyeControls3D(
-                                  position=[0.02, 0.05, 0.28], look_target=[0.02, 0.04, 0.0], eye_up=[0, 1, 0])),
-            column_shares=[2, 1]),
+            rec_.mechanism_view("/stand", f"stand, side view (motion x{ANIMATION_GAIN:g} about its mean; "
+                                "block red while it sticks)", (-0.14, 0.11), (-top, hy + 0.03)),
+            column_shares=[3, 2]),
         rrb.Horizontal(
             rrb.TimeSeriesView(origin="/signals/force", name="contact forces (N)"),
-            rrb.TimeSeriesView(origin="/signals/speed", name="speeds (mm/s)")),
+            rrb.TimeSeriesView(origin="/signals/speed", name="speeds (mm/s); red band: block stuck")),
+        rrb.Horizontal(*_spectrum_views(run), column_shares=[4, 3, 4, 3]),
         rrb.Horizontal(
-            rrb.Spatial2DView(origin="/spectrogram/high", name="spectrogram 0-1000 Hz"),
-            rrb.BarChartView(origin="/spectrum/high", name="magnitude 0-1000 Hz (dB re 1 mm)"),
-            rrb.Spatial2DView(origin="/spectrogram/low", name="spectrogram 0-50 Hz"),
-            rrb.BarChartView(origin="/spectrum/low", name="magnitude 0-50 Hz (dB re 1 mm)")),
-        rrb.Tabs(rrb.TextDocumentView(origin="/summary", name="summary"),
-                 rrb.TextDocumentView(origin="/parameters", name="parameters")),
-        row_shares=[3, 2, 2, 2]), collapse_panels=True)
+            rrb.Tabs(rrb.TextDocumentView(origin="/summary", name="summary"),
+                     rrb.TextDocumentView(origin="/parameters", name="parameters")),
+            rrb.TextLogView(origin="/events", name="stick and slip events (click: go there)"),
+            column_shares=[3, 1]),
+        row_shares=[3, 2, 4, 2]), collapse_panels=True)
 
 
 def record(run: Run, rec) -> None:
-    """Log ``run`` into the recording stream ``rec``: signals, spectrograms, spectra, the
+    """Log ``run`` into the recording stream ``rec``: signals (stick phases as a band on the
+    speeds), spectrograms with the spectrum at the cursor, the stick/slip events, the
     animated stand, the summary and the parameters."""
     t, s = run.time_s, run.signals
+    stick = stuck(run)
     disp = [("block x1", s["block_x_m"])] + ([("pendulum arm", s["arm_x_m"])] if "arm_x_m" in s else [])
     rec_.log_series(rec, "/signals/displacement", t, 1e3 * np.column_stack([d for _, d in disp]),
                     [n for n, _ in disp])
     rec_.log_series(rec, "/signals/force", t, np.column_stack([s["normal_force_N"], s["friction_force_N"]]),
                     ["normal force", "friction force"])
-    rec_.log_series(rec, "/signals/speed", t, 1e3 * np.column_stack([s["belt_speed_m_s"], s["block_vx_m_s"]]),
+    belt_mm = 1e3 * s["belt_speed_m_s"]
+    rec_.log_series(rec, "/signals/speed", t, np.column_stack([belt_mm, 1e3 * s["block_vx_m_s"]]),
                     ["belt", "block"])
+    rec_.log_series(rec, "/signals/speed/stuck", t, rec_.band(belt_mm, stick), "block stuck",
+                    [rec_.STICK_COLOR], widths=[6.0])
+    rec_.log_phases(rec, "/events", t, stick)
     spectra = _observed_mm(run)[2]
-    for band, sg in (("high", spectra.high), ("low", spectra.low)):
-        rec_.log_spectrogram(rec, f"/spectrogram/{band}", sg.times_s, sg.freqs_hz, sg.level_db)
     sp = spectra.spectrum
-    rec_.log_spectrum(rec, "/spectrum/high", sp.freqs_hz, sp.level_db)
-    low = sp.freqs_hz <= spectra.low_hz
-    rec_.log_spectrum(rec, "/spectrum/low", sp.freqs_hz[low], sp.level_db[low])
-    _animate(rec, run)
+    t_range = (float(t[0]), float(t[-1]))
+    for band, sg, f_max in (("high", spectra.high, spectra.high_hz), ("low", spectra.low, spectra.low_hz)):
+        rec_.log_spectrogram(rec, f"/spectrogram/{band}", sg.times_s, sg.freqs_hz, sg.level_db, "mm",
+                             chart=rec_.spectrogram_chart(t_range, f_max, **SPECTROGRAM))
+        keep = sp.freqs_hz <= f_max
+        levels = rec_.spectrum_range_db(sp.level_db[keep], sg.level_db)
+        rec_.log_spectrum(rec, f"/spectrum/{band}", sp.freqs_hz[keep], sp.level_db[keep], "mm",
+                          cursor=(sg.times_s, sg.freqs_hz, sg.level_db),
+                          chart=rec_.spectrum_chart(f_max, levels, "mm", **SPECTRUM))
+    _animate(rec, run, stick)
     rec_.log_markdown(rec, "/summary", f"# {run.title}\n\n{summary_markdown(run)}")
     rec_.log_markdown(rec, "/parameters", run.params.to_markdown())
 
@@ -232,61 +267,82 @@ def summary_markdown(run: Run) -> str:
             f"Values the paper does not give (chosen):\n{chosen}")
 
 
-def _animate(rec, run: Run) -> None:
-    """The stand in 3D: frame, belt, block with its rotor, pendulum; motion magnified."""
-    geo, t, s, gain = geometry(run.params), run.time_s, run.signals, ANIMATION_GAIN
-    time = [rr.TimeColumn(rec_.TIMELINE, duration=t)]
+BLUE, RED, GREY, GREEN, YELLOW = (70, 130, 220), rec_.STICK_COLOR, (150, 150, 150), (60, 170, 90), (230, 200, 60)
+
+
+def _screen(points) -> np.ndarray:
+    """Physical (x, y) points, y up, as positions in a 2D view (y down)."""
+    p = np.asarray(points, float)
+    return p * np.array([1.0, -1.0])
+
+
+def _animate(rec, run: Run, stick: np.ndarray) -> None:
+    """The stand in a side view, frame by frame (:func:`rig.recording.frame_indices`): frame,
+    belt with marks that move with it, the block (red while stuck) with its exciter rotor,
+    the springs k1, k2, k3 and the pendulum; motion magnified about its mean."""
+    geo, s, gain = geometry(run.params), run.signals, ANIMATION_GAIN
+    idx = rec_.frame_indices(run.time_s)
+    t = run.time_s[idx]
     hx, hy = BLOCK_HALF
-    grey, blue, red, green = (150, 150, 150), (70, 110, 200), (200, 60, 50), (60, 160, 80)
-    rec.log("/stand/belt", rr.Boxes3D(centers=[[0, -hy - 0.003, 0]], half_sizes=[[0.12, 0.003, 0.03]],
-                                      colors=[grey], labels=["belt"]), static=True)
-    rec.log("/stand/block/body", rr.Boxes3D(half_sizes=[[hx, hy, 0.02]], colors=[blue], labels=["block"]),
-            static=True)
-    rec.log("/stand/block/rotor/disk", rr.Boxes3D(half_sizes=[[0.008, 0.008, 0.002]], colors=[red],
-                                                  labels=["imbalance rotor"]), static=True)
-    x = s["block_x_m"]
-    y = s["block_y_m"]
-    block_pos = np.column_stack([gain * (x - x.mean()), gain * (y - y.mean()), np.zeros_like(x)])
-    rec.send_columns("/stand/block", indexes=time, columns=rr.Transform3D.columns(translation=block_pos))
-    rec.log("/stand/block/rotor", rr.Transform3D(translation=[geo.block_A[0], hy + 0.008, 0.021]), static=True)
-    rec.send_columns("/stand/block/rotor/disk", indexes=time,
-                     columns=rr.Transform3D.columns(quaternion=_z_rotation(s["rotor_angle_rad"])))
-    block_left = block_pos + [-hx, 0.0, 0.0]
-    _log_spring(rec, "/stand/k1", time, block_left - [0.05, 0.0, 0.0], block_left)
+    x, y = s["block_x_m"], s["block_y_m"]
+    block = np.column_stack([gain * (x - x.mean()), gain * (y - y.mean())])[idx]   # physical, y up
+    wall = -hx - 0.05
+    rec.log("/stand/frame", rr.LineStrips2D([_screen([[wall, -hy - 0.008], [wall, hy + 0.02]])],
+                                            colors=[GREY], radii=[-2.0]), static=True)
+    # the belt, and marks on it that travel with it (magnified like the block)
+    belt_top, belt_h, half_len = -hy, 0.006, 0.13
+    rec.log("/stand/belt", rr.Boxes2D(centers=_screen([[0.0, belt_top - belt_h / 2]]),
+                                      half_sizes=[[half_len, belt_h / 2]], colors=[GREY], radii=[-1.0]), static=True)
+    travel = gain * np.concatenate([[0.0], np.cumsum(0.5 * (s["belt_speed_m_s"][1:] + s["belt_speed_m_s"][:-1])
+                                                     * np.diff(run.time_s))])[idx]
+    spacing = 0.02
+    n = int(2 * half_len / spacing)
+    mx = -half_len + np.mod(np.arange(n)[None, :] * spacing + travel[:, None], 2 * half_len)
+    marks = np.stack([np.stack([mx, np.full_like(mx, belt_top)], -1),
+                      np.stack([mx, np.full_like(mx, belt_top - belt_h)], -1)], axis=2)
+    rec_.send_strips(rec, "/stand/belt/marks", t, _screen(marks), colors=[GREY], radii=[-1.0])
+    _label(rec, "/stand/belt/label", [-half_len + 0.03, belt_top - belt_h - 0.009], "belt", GREY)
+    # the block, red while it sticks, and its rotor
+    rec_.send_translation(rec, "/stand/block", t, _screen(block))
+    rec.log("/stand/block/body", rr.Boxes2D(half_sizes=[[hx, hy]], radii=[-2.0]), static=True)
+    colors = np.where(stick[idx, None], rec_.rgba(RED), rec_.rgba(BLUE))
+    rec.send_columns("/stand/block/body", indexes=rec_.time_column(t), columns=rr.Boxes2D.columns(colors=colors))
+    rec.log("/stand/block/label", rr.Points2D([[0.012, -0.004]], radii=[0.0001], show_labels=True), static=True)
+    rec.send_columns("/stand/block/label", indexes=rec_.time_column(t), columns=rr.Points2D.columns(
+        labels=np.where(stick[idx], "block: stuck", "block: slipping"), colors=colors))
+    rec.log("/stand/block/rotor", rr.Ellipses2D(centers=[[-0.045, 0.0]], half_sizes=[[0.006, 0.006]],
+                                                colors=[(200, 80, 70)], line_radii=[-1.5]), static=True)
+    # the springs: straight lines between their end points
+    block_left = block + [-hx, 0.0]
+    _spring(rec, "/stand/k1", t, np.column_stack([np.full(len(t), wall), block_left[:, 1]]), block_left)
     if "pendulum_y1_m" in s:
         r = run.params["r"]
         psi = s["pendulum_y1_m"] / r
-        phi = -(psi.mean() + gain * (psi - psi.mean()))
-        on_arm = lambda local: _rotate(local, phi) + [*geo.pivot, 0.0]  # noqa: E731
-        on_block = lambda local: block_pos + [*local, 0.0]  # noqa: E731
-        _log_spring(rec, "/stand/k2", time, on_arm(geo.arm_T1), on_block(geo.block_B))
-        _log_spring(rec, "/stand/k3", time, on_block(geo.block_A), on_arm(geo.arm_T2))
-        rec.log("/stand/pendulum", rr.Transform3D(translation=[*geo.pivot, 0.0]), static=True)
-        rec.log("/stand/pendulum/bar", rr.Boxes3D(centers=[[-r / 2, 0, 0], [0, -r / 2, 0]],
-                                                  half_sizes=[[r / 2, 0.003, 0.004], [0.003, r / 2, 0.004]],
-                                                  colors=[green, green], labels=["pendulum", ""]), static=True)
-        rec.send_columns("/stand/pendulum/bar", indexes=time,
-                         columns=rr.Transform3D.columns(quaternion=_z_rotation(phi)))
+        phi = -(psi.mean() + gain * (psi - psi.mean()))[idx]
+        pivot = np.array(geo.pivot)
+
+        def on_arm(local):
+            c, sn = np.cos(phi), np.sin(phi)
+            return pivot + np.column_stack([c * local[0] - sn * local[1], sn * local[0] + c * local[1]])
+
+        _spring(rec, "/stand/k2", t, on_arm(geo.arm_T1), block + geo.block_B)
+        _spring(rec, "/stand/k3", t, block + geo.block_A, on_arm(geo.arm_T2))
+        rec.log("/stand/pendulum", rr.Transform3D(translation=[*_screen(pivot), 0.0]), static=True)
+        rec.log("/stand/pendulum/bar", rr.LineStrips2D([_screen([[-r, 0.0], [0.0, 0.0], [0.0, -r]])],
+                                                       colors=[GREEN], radii=[-3.0]), static=True)
+        rec_.send_rotation(rec, "/stand/pendulum/bar", t, -phi)   # y down: the turn reverses
+        rec.log("/stand/pendulum/pivot", rr.Points2D([[0.0, 0.0]], colors=[GREEN], radii=[-4.0]), static=True)
+        _label(rec, "/stand/pendulum/label", [-r / 2, 0.009], "pendulum", GREEN)
 
 
-def _rotate(local, angle_rad: np.ndarray) -> np.ndarray:
-    """Points ``local`` (x, y) turned by ``angle_rad`` about z, as (N, 3)."""
-    c, s = np.cos(angle_rad), np.sin(angle_rad)
-    return np.column_stack([c * local[0] - s * local[1], s * local[0] + c * local[1], np.zeros_like(c)])
+def _label(rec, entity: str, at, text: str, color) -> None:
+    """A text label at the physical point ``at`` (relative to the entity's parent)."""
+    rec.log(entity, rr.Points2D(_screen([at]), radii=[0.0001], colors=[color], labels=[text], show_labels=True),
+            static=True)
 
 
-def _log_spring(rec, entity: str, time, start: np.ndarray, end: np.ndarray) -> None:
-    """A spring drawn as a moving line between two (N, 3) point tracks: one strip of two
-    points per sample, handed over as one (N, 2, 3) array (a list of N small arrays takes
-    ~0.5 s to convert for N = 40,001; the array 8 ms, docs/engine_notes.md)."""
-    rec.log(entity, rr.LineStrips3D.from_fields(colors=[(230, 200, 60)], radii=[0.0008],
-                                                labels=[entity.rsplit("/", 1)[-1]]), static=True)
-    rec.send_columns(entity, indexes=time,
-                     columns=rr.LineStrips3D.columns(strips=np.stack([start, end], axis=1)))
-
-
-def _z_rotation(angle_rad: np.ndarray) -> np.ndarray:
-    """Quaternions (x, y, z, w) of rotations by ``angle_rad`` about z."""
-    half = 0.5 * np.asarray(angle_rad, float)
-    zero = np.zeros_like(half)
-    return np.column_stack([zero, zero, np.sin(half), np.cos(half)]).astype(np.float32)
+def _spring(rec, entity: str, t: np.ndarray, start: np.ndarray, end: np.ndarray) -> None:
+    """A spring drawn as a line between two (T, 2) point tracks (physical, y up), one strip
+    of two points per frame handed over as one (T, 2, 2) array, labelled by its name."""
+    rec_.send_strips(rec, entity, t, _screen(np.stack([start, end], axis=1)), colors=[YELLOW], radii=[-1.5],
+                     labels=[entity.rsplit("/", 1)[-1]], show_labels=True)

@@ -1,25 +1,26 @@
 """Figures and Rerun recordings of the LuGre rig: the view of one run (``figure``,
-``blueprint``, ``record``: :data:`rig.run.VIEWS`) and those of the studies of
-:mod:`rig.lugre.studies`, each drawn from the data its study computed.
+``blueprint``, ``record``: :data:`rig.run.VIEWS`; the animated body in
+:mod:`rig.lugre.animation`) and those of the studies of :mod:`rig.lugre.studies`, each drawn
+from the data its study computed.
 
 Each study ``X`` has ``X_figure(data) -> Figure``, ``X_views() -> list of rerun views`` and
 ``X_record(rec, data)``, where ``data`` is the dict its study in :mod:`rig.lugre.studies`
 computed (units as in the signal names: s, m, m/s, N, N m).
 Figures are matplotlib ``Figure`` objects without pyplot (:func:`rig.figures.new_figure`).
-2D views of a recording draw no axes or legend: the scaling and the colour of each curve go
-into the recording's notes document.
+Curves that are not over time go on charts (:func:`plot_curves`, :class:`rig.recording.Chart`):
+2D views with axes in their units and a legend.
 """
 from __future__ import annotations
 
 import math
 
 import numpy as np
-import rerun as rr
 import rerun.blueprint as rrb
 
 from models.friction_materials import MATERIAL_NAMES, TABLE1
 from rig import recording
 from rig.figures import new_figure
+from rig.lugre import animation
 from rig.lugre.parameters import ALPHAS, RPMS, SPEEDS
 
 COLORS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd"]
@@ -49,15 +50,50 @@ def study_blueprint(views, title: str):
         collapse_panels=True)
 
 
-def log_curves(rec, notes: list, entity, curves, names, x_scale, y_scale, text):
-    """Log curves (x, y) as 2D line strips, scaled to comparable ranges; the scaling
-    ``text`` and the colour of each curve are appended to ``notes``."""
+def _canvas(rows: int) -> dict:
+    """Canvas of a chart in a study's layout of ``rows`` views (about its panel's pixels in
+    a 1600 x 1000 window)."""
+    return dict(width=1000.0, height=max(120.0, 900.0 / max(rows, 1) - 125.0))
+
+
+def chart(x_label: str, y_label: str, x_range=(0.0, 1.0), y_range=(0.0, 1.0), rows: int = 3,
+          **kw) -> recording.Chart:
+    """A chart of a study's layout (axes ranges default to a placeholder for the blueprint)."""
+    return recording.Chart(tuple(x_range), tuple(y_range), x_label, y_label, **{**_canvas(rows), **kw})
+
+
+def chart_view(origin: str, name: str, rows: int = 3) -> rrb.Spatial2DView:
+    """The 2D view of a chart at ``origin`` in a study layout of ``rows`` views."""
+    return chart("", "", rows=rows).view(origin, name)
+
+
+def plot_curves(rec, entity: str, curves, names, x_label: str, y_label: str, rows: int = 3,
+                log_x: bool = False, log_y: bool = False) -> recording.Chart:
+    """Curves (x, y) on one chart with axes in their units and a legend of ``names``, in a
+    study layout of ``rows`` views."""
+    xs = np.concatenate([np.asarray(x, float) for x, _ in curves])
+    ys = np.concatenate([np.asarray(y, float) for _, y in curves])
+    xs, ys = xs[np.isfinite(xs)], ys[np.isfinite(ys)]
+    x_range = (float(xs.min()), float(xs.max())) if log_x else recording.padded(xs.min(), xs.max(), 0.0)
+    y_range = (float(ys.min()), float(ys.max())) if log_y else recording.padded(ys.min(), ys.max())
+    c = chart(x_label, y_label, x_range, y_range, rows, log_x=log_x, log_y=log_y)
+    c.log_axes(rec, entity)
+    entries = []
     for i, ((x, y), name) in enumerate(zip(curves, names)):
-        pts = np.column_stack([np.asarray(x) * x_scale, -np.asarray(y) * y_scale])  # y up
-        rec.log(f"{entity}/{name}", rr.LineStrips2D([pts], colors=[recording.PALETTE[i % 8]]),
-                static=True)
-    colours = ", ".join(f"{_COLOR_NAMES[i % 8]} = {n}" for i, n in enumerate(names))
-    notes.append(f"- **/{entity}**: {text}; {colours}")
+        color = recording.PALETTE[i % len(recording.PALETTE)]
+        c.log_line(rec, f"{entity}/{name}", x, y, color, 1.5, name)
+        entries.append((name, color))
+    c.log_legend(rec, f"{entity}/legend", entries)
+    return c
+
+
+def log_curves(rec, notes: list, entity, curves, names, x_scale, y_scale, text):
+    """Curves (x, y) on a chart whose axes are the scaled values ``x * x_scale`` and
+    ``y * y_scale``; the scaling ``text`` goes into ``notes`` (prefer :func:`plot_curves`,
+    which keeps the units)."""
+    scaled = [(np.asarray(x) * x_scale, np.asarray(y) * y_scale) for x, y in curves]
+    plot_curves(rec, f"/{entity}", scaled, names, "x (scaled, see notes)", "y (scaled, see notes)")
+    notes.append(f"- **/{entity}**: {text}")
 
 
 def log_notes(rec, notes: list) -> None:
@@ -99,18 +135,33 @@ def figure(run):
 
 
 def blueprint(run):
-    """Velocity, friction and z beside the notes and parameters of the run."""
+    """Velocity (stick phases as a red band), friction and z; the animated body with its
+    bristles; the notes and parameters of the run."""
     names = ["velocity", "friction"] + (["z"] if "z_m" in run.signals else [])
-    return study_blueprint([rrb.TimeSeriesView(origin=f"/{n}", name=n) for n in names], "lugre-run")
+    series = [rrb.TimeSeriesView(origin=f"/{n}", name=n + (" (red band: stuck)" if n == "velocity" else ""))
+              for n in names]
+    scene = animation.scene(run)
+    side = [animation.view(scene)] if scene else []
+    return rrb.Blueprint(rrb.Horizontal(rrb.Vertical(*series), rrb.Vertical(
+        *side, rrb.Tabs(rrb.TextDocumentView(origin="/notes", name="lugre-run"),
+                        rrb.TextDocumentView(origin="/parameters", name="parameters")),
+        row_shares=[3, 2][:len(side) + 1]), column_shares=[3, 2]), collapse_panels=True)
 
 
 def record(run, rec) -> None:
-    """Log one run: sliding velocity, friction force, z; notes and parameters."""
+    """Log one run: sliding velocity (stick phases as a band), friction force, z, the
+    animated body; notes and parameters."""
     t = run.time_s
-    recording.log_series(rec, "velocity", t, run["sliding_velocity_m_s"], "sliding velocity [m/s]")
+    v = run["sliding_velocity_m_s"]
+    stuck = animation.stuck(run)
+    recording.log_series(rec, "velocity", t, v, "sliding velocity [m/s]")
+    recording.log_series(rec, "velocity/stuck", t, recording.band(v, stuck), "stuck",
+                         [recording.STICK_COLOR], widths=[5.0])
     recording.log_series(rec, "friction", t, run["friction_force_N"], "friction force [N]")
     if "z_m" in run.signals:
         recording.log_series(rec, "z", t, run["z_m"] * 1e6, "z [µm]")
+    recording.log_phases(rec, "/events", t, stuck)
+    animation.animate(rec, run, stuck)
     log_notes(rec, [f"# {run.title}", _what(run) + ".", *run.notes])
     recording.log_markdown(rec, "parameters", run.params.to_markdown())
 
@@ -129,18 +180,17 @@ def stribeck_curves_figure(d):
 
 
 def stribeck_curves_views():
-    return [rrb.Spatial2DView(origin="/mu", name="friction coefficient"),
-            rrb.Spatial2DView(origin="/g", name="g(v)")]
+    return [chart_view("/mu", "steady friction coefficient, eq. (5)", rows=2),
+            chart_view("/g", "g(v) = (Fc + (Fs - Fc) exp(-(v/vs)^2)) / sigma0", rows=2)]
 
 
 def stribeck_curves_record(rec, d):
-    notes = ["# g(v) and friction coefficient (sec. 5.1)\n" + d["note"], ""]
-    v = d["v"]
-    log_curves(rec, notes, "mu", [(v, d["mu"][m]) for m in TABLE1], list(TABLE1), 1.0, 2.0,
-               "x: v in m/s; y: 2 x friction coefficient (y up)")
-    log_curves(rec, notes, "g", [(v, d["g_um"][m]) for m in TABLE1], list(TABLE1), 1.0, 0.5,
-               "x: v in m/s; y: g(v) in µm / 2 (y up)")
-    log_notes(rec, notes)
+    v, names = d["v"], [f"{m} ({MATERIAL_NAMES[m]})" for m in TABLE1]
+    plot_curves(rec, "/mu", [(v, d["mu"][m]) for m in TABLE1], names, "sliding velocity v [m/s]",
+                "friction coefficient F/Fn [-]", rows=2)
+    plot_curves(rec, "/g", [(v, d["g_um"][m]) for m in TABLE1], names, "sliding velocity v [m/s]",
+                "g(v) [µm]", rows=2)
+    log_notes(rec, ["# g(v) and friction coefficient (sec. 5.1)\n" + d["note"]])
 
 
 # --- 5.2 ------------------------------------------------------------------------------
@@ -191,18 +241,17 @@ def presliding_figure(d):
 
 
 def presliding_views():
-    return [rrb.Spatial2DView(origin=f"/alpha{a}", name=f"alpha = {a}") for a in ALPHAS]
+    return [chart_view(f"/alpha{a}", f"alpha = {a}: friction force over displacement, last cycle")
+            for a in ALPHAS]
 
 
 def presliding_record(rec, d):
-    notes = ["# Pre-sliding (sec. 5.3)\nF_u = alpha Fs sin(2 pi n t / 60) on a free mass; "
-             "curves: friction force against displacement, last cycle.", ""]
     for a in ALPHAS:
         curves = [(d["loops"][a, n][0] * 1e6, d["loops"][a, n][1]) for n in RPMS]
-        log_curves(rec, notes, f"alpha{a}", curves, [f"a{a}_{n:g}rpm" for n in RPMS],
-                   1.0 / max(1e-12, max(np.abs(c[0]).max() for c in curves)),
-                   1.0 / (a * d["Fs"]), "x: displacement / its largest |x|; y: F / (alpha Fs)")
-    log_notes(rec, notes)
+        plot_curves(rec, f"/alpha{a}", curves, [f"{n:g} rpm" for n in RPMS], "displacement x [µm]",
+                    "friction force F [N]")
+    log_notes(rec, ["# Pre-sliding (sec. 5.3)\nF_u = alpha Fs sin(2 pi n t / 60) on a free mass; "
+                    "curves: friction force against displacement, last cycle."])
 
 
 # --- 5.4 ------------------------------------------------------------------------------
@@ -225,21 +274,18 @@ def hysteresis_figure(d):
 
 
 def hysteresis_views():
-    return [rrb.Spatial2DView(origin=f"/v{v}", name=f"v = {v} m/s") for v in SPEEDS]
+    return [chart_view(f"/v{v}", f"v = {v} m/s: the loop, F - F_ss(v) over v, last cycle") for v in SPEEDS]
 
 
 def hysteresis_record(rec, d):
-    notes = ["# Hysteresis (sec. 5.4)\nImposed v0 = v (sin(2 pi n t/60) + 1.5). The loops "
-             "of friction against velocity are ~1e-5 of Fs wide (see hysteresis.png, top); "
-             "shown here is the loop itself: F - F_ss(v) against v, last cycle.", ""]
     for v in SPEEDS:
-        curves = [(vel, (F - d["model"].steady_force(vel)) / d["Fn"])
+        curves = [(vel, (F - d["model"].steady_force(vel)) / d["Fn"] * 1e6)
                   for vel, F in (d["loops"][v, n] for n in RPMS)]
-        lag_max = max(np.abs(c[1]).max() for c in curves) or 1.0
-        log_curves(rec, notes, f"v{v}", curves, [f"{n:g}rpm" for n in RPMS], 1.0 / (2.5 * v),
-                   0.5 / lag_max, f"x: v / (2.5 v); y: (F - F_ss(v))/Fn, largest "
-                   f"|value| {lag_max:.3g} drawn as 0.5")
-    log_notes(rec, notes)
+        plot_curves(rec, f"/v{v}", curves, [f"{n:g} rpm" for n in RPMS], "sliding velocity [m/s]",
+                    "(F - F_ss(v))/Fn [1e-6]")
+    log_notes(rec, ["# Hysteresis (sec. 5.4)\nImposed v0 = v (sin(2 pi n t/60) + 1.5). The loops "
+                    "of friction against velocity are ~1e-5 of Fs wide (see hysteresis.png, top); "
+                    "shown here is the loop itself: F - F_ss(v) against v, last cycle."])
 
 
 # --- 5.5 ------------------------------------------------------------------------------
@@ -322,7 +368,7 @@ def dynamic_response_figure(d):
 def dynamic_response_views():
     return [rrb.TimeSeriesView(origin="/friction", name="friction force [N]"),
             rrb.TimeSeriesView(origin="/velocity", name="slider velocity [m/s]"),
-            rrb.Spatial2DView(origin="/poincare", name="phase portrait")]
+            chart_view("/poincare", "phase portrait of the second half; dots: Poincaré section (period 60/n)")]
 
 
 def dynamic_response_record(rec, d):
@@ -332,16 +378,14 @@ def dynamic_response_record(rec, d):
     for entity, name in (("friction", "friction_force_N"), ("velocity", "x_dot_m_s")):
         recording.log_series(rec, entity, t, np.column_stack([runs[n][name] for n in RPMS]), names)
     win = t >= d["t_settled"]
-    x = {n: runs[n]["x_m"][win] for n in RPMS}
-    xd = {n: runs[n]["x_dot_m_s"][win] for n in RPMS}
-    xs = max(np.ptp(x[n]) for n in RPMS) or 1.0
-    vs_ = max(np.ptp(xd[n]) for n in RPMS) or 1.0
-    notes = ["# Dynamical response (sec. 5.6)\nMass m on spring k = 2 N/m, xi = 0.5, on a "
-             "surface moving at v (sin(2 pi n t/60) + 1.5).", ""]
-    log_curves(rec, notes, "poincare", [(x[n] - x[n].mean(), xd[n] - xd[n].mean()) for n in RPMS],
-               [f"{n:g}rpm" for n in RPMS], 1.0 / xs, 1.0 / vs_,
-               "x: x - mean, / largest span; y: dx/dt - mean, / largest span")
-    log_notes(rec, notes)
+    curves = [(1e3 * runs[n]["x_m"][win], 1e3 * runs[n]["x_dot_m_s"][win]) for n in RPMS]
+    c = plot_curves(rec, "/poincare", curves, names, "x [mm]", "dx/dt [mm/s]")
+    for i, n in enumerate(RPMS):
+        xk, vk = d["sections"][n]
+        c.log_points(rec, f"/poincare/section_{n:g}rpm", 1e3 * np.asarray(xk), 1e3 * np.asarray(vk),
+                     recording.PALETTE[i], 3.5)
+    log_notes(rec, ["# Dynamical response (sec. 5.6)\nMass m on spring k = 2 N/m, xi = 0.5, on a "
+                    "surface moving at v (sin(2 pi n t/60) + 1.5)."])
 
 
 # --- LuGre vs Stribeck ----------------------------------------------------------------

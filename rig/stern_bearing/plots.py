@@ -8,6 +8,9 @@ is measured.
 """
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
@@ -89,48 +92,179 @@ def _window_axes(axs, run, overlays) -> None:
     axs[0, 0].legend(fontsize=8, loc="upper right")
 
 
+#: Canvas sizes (about the pixels of their panels in a 1600 x 1000 window).
+CHARTS = {"phase": dict(width=540.0, height=190.0), "spectrum": dict(width=220.0, height=190.0),
+          "map": dict(width=460.0, height=560.0), "curves": dict(width=680.0, height=300.0),
+          "amplitudes": dict(width=420.0, height=330.0)}
+
+
+def _phase_chart(x, vx, v_b) -> rec_.Chart:
+    return rec_.Chart(rec_.padded(float(np.min(x)), float(np.max(x))),
+                      rec_.padded(float(min(np.min(vx), v_b)), float(max(np.max(vx), v_b))),
+                      "x [m]", "x' [m/s]", **CHARTS["phase"])
+
+
 def blueprint(run=None) -> rrb.Blueprint:
-    """Layout of a run's recording: time series left; phase portrait, spectrum, notes right."""
+    """Layout of a run's recording: time series left (stick phases as a red band on x'); the
+    slider on its belt, the phase portrait with the state at the cursor, the spectrum of y
+    and the notes and events right."""
+    scene = _scene(run) if run is not None else None
+    mech = (rec_.mechanism_view("/mechanism", "slider on the belt: springs k1, k (oblique), rubber k2; "
+                                "red: stuck", *scene.bounds) if scene else
+            rrb.Spatial2DView(origin="/mechanism", name="slider on the belt"))
     return rrb.Blueprint(rrb.Horizontal(
         rrb.Vertical(rrb.TimeSeriesView(origin="/displacement", name="x, y [m]"),
-                     rrb.TimeSeriesView(origin="/velocity", name="x', y' [m/s]"),
+                     rrb.TimeSeriesView(origin="/velocity", name="x', y' [m/s]; red band: stuck"),
                      rrb.TimeSeriesView(origin="/force", name="N, friction [N]")),
-        rrb.Vertical(rrb.Spatial2DView(origin="/phase", name="phase portrait x' over x"),
-                     rrb.BarChartView(origin="/spectrum", name="spectrum of y, 0-3 Hz [dB above peak - 60 dB]"),
-                     rrb.TextDocumentView(origin="/notes", name="parameters")),
-        column_shares=[3, 2]))
+        rrb.Vertical(mech,
+                     rec_.Chart((0, 1), (0, 1), "", "", **CHARTS["phase"]).view(
+                         "/phase", "phase portrait: red steady orbit, grey belt speed, white state at the cursor"),
+                     rrb.Horizontal(
+                         rec_.spectrum_chart(3.0, **CHARTS["spectrum"]).view("/spectrum", "spectrum of y (steady)"),
+                         rrb.Tabs(rrb.TextDocumentView(origin="/notes", name="parameters"),
+                                  rrb.TextLogView(origin="/events", name="events (click: go there)")))),
+        column_shares=[3, 2]), collapse_panels=True)
 
 
 def record(run, rec) -> None:
-    """Log a run: trajectories, forces, steady phase portrait, spectrum of y, stick events, notes."""
+    """Log a run: trajectories, forces, the animated slider, the steady phase portrait with
+    the state at the cursor, the spectrum of y, stick and contact events, notes."""
     t = run.time_s
+    stick = np.asarray(run["stick"], bool)
     rec_.log_series(rec, "/displacement", t, np.column_stack([run["x_m"], run["y_m"]]), ["x", "y"])
     rec_.log_series(rec, "/velocity", t, np.column_stack([run["vx_m_s"], run["vy_m_s"]]), ["x'", "y'"])
+    rec_.log_series(rec, "/velocity/stuck", t, rec_.band(run["vx_m_s"], stick), "stuck (x' = v_b)",
+                    [rec_.STICK_COLOR], widths=[5.0])
     rec_.log_series(rec, "/force", t, np.column_stack([run["normal_force_N"], run["friction_force_N"]]),
                     ["N", "friction"])
-    t_steady = steady_from(run)
-    w = run.window(t_steady)
-    x, vx = w["x_m"], w["vx_m_s"]
-    # phase portrait in a 2D view, both axes scaled to unit range; the view's y axis points
-    # down, so x' is drawn negated
-    sx, sv = max(np.ptp(x), 1e-12), max(np.ptp(vx), 1e-12)
-    pts = np.column_stack([(x - x.min()) / sx, -(vx - vx.min()) / sv])
-    rec.log("/phase/steady", rr.LineStrips2D([pts], colors=[(214, 39, 40)], radii=0.002), static=True)
-    rec.log("/phase/axes", rr.TextDocument(
-        f"x from {x.min():.4g} to {x.max():.4g} m (left to right); x' from {vx.min():.4g} "
-        f"(bottom) to {vx.max():.4g} m/s (top); steady state t >= {t_steady:g} s"), static=True)
+    rec_.log_phases(rec, "/events", t, stick)
+    rec_.log_phases(rec, "/events", t, run["normal_force_N"] <= 0.0, ("contact lost", "contact regained"))
+    _record_phase(rec, run)
+    w = run.window(steady_from(run))
     spec = magnitude_spectrum_db(w.time_s, w["y_m"] - w["y_m"].mean(), f_max=3.0)
-    top = float(np.max(spec.level_db))
-    # bars grow from zero, so the chart shows the level above (peak - 60 dB)
-    rec_.log_spectrum(rec, "/spectrum", spec.freqs_hz, np.clip(spec.level_db - (top - 60.0), 0.0, None))
-    rec.log("/spectrum/axes", rr.TextDocument(f"x: 0 to 3 Hz; bar height: dB above {top - 60:.1f} dB "
-                                              f"re 1 m (peak {top:.1f} dB)"), static=True)
-    starts = np.flatnonzero(np.diff(run["stick"].astype(int)) == 1)[:200]
-    if len(starts):
-        rec_.log_events(rec, "/events", t[starts], ["stick begins"] * len(starts))
+    rec_.log_spectrum(rec, "/spectrum", spec.freqs_hz, spec.level_db, "m", label="y",
+                      chart=rec_.spectrum_chart(3.0, rec_.spectrum_range_db(spec.level_db, span_db=100.0), "m",
+                                                **CHARTS["spectrum"]))
+    _animate(rec, run, stick)
     measured = "\n".join(f"- {k}: {v}" for k, v in run.measured.items())
     rec_.log_markdown(rec, "/notes", f"# {run.title}\n\ncritical mu (linear) = {_critical_mu(run):.4f}\n\n"
                       + (f"{measured}\n\n" if measured else "") + run.params.to_markdown())
+
+
+def _record_phase(rec, run) -> None:
+    """The steady orbit x' over x, the belt speed, and the state at the time cursor."""
+    t_steady = steady_from(run)
+    w = run.window(t_steady)
+    v_b = run.params["v_b"]
+    c = _phase_chart(w["x_m"], w["vx_m_s"], v_b)
+    c.log_axes(rec, "/phase")
+    c.log_hline(rec, "/phase/belt", v_b, (150, 150, 150), width=1.0)
+    c.log_line(rec, "/phase/steady", w["x_m"], w["vx_m_s"], rec_.PALETTE[3], 1.5)
+    idx = rec_.frame_indices(run.time_s)
+    rec.log("/phase/state", rr.Points2D.from_fields(colors=[(255, 255, 255)], radii=[-4.0]), static=True)
+    rec.send_columns("/phase/state", indexes=rec_.time_column(run.time_s[idx]),
+                     columns=rr.Points2D.columns(positions=c.points(run["x_m"][idx], run["vx_m_s"][idx])))
+
+
+# --- the slider on its belt ------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class _Scene:
+    """Sizes of the drawn slider (m) for one run: the motion is drawn at true scale."""
+
+    unit: float       # the drawing's length scale
+    rubber: float     # free (uncompressed) height of the rubber pad
+    x_rest: float     # horizontal position of the slider at rest (centre), before x
+
+    @property
+    def width(self) -> float:
+        return 1.6 * self.unit
+
+    @property
+    def height(self) -> float:
+        return 0.6 * self.unit
+
+    @property
+    def bounds(self):
+        return (-1.75 * self.unit, 1.65 * self.unit), (-(self.rubber + self.height + 0.6 * self.unit), 0.5 * self.unit)
+
+
+def _scene(run) -> _Scene:
+    y = run["y_m"]
+    unit = max(float(np.max(np.abs(y))), float(np.ptp(run["x_m"])), 1e-3)
+    return _Scene(unit, 1.25 * max(float(np.max(y)), 0.0) + 0.3 * unit, 0.0)
+
+
+def _animate(rec, run, stick: np.ndarray) -> None:
+    """The slider on its belt, frame by frame, at true scale: the belt (its marks travel at
+    v_b), the rubber pad k2 (compressed by y; grey and labelled when the contact is lost),
+    the horizontal spring k1 to the frame, the oblique spring k at theta, the preload F and
+    the friction force on the slider (red while it sticks)."""
+    sc = _scene(run)
+    idx = rec_.frame_indices(run.time_s)
+    t = run.time_s[idx]
+    x, y = run["x_m"][idx], run["y_m"][idx]
+    lost = (run["normal_force_N"] <= 0.0)[idx]
+    friction = run["friction_force_N"][idx]
+    p = run.params
+    u, W, H = sc.unit, sc.width, sc.height
+    grey = (150, 150, 150)  # screen coordinates: y down, the belt's surface at 0
+    rec.log("/mechanism/belt", rr.Boxes2D(centers=[[0.0, 0.06 * u]], half_sizes=[[1.6 * u, 0.06 * u]],
+                                          colors=[grey], radii=[-1.0]), static=True)
+    n_marks, span = 16, 3.2 * u
+    travel = p["v_b"] * t
+    mx = -1.6 * u + np.mod(np.arange(n_marks)[None, :] * span / n_marks + travel[:, None], span)
+    marks = np.stack([np.stack([mx, np.zeros_like(mx)], -1), np.stack([mx, np.full_like(mx, 0.12 * u)], -1)], 2)
+    rec_.send_strips(rec, "/mechanism/belt/marks", t, marks, colors=[grey], radii=[-1.0])
+    rec.log("/mechanism/belt/label", rr.Points2D([[-0.9 * u, 0.22 * u]], radii=[0.0001], colors=[grey],
+                                                 labels=[f"belt, v_b = {p['v_b']:g} m/s ->"], show_labels=True),
+            static=True)
+    # the slider: its bottom rests on the rubber, y below the rubber's free height
+    bottom = -(sc.rubber - y)
+    centre = np.column_stack([sc.x_rest + x, bottom - H / 2])
+    rec_.send_translation(rec, "/mechanism/slider", t, centre)
+    rec.log("/mechanism/slider/body", rr.Boxes2D(half_sizes=[[W / 2, H / 2]], radii=[-2.0]), static=True)
+    colors = np.where(stick[idx, None], rec_.rgba(rec_.STICK_COLOR), rec_.rgba((70, 130, 220)))
+    rec.send_columns("/mechanism/slider/body", indexes=rec_.time_column(t), columns=rr.Boxes2D.columns(colors=colors))
+    rec.log("/mechanism/slider/label", rr.Points2D([[0.0, -0.05 * u]], radii=[0.0001], show_labels=True), static=True)
+    rec.send_columns("/mechanism/slider/label", indexes=rec_.time_column(t), columns=rr.Points2D.columns(
+        labels=np.where(stick[idx], "slider: stuck", "slider: slipping"), colors=colors))
+    # the rubber pad k2 between belt and slider: compressed, or free with a gap
+    top = np.where(lost, -sc.rubber, bottom)
+    pad = np.column_stack([sc.x_rest + x, top / 2])
+    rubber_color = np.where(lost[:, None], rec_.rgba(grey), rec_.rgba((220, 140, 60)))
+    rec.send_columns("/mechanism/rubber", indexes=rec_.time_column(t), columns=rr.Boxes2D.columns(
+        centers=pad, half_sizes=np.column_stack([np.full(len(t), 0.3 * W), -top / 2]), colors=rubber_color,
+        labels=np.where(lost, "k2 rubber: contact lost", "k2 rubber"), radii=np.full(len(t), -1.5)))
+    rec.log("/mechanism/rubber", rr.Boxes2D.from_fields(show_labels=True), static=True)
+    # springs: k1 horizontal to the frame at the left, k oblique at theta to an anchor up-left
+    wall = -1.6 * u
+    left = centre + [-W / 2, 0.0]
+    _spring_strips(rec, "/mechanism/k1", t, np.column_stack([np.full(len(t), wall), left[:, 1]]), left)
+    th = np.deg2rad(p["theta_deg"])
+    corner = centre + [-W / 2, -H / 2]
+    rest = np.array([sc.x_rest - W / 2, -sc.rubber + float(np.mean(y)) - H])
+    anchor = rest - 0.9 * u * np.array([np.cos(th), np.sin(th)])
+    _spring_strips(rec, "/mechanism/k", t, np.broadcast_to(anchor, corner.shape), corner)
+    rec.log("/mechanism/frame", rr.LineStrips2D([[[wall, -sc.rubber - H - 0.2 * u], [wall, -0.05 * u]],
+                                                 [anchor - [0.15 * u, 0], anchor + [0.15 * u, 0]]],
+                                                colors=[grey], radii=[-2.0]), static=True)
+    # loads: the preload F on top, the friction force at the contact
+    rec.log("/mechanism/slider/F", rr.Arrows2D(origins=[[0.3 * W, -H / 2 - 0.45 * u]], vectors=[[0.0, 0.4 * u]],
+                                               colors=[(230, 230, 230)]), static=True)
+    rec.log("/mechanism/slider/F/label", rr.Points2D([[0.3 * W + 0.35 * u, -H / 2 - 0.4 * u]], radii=[0.0001],
+                                                     colors=[(230, 230, 230)], labels=[f"F = {p['F']:g} N"],
+                                                     show_labels=True), static=True)
+    scale = 0.8 * u / max(float(np.max(np.abs(run["friction_force_N"]))), 1e-12)
+    rec.log("/mechanism/slider/friction", rr.Arrows2D.from_fields(colors=[(255, 190, 90)], labels=["friction"],
+                                                                  show_labels=True), static=True)
+    rec.send_columns("/mechanism/slider/friction", indexes=rec_.time_column(t), columns=rr.Arrows2D.columns(
+        origins=np.tile([0.0, H / 2], (len(t), 1)), vectors=np.column_stack([scale * friction, np.zeros(len(t))])))
+
+
+def _spring_strips(rec, entity: str, t, start, end) -> None:
+    rec_.send_strips(rec, entity, t, np.stack([np.asarray(start, float), np.asarray(end, float)], axis=1),
+                     colors=[(230, 200, 60)], radii=[-1.5], labels=[entity.rsplit("/", 1)[-1]], show_labels=True)
 
 
 # --- shaft-stability-map (Figs. 4-5) -----------------------------------------------------------
@@ -170,24 +304,47 @@ def stability_map_figure(mu, F, lam, k_nl, c1):
     return fig
 
 
+#: The grid of ``shaft-stability-map`` (rig.stern_bearing.studies.stability_map), used when the
+#: caller does not pass it.
+MAP_MU, MAP_F = (0.0, 2.0), (0.25, 50.0)
+
+
 def stability_map_blueprint() -> rrb.Blueprint:
-    return rrb.Blueprint(rrb.Horizontal(rrb.Spatial2DView(origin="/map/k_nl_0", name="k_nl = 0"),
-                                        rrb.Spatial2DView(origin="/map/k_nl_5", name="k_nl = 5"),
-                                        rrb.Vertical(rrb.TextDocumentView(origin="/notes"),
-                                                     rrb.TextDocumentView(origin="/parameters"))))
+    chart = _map_chart(np.array(MAP_MU), np.array(MAP_F))
+    return rrb.Blueprint(rrb.Horizontal(
+        chart.view("/map/k_nl_0", "k_nl = 0: largest Re lambda over (mu, F)"),
+        chart.view("/map/k_nl_5", "k_nl = 5 N/m^3: largest Re lambda over (mu, F)"),
+        rrb.Vertical(rrb.TextDocumentView(origin="/notes"), rrb.TextDocumentView(origin="/parameters")),
+        column_shares=[2, 2, 1]), collapse_panels=True)
 
 
-def record_stability_maps(rec, maps: dict, notes: str) -> None:
-    """The largest real part over (mu, F) per k_nl (``maps``: k_nl -> eigenvalues) as images."""
+def _map_chart(mu, F) -> rec_.Chart:
+    return rec_.Chart((float(mu[0]), float(mu[-1])), (float(F[0]), float(F[-1])), "mu [-]", "F [N]",
+                      colorbar=True, **CHARTS["map"])
+
+
+def record_stability_maps(rec, maps: dict, notes: str, mu=None, F=None) -> None:
+    """The largest real part over (mu, F) per k_nl (``maps``: k_nl -> eigenvalues (nF, nmu,
+    4)) as images on mu and F axes, with a colour bar in 1/s and the critical curve Re = 0
+    (``mu``, ``F``: the grid; default the study's, :data:`MAP_MU` x :data:`MAP_F`)."""
     for k_nl, lam in maps.items():
-        tag = f"k_nl_{k_nl:g}"
-        img = lam[..., 0].real[::-1, :]  # F upward
-        lim = float(np.max(np.abs(img)))
-        rec.log(f"/map/{tag}", rr.DepthImage(img.astype(np.float32), meter=1.0, colormap="turbo",
-                                             depth_range=(-lim, lim)), static=True)
-        rec.log(f"/map/{tag}/axes", rr.TextDocument("largest Re lambda (hover for value); x: mu 0 to 2 "
-                                                    "(left to right), y: F 0.25 (bottom) to 50 N (top)"),
-                static=True)
+        n_f, n_mu = lam.shape[:2]
+        mus = np.linspace(*MAP_MU, n_mu) if mu is None else np.asarray(mu, float)
+        Fs = np.linspace(*MAP_F, n_f) if F is None else np.asarray(F, float)
+        root, c = f"/map/k_nl_{k_nl:g}", _map_chart(mus, Fs)
+        re = lam[..., 0].real
+        lim = float(np.nanmax(np.abs(re))) or 1.0
+        dmu, dF = (mus[1] - mus[0]) / 2, (Fs[1] - Fs[0]) / 2
+        c.log_axes(rec, root, grid=False)
+        c.log_image(rec, f"{root}/image", re, (mus[0] - dmu, mus[-1] + dmu), (Fs[0] - dF, Fs[-1] + dF),
+                    "turbo", (-lim, lim))
+        c.log_colorbar(rec, root, "turbo", (-lim, lim), "Re lambda [1/s]")
+        crossing = [(float(np.interp(0.0, [re[i, j], re[i, j + 1]], [mus[j], mus[j + 1]])), Fs[i])
+                    for i in range(n_f) for j in np.flatnonzero(np.diff(np.sign(re[i])) > 0)]
+        if crossing:
+            c.log_points(rec, f"{root}/critical", *np.array(crossing).T, (255, 255, 255), 1.5)
+        c.log_legend(rec, f"{root}/legend", [("white: Re lambda = 0 (critical mu)", (255, 255, 255)),
+                                             ("red: unstable, blue: stable", (255, 120, 90))])
     rec_.log_markdown(rec, "/notes", notes)
 
 
@@ -195,6 +352,7 @@ def record_stability_maps(rec, maps: dict, notes: str) -> None:
 
 CURVE_TITLES = {"fig6_mu_F_knl": "Fig. 6: mu-F, c1 = {c1:g} N s/m", "fig7_mu_F_c1": "Fig. 7: mu-F, k_nl = 5 N/m^3",
                 "fig8_mu_c1_F": "Fig. 8: mu-c1, k_nl = 5 N/m^3", "fig9_mu_c1_knl": "Fig. 9: mu-c1, F = 5 N"}
+AXES = {"F": ("F [N]", (0.25, 50.0)), "c1": ("c1 [N s/m]", (0.0, 1.0))}
 
 
 def critical_curves_figure(families: dict, c1: float):
@@ -212,27 +370,38 @@ def critical_curves_figure(families: dict, c1: float):
     return fig
 
 
+def _curves_chart(axis: str, x=None, curves=None) -> rec_.Chart:
+    label, rng = AXES[axis]
+    if x is not None:
+        rng = (float(x[0]), float(x[-1]))
+    finite = np.concatenate([np.asarray(m, float)[np.isfinite(m)] for m in curves.values()]) if curves else []
+    top = float(np.max(finite)) if len(finite) else 3.0
+    return rec_.Chart(rng, (0.0, rec_.padded(0.0, top)[1]), label, "critical mu [-]", **CHARTS["curves"])
+
+
 def critical_curves_blueprint() -> rrb.Blueprint:
-    views = [rrb.TimeSeriesView(origin=f"/{name}", name=title.format(c1=0.1).split(",")[0])
+    views = [_curves_chart("F" if "mu_F" in name else "c1").view(f"/{name}", title.format(c1=0.1).split(",")[0]
+                                                                  + " (above a curve: unstable)")
              for name, title in CURVE_TITLES.items()]
     return rrb.Blueprint(rrb.Vertical(rrb.Horizontal(*views[:2]), rrb.Horizontal(*views[2:]),
                                       rrb.Horizontal(rrb.TextDocumentView(origin="/notes"),
                                                      rrb.TextDocumentView(origin="/parameters")),
-                                      row_shares=[4, 4, 1]))
+                                      row_shares=[4, 4, 1]), collapse_panels=True)
 
 
 def record_critical_curves(rec, families: dict) -> None:
-    """Every curve over one shared timeline, the grid index (its mapping in the notes)."""
-    for name, (_axis, _x, curves) in families.items():
-        for label, mc in curves.items():
-            ok = np.isfinite(mc)
-            rec.send_columns(f"/{name}/{label.replace(' ', '')}",
-                             indexes=[rr.TimeColumn("grid_index", sequence=np.flatnonzero(ok))],
-                             columns=rr.Scalars.columns(scalars=mc[ok]))
-    F, c1 = families["fig6_mu_F_knl"][1], families["fig8_mu_c1_F"][1]
-    rec_.log_markdown(rec, "/notes", "Critical friction coefficient (largest Re lambda = 0) over the "
-                      f"timeline `grid_index` i: Figs. 6-7 F = {F[0]:g} + {F[1] - F[0]:.4g} i N, "
-                      f"Figs. 8-9 c1 = {c1[1] - c1[0]:.4g} i N s/m (i = 0..{len(F) - 1}).")
+    """Each family of critical curves on its own chart: critical mu over F (N) or c1 (N s/m)."""
+    for name, (axis, x, curves) in families.items():
+        c = _curves_chart(axis, x, curves)
+        c.log_axes(rec, f"/{name}")
+        entries = []
+        for i, (label, mc) in enumerate(curves.items()):
+            color = rec_.PALETTE[i % len(rec_.PALETTE)]
+            c.log_line(rec, f"/{name}/{label.replace(' ', '').replace('=', '_')}", x, mc, color, 2.0, label)
+            entries.append((label, color))
+        c.log_legend(rec, f"/{name}/legend", entries)
+    rec_.log_markdown(rec, "/notes", "Critical friction coefficient (largest Re lambda = 0): above a curve "
+                      "the steady sliding is unstable (mode coupling).")
 
 
 # --- shaft-kbm-amplitudes (Figs. 10-11) --------------------------------------------------------
@@ -351,23 +520,37 @@ def _column(rows, series, coord) -> np.ndarray:
 
 
 def amplitudes_blueprint(names) -> rrb.Blueprint:
-    views = [rrb.TimeSeriesView(origin=f"/{name}", name=f"amplitudes over {name}") for name in names]
+    views = [_amplitude_chart(name).view(f"/{name}", f"amplitudes over {name} [m]") for name in names]
     return rrb.Blueprint(rrb.Grid(*views, rrb.TextDocumentView(origin="/notes"),
-                                  rrb.TextDocumentView(origin="/parameters")))
+                                  rrb.TextDocumentView(origin="/parameters")), collapse_panels=True)
+
+
+def _amplitude_chart(name: str, rows=None) -> rec_.Chart:
+    if not rows:
+        return rec_.Chart((0.0, 1.0), (1e-3, 1.0), f"{name} [{UNITS.get(name, '-')}]", "amplitude [m]",
+                          log_y=True, **CHARTS["amplitudes"])
+    xs = np.array([r["value"] for r in rows], float)
+    amps = np.concatenate([_column(rows, series, coord) for series, _ in SERIES for coord in ("x", "y")])
+    amps = amps[np.isfinite(amps) & (amps > 0)]
+    lo, hi = (float(amps.min()), float(amps.max())) if len(amps) else (1e-3, 1.0)
+    decades = (10 ** math.floor(math.log10(lo)), 10 ** math.ceil(math.log10(hi)))
+    return rec_.Chart(rec_.padded(xs.min(), xs.max()), decades,
+                      f"{name} [{UNITS.get(name, '-')}]", "amplitude [m]", log_y=True, **CHARTS["amplitudes"])
 
 
 def record_amplitudes(rec, sweeps: dict) -> None:
-    """Amplitudes over each sweep on one shared timeline (the point index), mapping in the notes."""
-    mapping = []
+    """Amplitudes over each swept parameter on its own chart (log amplitude axis): the rig
+    and both KBM variants, x (thin) and y (thick), a marker per sweep point."""
     for name, rows in sweeps.items():
-        idx = rr.TimeColumn("sweep_index", sequence=np.arange(len(rows)))
-        mapping.append(f"- {name}: " + ", ".join(f"{i} = {r['value']:g}" for i, r in enumerate(rows)))
-        for coord in ("x", "y"):
-            for series, color in SERIES:
-                entity = f"/{name}/{series}_{coord}"
-                rec.log(entity, rr.SeriesLines(names=f"{series} ({coord})", colors=[color],
-                                               widths=[1.0 if coord == "x" else 2.5]), static=True)
-                rec.send_columns(entity, indexes=[idx],
-                                 columns=rr.Scalars.columns(scalars=_column(rows, series, coord)))
-    rec_.log_markdown(rec, "/notes", "Amplitudes [m] (half peak-to-peak) over each swept parameter; "
-                      "timeline `sweep_index`:\n\n" + "\n".join(mapping))
+        c, xs = _amplitude_chart(name, rows), np.array([r["value"] for r in rows], float)
+        c.log_axes(rec, f"/{name}")
+        entries = []
+        for series, color in SERIES:
+            for coord, width in (("x", 1.0), ("y", 2.5)):
+                amp = _column(rows, series, coord)
+                c.log_line(rec, f"/{name}/{series}_{coord}", xs, amp, color, width)
+                c.log_points(rec, f"/{name}/{series}_{coord}/points", xs, amp, color, 2.5)
+            entries.append((f"{series.replace('_', ' ')}: x thin, y thick", color))
+        c.log_legend(rec, f"/{name}/legend", entries, corner="bottom right")
+    rec_.log_markdown(rec, "/notes", "Limit-cycle amplitudes [m] (half peak-to-peak) over each swept "
+                      "parameter; empty where a KBM variant has no cycle.")
