@@ -9,6 +9,11 @@ Examples
 ``rig run case4 --params my.toml``             the same set-up from a file
 ``rig run --all --out runs``                   every experiment, with progress; Ctrl-C keeps
                                                the folders already finished
+``rig run case4 --viewer live``                watch it grow in a viewer on 127.0.0.1 (or a
+                                               desktop viewer started for it); run.rrd too
+``rig run case4 --viewer serve``               the web viewer on 127.0.0.1 for a browser
+``rig view runs/case4/latest``                 a finished run in a viewer (web where no display)
+``rig compare runs/case1/latest runs/case2/latest``  the runs side by side, named by what differs
 ``rig fit data.csv --columns v,F``             fit Fc, Fs, vs, sigma2 of the LuGre steady
                                                curve (eq. 5) to measured points
 """
@@ -89,18 +94,54 @@ def _cmd_run(args) -> int:
         except ParameterError as e:
             raise ParameterError(f"{exp.name}: {e}") from None
     done = []
+    session = _session(args, args.viewer)
     try:
         for i, setup in enumerate(setups, 1):
             exp = setup.experiment
             print(f"[{i}/{len(setups)}] {exp.name}: {exp.title}", file=sys.stderr, flush=True)
-            outcome = experiments.run_experiment(setup, args.out, quick=args.quick)
+            outcome = experiments.run_experiment(setup, args.out, quick=args.quick, viewer=session)
             done.append(exp.name)
             for note in outcome.summary.get("notes", []):
                 print(f"    note: {note}", file=sys.stderr)
             print(f"    wrote {outcome.folder}/ in {outcome.summary['wall_time_s']:.1f} s", file=sys.stderr)
+        if session:
+            session.wait()
     except KeyboardInterrupt:
         print(f"\ninterrupted; finished and kept: {', '.join(done) or 'none'}", file=sys.stderr)
         return 130
+    finally:
+        if session:
+            session.close()
+    return 0
+
+
+def _session(args, mode):
+    from rig import viewer
+
+    return viewer.session(mode, port=args.port, web_port=args.web_port, bind=args.bind)
+
+
+def _cmd_view(args) -> int:
+    from rig import viewer
+
+    session = viewer.view(args.run, web=args.web, port=args.port, web_port=args.web_port, bind=args.bind)
+    session.wait()
+    return 0
+
+
+def _cmd_compare(args) -> int:
+    from rig.compare import compare_folders
+
+    folder, comparison = compare_folders(args.runs, args.out)
+    for i, (name, source) in enumerate(zip(comparison.names, comparison.sources), 1):
+        print(f"  {i}: {name}   ({source})")
+    print(f"wrote {folder}/ (run.rrd, overlay.png, summary.json); open it with `rig view {folder}`")
+    if args.viewer != "file":
+        from rig import viewer
+
+        session = viewer.view(folder, web=args.viewer == "serve", port=args.port, web_port=args.web_port,
+                              bind=args.bind)
+        session.wait()
     return 0
 
 
@@ -136,6 +177,19 @@ def _add_settings(p: argparse.ArgumentParser) -> None:
                    "(`rig show NAME --save FILE` writes one); --set wins over it")
 
 
+def _add_viewer(p: argparse.ArgumentParser, modes: bool = True) -> None:
+    from rig.viewer import MODES
+
+    if modes:
+        p.add_argument("--viewer", choices=MODES, default="file",
+                       help="file: write run.rrd (default); live: also stream to a viewer on 127.0.0.1 "
+                       "(started where there is a display); serve: also host the web viewer on 127.0.0.1")
+    p.add_argument("--port", type=int, help="live: the viewer's port (default 9876); serve: the data port")
+    p.add_argument("--web-port", type=int, help="the web viewer's port (default 9090)")
+    p.add_argument("--bind", default="127.0.0.1",
+                   help="address viewers started here listen on (default 127.0.0.1: this machine only)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``rig`` command."""
     p = argparse.ArgumentParser(prog="rig", description="friction-rig: virtual test rig for "
@@ -157,7 +211,18 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--duration", type=float, help="simulated time in s (time simulations only)")
     r.add_argument("--out", default="runs", help="output directory (default: runs)")
     r.add_argument("--quick", action="store_true", help="reduced resolution, for smoke tests")
+    _add_viewer(r)
     r.set_defaults(func=_cmd_run)
+    v = sub.add_parser("view", help="open a finished run in a viewer (the web viewer where there is no display)")
+    v.add_argument("run", help="a run folder (runs/case4/latest) or an .rrd file")
+    v.add_argument("--web", action="store_true", help="serve the web viewer even where there is a display")
+    _add_viewer(v, modes=False)
+    v.set_defaults(func=_cmd_view)
+    c = sub.add_parser("compare", help="runs of one rig side by side, named by what differs")
+    c.add_argument("runs", nargs="+", metavar="RUN_DIR", help="two or more run folders")
+    c.add_argument("--out", help="output folder (default: a new folder under runs/compare/)")
+    _add_viewer(c)
+    c.set_defaults(func=_cmd_compare)
     f = sub.add_parser("fit", help="fit the LuGre steady curve eq. (5) to friction-velocity points")
     f.add_argument("file", help="CSV with a header row: velocity (m/s) and friction columns")
     f.add_argument("--columns", help="VELOCITY,FRICTION column names (default: found by name)")

@@ -98,16 +98,21 @@ def title_with_changes(title: str, changes: Mapping, quick: bool) -> str:
 
 
 def run_experiment(setup: Setup, out: str | Path = "runs", quick: bool = False,
-                   progress=progress_to_stderr) -> Outcome:
+                   progress=progress_to_stderr, viewer=None) -> Outcome:
     """Run a prepared experiment into a new folder ``out/<name>/<time>[-quick][-changes]/``.
 
     The folder appears complete or not at all; no earlier run is replaced;
     ``out/<name>/latest`` points to the new one. Returns where it went and the summary
-    (also in its ``summary.json``).
+    (also in its ``summary.json``). ``viewer``: a :class:`rig.viewer.Session` (or a mode,
+    ``"live"``, ``"serve"``) that watches the run and then shows its recording.
     """
+    from rig import viewer as viewers
+
     exp, changes = setup.experiment, setup.changes()
     parent = Path(out) / exp.name
-    req = RunRequest(setup.params, setup.options, setup.duration, quick, progress, parent / ".cache")
+    session = viewers.session(viewer)
+    stream = session.stream(exp.group) if session else None
+    req = RunRequest(setup.params, setup.options, setup.duration, quick, progress, parent / ".cache", stream)
     t0 = time.perf_counter()
     with run_folder(parent, run_folder_name(changes, quick)) as folder:
         result = exp.run(req)
@@ -117,13 +122,17 @@ def run_experiment(setup: Setup, out: str | Path = "runs", quick: bool = False,
                        wall_time_s=time.perf_counter() - t0)
         write_json(folder.stage / "summary.json", summary)
     summary["folder"] = str(folder.path)
+    if session:
+        session.show(folder.path / "run.rrd", stream)
     return Outcome(folder.path, summary, result)
 
 
 def run(experiment: str | Experiment, settings: Mapping[str, object] | None = None, *,
         params_file: str | Path | None = None, duration: float | None = None,
-        out: str | Path = "runs", quick: bool = False, progress=progress_to_stderr) -> Outcome:
-    """Prepare and run an experiment by name (as ``rig run``); see :func:`run_experiment`.
+        out: str | Path = "runs", quick: bool = False, progress=progress_to_stderr,
+        viewer=None) -> Outcome:
+    """Prepare and run an experiment by name (as ``rig run``); see :func:`run_experiment`
+    (``viewer``: ``"live"``, ``"serve"`` or a :class:`rig.viewer.Session`).
 
     >>> import tempfile
     >>> outcome = run("case3", {"k1": 400}, duration=0.5, out=tempfile.mkdtemp(), progress=None)
@@ -132,4 +141,4 @@ def run(experiment: str | Experiment, settings: Mapping[str, object] | None = No
     """
     exp = get(experiment) if isinstance(experiment, str) else experiment
     setup = prepare(exp, settings, params_file, duration)
-    return run_experiment(setup, out, quick, progress or (lambda f, m: None))
+    return run_experiment(setup, out, quick, progress or (lambda f, m: None), viewer)

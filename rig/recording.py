@@ -353,7 +353,7 @@ class Chart:
         for i, (text, _) in enumerate(entries):
             half = 1.2 * CHAR_WIDTH * len(text) / 2 + 8
             x = self.width - half if "right" in corner else half
-            y = 4 + 22 * i if "top" in corner else self.height - 24 - 22 * (len(entries) - 1 - i)
+            y = 4 + 24 * i if "top" in corner else self.height - 26 - 24 * (len(entries) - 1 - i)
             rows.append([x, y])
         if rows:
             rec.log(entity, rr.Points2D(rows, radii=[0.01], colors=[c for _, c in entries],

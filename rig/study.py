@@ -62,6 +62,9 @@ class RunRequest:
     cache : Path or None
         A folder that outlives the run, for checkpoints of long sweeps (resumed by the same
         command after an interruption); None: keep nothing between runs.
+    stream : callable or None
+        The live hook of a viewer (:class:`rig.viewer.LiveStream`): an experiment that runs
+        one simulation passes it to the rig's ``simulate(..., stream=)``; None: no viewer.
     """
 
     params: ParameterSet
@@ -70,6 +73,7 @@ class RunRequest:
     quick: bool = False
     progress: Callable[[float, str], None] = progress_to_stderr
     cache: Path | None = None
+    stream: Callable | None = None
 
     def duration_or(self, default: float, quick: float | None = None) -> float:
         """The asked duration, else ``quick`` (with ``--quick``), else ``default`` (s)."""

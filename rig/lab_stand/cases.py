@@ -77,7 +77,7 @@ class Table2Case:
         duration = req.duration_or(self.default_duration, QUICK_DURATION)
         req.progress(0.0, f"{self.name}: simulating {duration:g} s")
         run = simulate(p, options, duration, progress=lambda f: req.progress(
-            0.6 * f, f"{self.name}: {f * duration:.1f} of {duration:g} s simulated"))
+            0.6 * f, f"{self.name}: {f * duration:.1f} of {duration:g} s simulated"), stream=req.stream)
         req.progress(0.6, f"{self.name}: {run.stats.wall_s:.2f} s solve "
                           f"({run.stats.real_time_factor:.0f}x real time); measuring")
         run.title = self.title

@@ -154,6 +154,12 @@ def stuck(run: Run) -> np.ndarray:
     return rec_.phase_mask(run.time_s, st.intervals)
 
 
+#: What a live viewer shows while the stand is solved (rig.viewer.LiveStream): sensor ->
+#: (title, its columns).
+LIVE = {"block": ("block position [m]", ["x1", "y"]), "block_t": ("block velocity [m/s]", ["vx", "vy"]),
+        "pendulum": ("pendulum angle [rad]", ["angle"]), "rotor_t": ("exciter rotor speed [rad/s]", ["omega"]),
+        "pulley_t": ("pulley speed [rad/s]", ["omega"])}
+
 #: Canvas sizes (about the pixels of their panels in a 1600 x 1000 window).
 SPECTROGRAM = dict(width=270.0, height=220.0)
 SPECTRUM = dict(width=250.0, height=220.0)
@@ -171,18 +177,39 @@ def _spectrum_views(run: Run) -> list:
     return views
 
 
+def mechanism_view(run: Run, root: str = "/stand", name: str = "") -> rrb.Spatial2DView:
+    """The 2D view of the stand drawn by :func:`mechanism` under ``root``."""
+    top = geometry(run.params).pivot[1] + 0.03
+    return rec_.mechanism_view(root, name or f"stand, side view (motion x{ANIMATION_GAIN:g} about its mean; "
+                               "block red while it sticks)", (-0.14, 0.11), (-top, BLOCK_HALF[1] + 0.03))
+
+
+#: The time series of a comparison (rig.compare): key, title, signal, scale.
+COMPARE = [("block_x1", "block x1 [mm]", "block_x_m", 1e3), ("pendulum_arm", "pendulum arm [mm]", "arm_x_m", 1e3),
+           ("block_speed", "block speed [mm/s]", "block_vx_m_s", 1e3),
+           ("normal_force", "normal force [N]", "normal_force_N", 1.0),
+           ("friction_force", "friction force [N]", "friction_force_N", 1.0)]
+
+
+def spectrum(run: Run):
+    """For a comparison: the magnitude spectrum (0-1000 Hz, 1 s segments averaged, as
+    :func:`measure` reads the lines) of the noise-free signal behind the observed laser,
+    whose noise would hide the exciter's lines: ``(freqs_hz, level_db, unit, what)``."""
+    sig_name, label = OBSERVED[observed(run)]
+    t = run.time_s
+    spec = an.magnitude_spectrum_db(t, 1e3 * run[CLEAN[sig_name]], f_max=1000.0,
+                                    segment_s=min(1.0, (t[-1] - t[0]) / 4))
+    return spec.freqs_hz, spec.level_db, "mm", f"{label} (noise-free), 1 s segments"
+
+
 def blueprint(run: Run) -> rrb.Blueprint:
     """The layout the recording opens in: displacements and the animated stand, forces and
     speeds (stick phases as a red band), both spectrograms with the spectrum at the time
     cursor, the summary, the parameters and the stick/slip events."""
-    hy = BLOCK_HALF[1]
-    top = geometry(run.params).pivot[1] + 0.03
     return rrb.Blueprint(rrb.Vertical(
         rrb.Horizontal(
             rrb.TimeSeriesView(origin="/signals/displacement", name="displacements (mm)"),
-            rec_.mechanism_view("/stand", f"stand, side view (motion x{ANIMATION_GAIN:g} about its mean; "
-                                "block red while it sticks)", (-0.14, 0.11), (-top, hy + 0.03)),
-            column_shares=[3, 2]),
+            mechanism_view(run), column_shares=[3, 2]),
         rrb.Horizontal(
             rrb.TimeSeriesView(origin="/signals/force", name="contact forces (N)"),
             rrb.TimeSeriesView(origin="/signals/speed", name="speeds (mm/s); red band: block stuck")),
@@ -223,7 +250,7 @@ def record(run: Run, rec) -> None:
         rec_.log_spectrum(rec, f"/spectrum/{band}", sp.freqs_hz[keep], sp.level_db[keep], "mm",
                           cursor=(sg.times_s, sg.freqs_hz, sg.level_db),
                           chart=rec_.spectrum_chart(f_max, levels, "mm", **SPECTRUM))
-    _animate(rec, run, stick)
+    mechanism(run, rec)
     rec_.log_markdown(rec, "/summary", f"# {run.title}\n\n{summary_markdown(run)}")
     rec_.log_markdown(rec, "/parameters", run.params.to_markdown())
 
@@ -276,22 +303,23 @@ def _screen(points) -> np.ndarray:
     return p * np.array([1.0, -1.0])
 
 
-def _animate(rec, run: Run, stick: np.ndarray) -> None:
-    """The stand in a side view, frame by frame (:func:`rig.recording.frame_indices`): frame,
-    belt with marks that move with it, the block (red while stuck) with its exciter rotor,
-    the springs k1, k2, k3 and the pendulum; motion magnified about its mean."""
+def mechanism(run: Run, rec, root: str = "/stand") -> None:
+    """The stand in a side view under ``root``, frame by frame (:func:`rig.recording.frame_indices`):
+    frame, belt with marks that move with it, the block (red while stuck) with its exciter
+    rotor, the springs k1, k2, k3 and the pendulum; motion magnified about its mean."""
     geo, s, gain = geometry(run.params), run.signals, ANIMATION_GAIN
+    stick = stuck(run)
     idx = rec_.frame_indices(run.time_s)
     t = run.time_s[idx]
     hx, hy = BLOCK_HALF
     x, y = s["block_x_m"], s["block_y_m"]
     block = np.column_stack([gain * (x - x.mean()), gain * (y - y.mean())])[idx]   # physical, y up
     wall = -hx - 0.05
-    rec.log("/stand/frame", rr.LineStrips2D([_screen([[wall, -hy - 0.008], [wall, hy + 0.02]])],
+    rec.log(f"{root}/frame", rr.LineStrips2D([_screen([[wall, -hy - 0.008], [wall, hy + 0.02]])],
                                             colors=[GREY], radii=[-2.0]), static=True)
     # the belt, and marks on it that travel with it (magnified like the block)
     belt_top, belt_h, half_len = -hy, 0.006, 0.13
-    rec.log("/stand/belt", rr.Boxes2D(centers=_screen([[0.0, belt_top - belt_h / 2]]),
+    rec.log(f"{root}/belt", rr.Boxes2D(centers=_screen([[0.0, belt_top - belt_h / 2]]),
                                       half_sizes=[[half_len, belt_h / 2]], colors=[GREY], radii=[-1.0]), static=True)
     travel = gain * np.concatenate([[0.0], np.cumsum(0.5 * (s["belt_speed_m_s"][1:] + s["belt_speed_m_s"][:-1])
                                                      * np.diff(run.time_s))])[idx]
@@ -300,21 +328,21 @@ def _animate(rec, run: Run, stick: np.ndarray) -> None:
     mx = -half_len + np.mod(np.arange(n)[None, :] * spacing + travel[:, None], 2 * half_len)
     marks = np.stack([np.stack([mx, np.full_like(mx, belt_top)], -1),
                       np.stack([mx, np.full_like(mx, belt_top - belt_h)], -1)], axis=2)
-    rec_.send_strips(rec, "/stand/belt/marks", t, _screen(marks), colors=[GREY], radii=[-1.0])
-    _label(rec, "/stand/belt/label", [-half_len + 0.03, belt_top - belt_h - 0.009], "belt", GREY)
+    rec_.send_strips(rec, f"{root}/belt/marks", t, _screen(marks), colors=[GREY], radii=[-1.0])
+    _label(rec, f"{root}/belt/label", [-half_len + 0.03, belt_top - belt_h - 0.009], "belt", GREY)
     # the block, red while it sticks, and its rotor
-    rec_.send_translation(rec, "/stand/block", t, _screen(block))
-    rec.log("/stand/block/body", rr.Boxes2D(half_sizes=[[hx, hy]], radii=[-2.0]), static=True)
+    rec_.send_translation(rec, f"{root}/block", t, _screen(block))
+    rec.log(f"{root}/block/body", rr.Boxes2D(half_sizes=[[hx, hy]], radii=[-2.0]), static=True)
     colors = np.where(stick[idx, None], rec_.rgba(RED), rec_.rgba(BLUE))
-    rec.send_columns("/stand/block/body", indexes=rec_.time_column(t), columns=rr.Boxes2D.columns(colors=colors))
-    rec.log("/stand/block/label", rr.Points2D([[0.012, -0.004]], radii=[0.0001], show_labels=True), static=True)
-    rec.send_columns("/stand/block/label", indexes=rec_.time_column(t), columns=rr.Points2D.columns(
+    rec.send_columns(f"{root}/block/body", indexes=rec_.time_column(t), columns=rr.Boxes2D.columns(colors=colors))
+    rec.log(f"{root}/block/label", rr.Points2D([[0.012, -0.004]], radii=[0.0001], show_labels=True), static=True)
+    rec.send_columns(f"{root}/block/label", indexes=rec_.time_column(t), columns=rr.Points2D.columns(
         labels=np.where(stick[idx], "block: stuck", "block: slipping"), colors=colors))
-    rec.log("/stand/block/rotor", rr.Ellipses2D(centers=[[-0.045, 0.0]], half_sizes=[[0.006, 0.006]],
+    rec.log(f"{root}/block/rotor", rr.Ellipses2D(centers=[[-0.045, 0.0]], half_sizes=[[0.006, 0.006]],
                                                 colors=[(200, 80, 70)], line_radii=[-1.5]), static=True)
     # the springs: straight lines between their end points
     block_left = block + [-hx, 0.0]
-    _spring(rec, "/stand/k1", t, np.column_stack([np.full(len(t), wall), block_left[:, 1]]), block_left)
+    _spring(rec, f"{root}/k1", t, np.column_stack([np.full(len(t), wall), block_left[:, 1]]), block_left)
     if "pendulum_y1_m" in s:
         r = run.params["r"]
         psi = s["pendulum_y1_m"] / r
@@ -325,14 +353,14 @@ def _animate(rec, run: Run, stick: np.ndarray) -> None:
             c, sn = np.cos(phi), np.sin(phi)
             return pivot + np.column_stack([c * local[0] - sn * local[1], sn * local[0] + c * local[1]])
 
-        _spring(rec, "/stand/k2", t, on_arm(geo.arm_T1), block + geo.block_B)
-        _spring(rec, "/stand/k3", t, block + geo.block_A, on_arm(geo.arm_T2))
-        rec.log("/stand/pendulum", rr.Transform3D(translation=[*_screen(pivot), 0.0]), static=True)
-        rec.log("/stand/pendulum/bar", rr.LineStrips2D([_screen([[-r, 0.0], [0.0, 0.0], [0.0, -r]])],
+        _spring(rec, f"{root}/k2", t, on_arm(geo.arm_T1), block + geo.block_B)
+        _spring(rec, f"{root}/k3", t, block + geo.block_A, on_arm(geo.arm_T2))
+        rec.log(f"{root}/pendulum", rr.Transform3D(translation=[*_screen(pivot), 0.0]), static=True)
+        rec.log(f"{root}/pendulum/bar", rr.LineStrips2D([_screen([[-r, 0.0], [0.0, 0.0], [0.0, -r]])],
                                                        colors=[GREEN], radii=[-3.0]), static=True)
-        rec_.send_rotation(rec, "/stand/pendulum/bar", t, -phi)   # y down: the turn reverses
-        rec.log("/stand/pendulum/pivot", rr.Points2D([[0.0, 0.0]], colors=[GREEN], radii=[-4.0]), static=True)
-        _label(rec, "/stand/pendulum/label", [-r / 2, 0.009], "pendulum", GREEN)
+        rec_.send_rotation(rec, f"{root}/pendulum/bar", t, -phi)   # y down: the turn reverses
+        rec.log(f"{root}/pendulum/pivot", rr.Points2D([[0.0, 0.0]], colors=[GREEN], radii=[-4.0]), static=True)
+        _label(rec, f"{root}/pendulum/label", [-r / 2, 0.009], "pendulum", GREEN)
 
 
 def _label(rec, entity: str, at, text: str, color) -> None:

@@ -242,7 +242,8 @@ def interaction_force(p, programs, full: bool, xp=ESYM):
 # --- runs -----------------------------------------------------------------------------------
 
 def simulate(params: ParameterSet, options: Options | None = None, duration: float = 10.0, *,
-             programs: ls.Programs | None = None, state0=None, seed: int = 0, progress=None) -> Run:
+             programs: ls.Programs | None = None, state0=None, seed: int = 0, progress=None,
+             stream=None) -> Run:
     """Build and run the stand for ``duration`` s; return the sensor signals as a :class:`Run`.
 
     Parameters and options as in :func:`build`. Sensors are sampled at
@@ -253,7 +254,8 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     ``rotor_speed_rad_s``; with the pendulum ``pendulum_y1_m``, ``pendulum_y1_t_m_s`` and the
     arm end ``arm_x_m``; and the laser readings ``laser_block_m`` (``laser_arm_m``), exact
     with ``noise = off``, with the errors of sec. 4 with ``noise = laser`` (``seed`` draws the
-    noise). ``progress(fraction)`` is called as the solve advances.
+    noise). ``progress(fraction)`` is called as the solve advances; ``stream`` (a viewer's
+    live hook, :class:`rig.viewer.LiveStream`) sends the sensors as they are written.
 
     The step h is checked against the stiff parts (:func:`models.lab_stand.stiff_rates`): a
     step the user set too coarse is refused with the step needed; the default step is
@@ -271,6 +273,7 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     rate = params["sensor_rate"]
     model = build(params, options, programs, state0)
     on_chunk = (lambda t: progress(t / duration)) if progress else None
+    on_chunk = stream(model.mbs, model.sensors, on_chunk) if stream else on_chunk
     stats = solve_explicit(model.mbs, duration, params["h"], 1.0 / rate, check=_bounds(model), on_chunk=on_chunk)
     t, signals = _signals(model, duration, seed)
     title = (f"lab stand, {options['model']} model, belt {options['belt']}, "

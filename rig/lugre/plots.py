@@ -102,6 +102,10 @@ def log_notes(rec, notes: list) -> None:
 
 
 # --- one run (rig.run.VIEWS) ----------------------------------------------------------
+#: What a live viewer shows while the rig is solved (rig.viewer.LiveStream): the ODE1 state.
+LIVE = {"state": ("state: coordinate, rate, bristle z (velocity drive: z only)", [])}
+
+
 def _panels(run):
     panels = [("sliding velocity [m/s]", run["sliding_velocity_m_s"]),
               ("friction force [N]", run["friction_force_N"])]
@@ -134,14 +138,31 @@ def figure(run):
     return fig
 
 
+def mechanism(run, rec, root: str = "/mechanism") -> None:
+    """The animated body with its bristles under ``root`` (:mod:`rig.lugre.animation`)."""
+    animation.animate(rec, run, root)
+
+
+def mechanism_view(run, root: str = "/mechanism", name: str = ""):
+    """The 2D view of :func:`mechanism`, or None for a run without a body to draw."""
+    sc = animation.scene(run)
+    return animation.view(sc, root, name) if sc else None
+
+
+#: The time series of a comparison (rig.compare): key, title, signal, scale.
+COMPARE = [("velocity", "sliding velocity [m/s]", "sliding_velocity_m_s", 1.0),
+           ("friction", "friction force [N]", "friction_force_N", 1.0), ("z", "z [µm]", "z_m", 1e6),
+           ("x", "x [m]", "x_m", 1.0), ("theta", "theta [rad]", "theta_rad", 1.0)]
+
+
 def blueprint(run):
     """Velocity (stick phases as a red band), friction and z; the animated body with its
     bristles; the notes and parameters of the run."""
     names = ["velocity", "friction"] + (["z"] if "z_m" in run.signals else [])
     series = [rrb.TimeSeriesView(origin=f"/{n}", name=n + (" (red band: stuck)" if n == "velocity" else ""))
               for n in names]
-    scene = animation.scene(run)
-    side = [animation.view(scene)] if scene else []
+    view = mechanism_view(run)
+    side = [view] if view else []
     return rrb.Blueprint(rrb.Horizontal(rrb.Vertical(*series), rrb.Vertical(
         *side, rrb.Tabs(rrb.TextDocumentView(origin="/notes", name="lugre-run"),
                         rrb.TextDocumentView(origin="/parameters", name="parameters")),
@@ -161,7 +182,7 @@ def record(run, rec) -> None:
     if "z_m" in run.signals:
         recording.log_series(rec, "z", t, run["z_m"] * 1e6, "z [µm]")
     recording.log_phases(rec, "/events", t, stuck)
-    animation.animate(rec, run, stuck)
+    mechanism(run, rec)
     log_notes(rec, [f"# {run.title}", _what(run) + ".", *run.notes])
     recording.log_markdown(rec, "parameters", run.params.to_markdown())
 

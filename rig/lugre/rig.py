@@ -164,22 +164,24 @@ def default_step(friction, body: Oscillator, drive: Drive, v_scale: float) -> fl
     return 0.7 / rate
 
 
-def simulate(params: ParameterSet, options: Options | None = None, duration: float = 20.0) -> Run:
+def simulate(params: ParameterSet, options: Options | None = None, duration: float = 20.0,
+             stream=None) -> Run:
     """One run of the rig: ``params`` (:data:`rig.lugre.parameters.RUN_SET`; ``dt_out`` the
     output period, ``h`` the step of the fixed-step solvers), ``options`` (:data:`OPTIONS`),
-    ``duration`` in s. Returns a :class:`rig.run.Run` (``rig="lugre"``)."""
+    ``duration`` in s; ``stream``: a viewer's live hook (:class:`rig.viewer.LiveStream`).
+    Returns a :class:`rig.run.Run` (``rig="lugre"``)."""
     options = options or run_options()
     friction, body, drive = model_of(params, options)
     solver = options["solver"]
     return simulate_model(friction, body, drive, duration, dt_out=params["dt_out"], solver=solver,
                           h=None if solver == "DOPRI5" else params["h"], params=params,
-                          options=options)
+                          options=options, stream=stream)
 
 
 def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
                    dt_out: float = 1e-3, solver: str = "GeneralizedAlpha", h: float | None = None,
                    rtol: float = 1e-7, z0: float = 0.0, params: ParameterSet | None = None,
-                   options: Options | None = None) -> Run:
+                   options: Options | None = None, stream=None) -> Run:
     """Run the Exudyn rig on the models themselves; histories on ``0, dt_out, ..., duration``.
 
     Parameters
@@ -202,6 +204,9 @@ def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
         Initial bristle deflection.
     params, options : optional
         What the run records as its parameters and options (default: the models' own values).
+    stream : callable, optional
+        A viewer's live hook (:class:`rig.viewer.LiveStream`); the implicit solver runs in one
+        chunk, so it sends at the end only.
     """
 
     if solver not in SOLVERS:
@@ -217,7 +222,8 @@ def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
     system = build_model(friction, body, drive, z0)
     ss = _settings(solver, duration, h, dt_out, rtol)
     fixed = solver != "DOPRI5"
-    stats = solve(system.mbs, ss, solver, sample_period=dt_out if fixed else None)
+    stats = solve(system.mbs, ss, solver, sample_period=dt_out if fixed else None,
+                  on_chunk=stream(system.mbs, {"state": system.sensor}) if stream else None)
     if fixed:  # on the exact output grid, checked
         t, values = samples(system.mbs, system.sensor, dt_out, duration, h)
         y = values.T

@@ -479,7 +479,7 @@ def lugre_run(req: RunRequest) -> Run:
         ps = ps.updated(dt_out=5 * ps["dt_out"], source="--quick: 5 x the output period")
     _friction(ps, measured, notes)
     friction, _, _ = model_of(ps, req.options)
-    run = simulate(ps, req.options, req.duration_or(20.0))
+    run = simulate(ps, req.options, req.duration_or(20.0), stream=req.stream)
     run.notes = notes
     run.title = TITLES["lugre-run"]
     v_ref = max(abs(ps["Omega"]) * (ps["r"] if req.options["body"] == "shaft" else 1.0),

@@ -92,6 +92,10 @@ def _window_axes(axs, run, overlays) -> None:
     axs[0, 0].legend(fontsize=8, loc="upper right")
 
 
+#: What a live viewer shows while the rig is solved (rig.viewer.LiveStream): sensor -> (title, columns).
+LIVE = {"pos": ("slider position [m]", ["x", "y"]), "vel": ("slider velocity [m/s]", ["x'", "y'"]),
+        "normal": ("rubber contact force [N]", ["N"])}
+
 #: Canvas sizes (about the pixels of their panels in a 1600 x 1000 window).
 CHARTS = {"phase": dict(width=540.0, height=190.0), "spectrum": dict(width=220.0, height=190.0),
           "map": dict(width=460.0, height=560.0), "curves": dict(width=680.0, height=300.0),
@@ -104,14 +108,32 @@ def _phase_chart(x, vx, v_b) -> rec_.Chart:
                       "x [m]", "x' [m/s]", **CHARTS["phase"])
 
 
+def mechanism_view(run, root: str = "/mechanism", name: str = "") -> rrb.Spatial2DView:
+    """The 2D view of the slider drawn by :func:`mechanism` under ``root``."""
+    return rec_.mechanism_view(root, name or "slider on the belt: springs k1, k (oblique), rubber k2; red: stuck",
+                               *_scene(run).bounds)
+
+
+#: The time series of a comparison (rig.compare): key, title, signal, scale.
+COMPARE = [("x", "x [m]", "x_m", 1.0), ("y", "y [m]", "y_m", 1.0), ("vx", "x' [m/s]", "vx_m_s", 1.0),
+           ("normal_force", "N [N]", "normal_force_N", 1.0),
+           ("friction_force", "friction [N]", "friction_force_N", 1.0)]
+
+
+def spectrum(run):
+    """The magnitude spectrum of y over the steady part (for a comparison):
+    ``(freqs_hz, level_db, unit, what)``."""
+    w = run.window(steady_from(run))
+    spec = magnitude_spectrum_db(w.time_s, w["y_m"] - w["y_m"].mean(), f_max=3.0)
+    return spec.freqs_hz, spec.level_db, "m", "y, steady part"
+
+
 def blueprint(run=None) -> rrb.Blueprint:
     """Layout of a run's recording: time series left (stick phases as a red band on x'); the
     slider on its belt, the phase portrait with the state at the cursor, the spectrum of y
     and the notes and events right."""
-    scene = _scene(run) if run is not None else None
-    mech = (rec_.mechanism_view("/mechanism", "slider on the belt: springs k1, k (oblique), rubber k2; "
-                                "red: stuck", *scene.bounds) if scene else
-            rrb.Spatial2DView(origin="/mechanism", name="slider on the belt"))
+    mech = mechanism_view(run) if run is not None else rrb.Spatial2DView(origin="/mechanism",
+                                                                          name="slider on the belt")
     return rrb.Blueprint(rrb.Horizontal(
         rrb.Vertical(rrb.TimeSeriesView(origin="/displacement", name="x, y [m]"),
                      rrb.TimeSeriesView(origin="/velocity", name="x', y' [m/s]; red band: stuck"),
@@ -140,12 +162,11 @@ def record(run, rec) -> None:
     rec_.log_phases(rec, "/events", t, stick)
     rec_.log_phases(rec, "/events", t, run["normal_force_N"] <= 0.0, ("contact lost", "contact regained"))
     _record_phase(rec, run)
-    w = run.window(steady_from(run))
-    spec = magnitude_spectrum_db(w.time_s, w["y_m"] - w["y_m"].mean(), f_max=3.0)
-    rec_.log_spectrum(rec, "/spectrum", spec.freqs_hz, spec.level_db, "m", label="y",
-                      chart=rec_.spectrum_chart(3.0, rec_.spectrum_range_db(spec.level_db, span_db=100.0), "m",
+    f, level, unit, _ = spectrum(run)
+    rec_.log_spectrum(rec, "/spectrum", f, level, unit, label="y",
+                      chart=rec_.spectrum_chart(3.0, rec_.spectrum_range_db(level, span_db=100.0), unit,
                                                 **CHARTS["spectrum"]))
-    _animate(rec, run, stick)
+    mechanism(run, rec)
     measured = "\n".join(f"- {k}: {v}" for k, v in run.measured.items())
     rec_.log_markdown(rec, "/notes", f"# {run.title}\n\ncritical mu (linear) = {_critical_mu(run):.4f}\n\n"
                       + (f"{measured}\n\n" if measured else "") + run.params.to_markdown())
@@ -186,7 +207,7 @@ class _Scene:
 
     @property
     def bounds(self):
-        return (-1.75 * self.unit, 1.65 * self.unit), (-(self.rubber + self.height + 0.6 * self.unit), 0.5 * self.unit)
+        return (-1.75 * self.unit, 1.65 * self.unit), (-(self.rubber + self.height + 0.6 * self.unit), 0.6 * self.unit)
 
 
 def _scene(run) -> _Scene:
@@ -195,11 +216,12 @@ def _scene(run) -> _Scene:
     return _Scene(unit, 1.25 * max(float(np.max(y)), 0.0) + 0.3 * unit, 0.0)
 
 
-def _animate(rec, run, stick: np.ndarray) -> None:
-    """The slider on its belt, frame by frame, at true scale: the belt (its marks travel at
-    v_b), the rubber pad k2 (compressed by y; grey and labelled when the contact is lost),
-    the horizontal spring k1 to the frame, the oblique spring k at theta, the preload F and
-    the friction force on the slider (red while it sticks)."""
+def mechanism(run, rec, root: str = "/mechanism") -> None:
+    """The slider on its belt under ``root``, frame by frame, at true scale: the belt (its
+    marks travel at v_b), the rubber pad k2 (compressed by y; grey and labelled when the
+    contact is lost), the horizontal spring k1 to the frame, the oblique spring k at theta,
+    the preload F and the friction force on the slider (red while it sticks)."""
+    stick = np.asarray(run["stick"], bool)
     sc = _scene(run)
     idx = rec_.frame_indices(run.time_s)
     t = run.time_s[idx]
@@ -209,56 +231,56 @@ def _animate(rec, run, stick: np.ndarray) -> None:
     p = run.params
     u, W, H = sc.unit, sc.width, sc.height
     grey = (150, 150, 150)  # screen coordinates: y down, the belt's surface at 0
-    rec.log("/mechanism/belt", rr.Boxes2D(centers=[[0.0, 0.06 * u]], half_sizes=[[1.6 * u, 0.06 * u]],
+    rec.log(f"{root}/belt", rr.Boxes2D(centers=[[0.0, 0.06 * u]], half_sizes=[[1.6 * u, 0.06 * u]],
                                           colors=[grey], radii=[-1.0]), static=True)
     n_marks, span = 16, 3.2 * u
     travel = p["v_b"] * t
     mx = -1.6 * u + np.mod(np.arange(n_marks)[None, :] * span / n_marks + travel[:, None], span)
     marks = np.stack([np.stack([mx, np.zeros_like(mx)], -1), np.stack([mx, np.full_like(mx, 0.12 * u)], -1)], 2)
-    rec_.send_strips(rec, "/mechanism/belt/marks", t, marks, colors=[grey], radii=[-1.0])
-    rec.log("/mechanism/belt/label", rr.Points2D([[-0.9 * u, 0.22 * u]], radii=[0.0001], colors=[grey],
+    rec_.send_strips(rec, f"{root}/belt/marks", t, marks, colors=[grey], radii=[-1.0])
+    rec.log(f"{root}/belt/label", rr.Points2D([[-0.9 * u, 0.22 * u]], radii=[0.0001], colors=[grey],
                                                  labels=[f"belt, v_b = {p['v_b']:g} m/s ->"], show_labels=True),
             static=True)
     # the slider: its bottom rests on the rubber, y below the rubber's free height
     bottom = -(sc.rubber - y)
     centre = np.column_stack([sc.x_rest + x, bottom - H / 2])
-    rec_.send_translation(rec, "/mechanism/slider", t, centre)
-    rec.log("/mechanism/slider/body", rr.Boxes2D(half_sizes=[[W / 2, H / 2]], radii=[-2.0]), static=True)
+    rec_.send_translation(rec, f"{root}/slider", t, centre)
+    rec.log(f"{root}/slider/body", rr.Boxes2D(half_sizes=[[W / 2, H / 2]], radii=[-2.0]), static=True)
     colors = np.where(stick[idx, None], rec_.rgba(rec_.STICK_COLOR), rec_.rgba((70, 130, 220)))
-    rec.send_columns("/mechanism/slider/body", indexes=rec_.time_column(t), columns=rr.Boxes2D.columns(colors=colors))
-    rec.log("/mechanism/slider/label", rr.Points2D([[0.0, -0.05 * u]], radii=[0.0001], show_labels=True), static=True)
-    rec.send_columns("/mechanism/slider/label", indexes=rec_.time_column(t), columns=rr.Points2D.columns(
+    rec.send_columns(f"{root}/slider/body", indexes=rec_.time_column(t), columns=rr.Boxes2D.columns(colors=colors))
+    rec.log(f"{root}/slider/label", rr.Points2D([[0.0, -0.05 * u]], radii=[0.0001], show_labels=True), static=True)
+    rec.send_columns(f"{root}/slider/label", indexes=rec_.time_column(t), columns=rr.Points2D.columns(
         labels=np.where(stick[idx], "slider: stuck", "slider: slipping"), colors=colors))
     # the rubber pad k2 between belt and slider: compressed, or free with a gap
     top = np.where(lost, -sc.rubber, bottom)
     pad = np.column_stack([sc.x_rest + x, top / 2])
     rubber_color = np.where(lost[:, None], rec_.rgba(grey), rec_.rgba((220, 140, 60)))
-    rec.send_columns("/mechanism/rubber", indexes=rec_.time_column(t), columns=rr.Boxes2D.columns(
+    rec.send_columns(f"{root}/rubber", indexes=rec_.time_column(t), columns=rr.Boxes2D.columns(
         centers=pad, half_sizes=np.column_stack([np.full(len(t), 0.3 * W), -top / 2]), colors=rubber_color,
         labels=np.where(lost, "k2 rubber: contact lost", "k2 rubber"), radii=np.full(len(t), -1.5)))
-    rec.log("/mechanism/rubber", rr.Boxes2D.from_fields(show_labels=True), static=True)
+    rec.log(f"{root}/rubber", rr.Boxes2D.from_fields(show_labels=True), static=True)
     # springs: k1 horizontal to the frame at the left, k oblique at theta to an anchor up-left
     wall = -1.6 * u
     left = centre + [-W / 2, 0.0]
-    _spring_strips(rec, "/mechanism/k1", t, np.column_stack([np.full(len(t), wall), left[:, 1]]), left)
+    _spring_strips(rec, f"{root}/k1", t, np.column_stack([np.full(len(t), wall), left[:, 1]]), left)
     th = np.deg2rad(p["theta_deg"])
     corner = centre + [-W / 2, -H / 2]
     rest = np.array([sc.x_rest - W / 2, -sc.rubber + float(np.mean(y)) - H])
     anchor = rest - 0.9 * u * np.array([np.cos(th), np.sin(th)])
-    _spring_strips(rec, "/mechanism/k", t, np.broadcast_to(anchor, corner.shape), corner)
-    rec.log("/mechanism/frame", rr.LineStrips2D([[[wall, -sc.rubber - H - 0.2 * u], [wall, -0.05 * u]],
+    _spring_strips(rec, f"{root}/k", t, np.broadcast_to(anchor, corner.shape), corner)
+    rec.log(f"{root}/frame", rr.LineStrips2D([[[wall, -sc.rubber - H - 0.2 * u], [wall, -0.05 * u]],
                                                  [anchor - [0.15 * u, 0], anchor + [0.15 * u, 0]]],
                                                 colors=[grey], radii=[-2.0]), static=True)
     # loads: the preload F on top, the friction force at the contact
-    rec.log("/mechanism/slider/F", rr.Arrows2D(origins=[[0.3 * W, -H / 2 - 0.45 * u]], vectors=[[0.0, 0.4 * u]],
+    rec.log(f"{root}/slider/F", rr.Arrows2D(origins=[[0.3 * W, -H / 2 - 0.45 * u]], vectors=[[0.0, 0.4 * u]],
                                                colors=[(230, 230, 230)]), static=True)
-    rec.log("/mechanism/slider/F/label", rr.Points2D([[0.3 * W + 0.35 * u, -H / 2 - 0.4 * u]], radii=[0.0001],
+    rec.log(f"{root}/slider/F/label", rr.Points2D([[0.3 * W + 0.35 * u, -H / 2 - 0.4 * u]], radii=[0.0001],
                                                      colors=[(230, 230, 230)], labels=[f"F = {p['F']:g} N"],
                                                      show_labels=True), static=True)
     scale = 0.8 * u / max(float(np.max(np.abs(run["friction_force_N"]))), 1e-12)
-    rec.log("/mechanism/slider/friction", rr.Arrows2D.from_fields(colors=[(255, 190, 90)], labels=["friction"],
+    rec.log(f"{root}/slider/friction", rr.Arrows2D.from_fields(colors=[(255, 190, 90)], labels=["friction"],
                                                                   show_labels=True), static=True)
-    rec.send_columns("/mechanism/slider/friction", indexes=rec_.time_column(t), columns=rr.Arrows2D.columns(
+    rec.send_columns(f"{root}/slider/friction", indexes=rec_.time_column(t), columns=rr.Arrows2D.columns(
         origins=np.tile([0.0, H / 2], (len(t), 1)), vectors=np.column_stack([scale * friction, np.zeros(len(t))])))
 
 
@@ -333,18 +355,19 @@ def record_stability_maps(rec, maps: dict, notes: str, mu=None, F=None) -> None:
         Fs = np.linspace(*MAP_F, n_f) if F is None else np.asarray(F, float)
         root, c = f"/map/k_nl_{k_nl:g}", _map_chart(mus, Fs)
         re = lam[..., 0].real
-        lim = float(np.nanmax(np.abs(re))) or 1.0
+        lo, hi = float(np.nanmin(re)), float(np.nanmax(re))
+        lo, hi = (lo, hi) if hi > lo else (lo - 1.0, lo + 1.0)
         dmu, dF = (mus[1] - mus[0]) / 2, (Fs[1] - Fs[0]) / 2
         c.log_axes(rec, root, grid=False)
         c.log_image(rec, f"{root}/image", re, (mus[0] - dmu, mus[-1] + dmu), (Fs[0] - dF, Fs[-1] + dF),
-                    "turbo", (-lim, lim))
-        c.log_colorbar(rec, root, "turbo", (-lim, lim), "Re lambda [1/s]")
+                    "turbo", (lo, hi))
+        c.log_colorbar(rec, root, "turbo", (lo, hi), "Re lambda [1/s]")
         crossing = [(float(np.interp(0.0, [re[i, j], re[i, j + 1]], [mus[j], mus[j + 1]])), Fs[i])
                     for i in range(n_f) for j in np.flatnonzero(np.diff(np.sign(re[i])) > 0)]
         if crossing:
             c.log_points(rec, f"{root}/critical", *np.array(crossing).T, (255, 255, 255), 1.5)
-        c.log_legend(rec, f"{root}/legend", [("white: Re lambda = 0 (critical mu)", (255, 255, 255)),
-                                             ("red: unstable, blue: stable", (255, 120, 90))])
+        c.log_legend(rec, f"{root}/legend", [("white dots: Re lambda = 0 (critical mu)", (255, 255, 255)),
+                                             ("colour: largest Re lambda (> 0: unstable)", (255, 120, 90))])
     rec_.log_markdown(rec, "/notes", notes)
 
 

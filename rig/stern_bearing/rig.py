@@ -186,7 +186,7 @@ def build(params: ParameterSet, options: Options | None, state0) -> Model:
 # --- simulating ----------------------------------------------------------------------------------
 
 def simulate(params: ParameterSet, options: Options | None = None, duration: float = 300.0, *,
-             release=(0.01, 0.0), start=None) -> Run:
+             release=(0.01, 0.0), start=None, stream=None) -> Run:
     """Run the rig from the equilibrium plus ``release`` (dx, dy in m), or from ``start``.
 
     Parameters
@@ -202,6 +202,8 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
         Release from rest at (x_e + dx, y_e + dy) (m).
     start : (x, y, vx, vy), optional
         Absolute initial state instead (m, m/s).
+    stream : callable, optional
+        A viewer's live hook (:class:`rig.viewer.LiveStream`): the sensors as they are written.
 
     Returns
     -------
@@ -245,7 +247,8 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
             return (f"the slider left its range (x = {x:.4g} m, y = {y:.4g} m, bound {BOUND_M:g} m); "
                     f"try a smaller step h (now {h:g} s)")
         return None
-    stats = solve_explicit(model.mbs, float(duration), h, period, check=check)
+    stats = solve_explicit(model.mbs, float(duration), h, period, check=check,
+                           on_chunk=stream(model.mbs, model.sensors) if stream else None)
     t, pos = samples(model.mbs, model.sensors["pos"], period, float(duration), h)
     vel, nf = (samples(model.mbs, model.sensors[k], period, float(duration), h)[1] for k in ("vel", "normal"))
     x, y, vx, vy = pos[:, 0], pos[:, 1], vel[:, 0], vel[:, 1]

@@ -84,8 +84,8 @@ def amplitude_parameters() -> ParameterSet:
     return parameters(sb.amplitude_parameters(), _release(), sample_period=0.01)
 
 
-def _released(p: ParameterSet, duration: float) -> Run:
-    return simulate(p, None, duration, release=(p["dx0"], 0.0))
+def _released(p: ParameterSet, duration: float, stream=None) -> Run:
+    return simulate(p, None, duration, release=(p["dx0"], 0.0), stream=stream)
 
 
 def _result(name: str, req: RunRequest, measured: dict, **kw) -> StudyResult:
@@ -172,7 +172,7 @@ def shaft_run(req: RunRequest) -> Run:
     p = req.params
     t_end = req.duration_or(300.0, 30.0)
     req.progress(0.0, f"simulating {t_end:g} s")
-    run = _released(p, t_end)
+    run = _released(p, t_end, req.stream)
     t_steady = 0.8 * t_end
     amp = steady_amplitudes(run, t_steady)
     w = run.window(t_steady)
