@@ -209,13 +209,15 @@ class LiveStream:
 
     ``labels``: sensor name -> (title, column names), which sensors to send and what their
     columns are (a rig's view module has them as ``LIVE``); default every sensor, its
-    columns numbered. Sending waits at least ``min_interval_s`` of wall time between chunks,
-    so that it never costs the solve much; the finished recording brings everything.
+    columns numbered. So that watching costs the solve little, sending waits at least
+    ``min_interval_s`` of wall time between chunks and thins the rows to at most
+    ``max_rate_hz`` per simulated second; the finished recording brings everything.
     """
 
     def __init__(self, url: str, labels: Mapping | None = None, min_interval_s: float = 0.1,
-                 application_id: str = APPLICATION_ID):
+                 max_rate_hz: float = 200.0, application_id: str = APPLICATION_ID):
         self.url, self.labels, self.min_interval_s = url, dict(labels or {}), min_interval_s
+        self.max_rate_hz = max_rate_hz
         self.recording_id = str(uuid.uuid4())
         self.rec = rr.RecordingStream(application_id, recording_id=self.recording_id, send_properties=False)
         self.rec.set_sinks(rr.GrpcSink(url))
@@ -247,7 +249,12 @@ class LiveStream:
         self.rec.send_blueprint(rrb.Blueprint(rrb.Grid(*views), collapse_panels=True))
 
     def _send_rows(self, name: str, data: np.ndarray, done: int) -> int:
-        new = data[done:]
+        if len(data) > 1 and self.max_rate_hz:
+            dt = (data[-1, 0] - data[0, 0]) / (len(data) - 1)
+            step = max(1, int(np.ceil(1.0 / (self.max_rate_hz * dt)))) if dt > 0 else 1
+        else:
+            step = 1
+        new = data[done::step]
         if not len(new):
             return done
         values = new[:, 1:]
@@ -260,7 +267,7 @@ class LiveStream:
         self.rec.send_columns(entity, indexes=[rr.TimeColumn("time", duration=new[:, 0])],
                               columns=rr.Scalars.columns(scalars=values if values.shape[1] > 1 else values[:, 0]))
         self.rows_sent += len(new)
-        return len(data)
+        return done + step * len(new)
 
     def close(self) -> None:
         """Hand over what is queued and disconnect (waits at most a few seconds)."""
