@@ -127,7 +127,7 @@ class Comparison:
 
         from rig import recording as rec_
 
-        series = [rrb.TimeSeriesView(origin=f"/compare/{key}", name=title) for key, title, _, _ in self.quantities()]
+        series = [rec_.series_view(f"/compare/{key}", title) for key, title, _, _ in self.quantities()]
         right, shares = [], []
         if hasattr(self.view, "mechanism"):
             rigs = [self.view.mechanism_view(r, f"/rigs/{i}", name)
@@ -157,11 +157,12 @@ class Comparison:
         spectra = self._spectra()
         if spectra:
             f_max = float(max(s[0][-1] for s in spectra))
-            c = rec_.spectrum_chart(f_max, rec_.spectrum_range_db(*[s[1] for s in spectra]), spectra[0][2],
-                                    **SPECTRUM)
+            c = rec_.spectrum_chart(f_max, rec_.spectrum_range_db(*[s[1] for s in spectra], span_db=250.0),
+                                    spectra[0][2], **SPECTRUM)
             c.log_axes(rec, "/compare/spectrum")
-            for i, (f, level, _, _) in enumerate(spectra):
-                c.log_line(rec, f"/compare/spectrum/{i}", f, np.maximum(level, c.y_range[0]), colors[i], 1.2)
+            for i, (f, level, _, _) in enumerate(spectra):   # the first widest: where they agree, all show
+                c.log_line(rec, f"/compare/spectrum/{i}", f, np.maximum(level, c.y_range[0]), colors[i],
+                           3.0 if i == 0 else 1.2)
             c.log_legend(rec, "/compare/spectrum/legend", list(zip(self.names, colors)))
         if hasattr(self.view, "mechanism"):
             for i, run in enumerate(self.runs[:MAX_ANIMATED]):

@@ -32,7 +32,8 @@ CURSOR_COLOR = (255, 190, 90)
 AXIS_COLOR = (170, 170, 170)
 TEXT_COLOR = (235, 235, 235)
 GRID_COLOR = (80, 80, 80, 140)
-FRAME_RATE = 50.0  # animation frames per second of simulated time (keeps files small)
+FRAME_RATE = 50.0   # animation frames per second of simulated time (keeps files small) ...
+MAX_FRAMES = 5000   # ... and at most this many for a long run
 
 
 def open_recording(path: str | os.PathLike, blueprint: rrb.Blueprint | None = None,
@@ -120,13 +121,14 @@ def log_run_signals(run, rec: rr.RecordingStream) -> None:
 
 # --- animation frames ------------------------------------------------------------------------
 
-def frame_indices(time_s: np.ndarray, rate_hz: float = FRAME_RATE) -> np.ndarray:
+def frame_indices(time_s: np.ndarray, rate_hz: float = FRAME_RATE, max_frames: int = MAX_FRAMES) -> np.ndarray:
     """Indices of the samples drawn as animation frames: about ``rate_hz`` per simulated
-    second (every sample if the run is sampled slower), the last sample always included."""
+    second (every sample if the run is sampled slower), at most about ``max_frames``, the
+    last sample always included."""
     t = np.asarray(time_s, float)
     if len(t) < 2:
         return np.arange(len(t))
-    step = max(1, int(round(1.0 / (rate_hz * (t[1] - t[0])))))
+    step = max(1, int(round(1.0 / (rate_hz * (t[1] - t[0])))), int(np.ceil(len(t) / max_frames)))
     idx = np.arange(0, len(t), step)
     return idx if idx[-1] == len(t) - 1 else np.append(idx, len(t) - 1)
 
@@ -151,6 +153,19 @@ def send_strips(rec: rr.RecordingStream, entity: str, time_s: np.ndarray, strips
     rec.send_columns(entity, indexes=time_column(time_s), columns=cols.partition([n] * T) if n > 1 else cols)
 
 
+def send_marks(rec: rr.RecordingStream, entity: str, time_s: np.ndarray, x_range, y_range, spacing: float,
+               travel: np.ndarray, **static) -> None:
+    """Marks on a moving surface (a belt): short strokes from ``y_range[0]`` to ``y_range[1]``
+    every ``spacing`` across ``x_range``, drawn once and shifted by ``travel`` (the surface's
+    displacement at each of the times) modulo the spacing -- the same picture as moving each
+    mark, for three numbers a frame."""
+    lo, hi = x_range
+    xs = np.arange(lo, hi - spacing + 1e-12, spacing)
+    rec.log(entity, rr.LineStrips2D([[[x, y_range[0]], [x + 0.25 * spacing, y_range[1]]] for x in xs], **static),
+            static=True)
+    send_translation(rec, entity, time_s, np.column_stack([np.mod(travel, spacing), np.zeros(len(time_s))]))
+
+
 def send_translation(rec: rr.RecordingStream, entity: str, time_s: np.ndarray, xy: np.ndarray) -> None:
     """Move ``entity`` (and its children) to the (T, 2) positions ``xy`` over time."""
     xy = np.asarray(xy, float)
@@ -165,6 +180,13 @@ def send_rotation(rec: rr.RecordingStream, entity: str, time_s: np.ndarray, angl
     zero = np.zeros_like(half)
     quat = np.column_stack([zero, zero, np.sin(half), np.cos(half)]).astype(np.float32)
     rec.send_columns(entity, indexes=time_column(time_s), columns=rr.Transform3D.columns(quaternion=quat))
+
+
+def series_view(origin: str, name: str) -> rrb.TimeSeriesView:
+    """A time-series view that opens on the whole run (Rerun would show a window around
+    the time cursor of a long run)."""
+    whole = rr.TimeRange(start=rr.TimeRangeBoundary.infinite(), end=rr.TimeRangeBoundary.infinite())
+    return rrb.TimeSeriesView(origin=origin, name=name, axis_x=rrb.archetypes.TimeAxis(view_range=whole))
 
 
 def mechanism_view(origin: str, name: str, x_range: Sequence[float], y_range: Sequence[float]) -> rrb.Spatial2DView:

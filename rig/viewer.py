@@ -97,21 +97,28 @@ class ViewerProcess:
     """A Rerun binary started here (desktop viewer or web server), in its own process group."""
 
     def __init__(self, args: list[str], host: str, port: int, what: str, keep: bool = False):
+        import tempfile
+
         self.host, self.port, self.what, self.keep = host, port, what, keep
-        self.proc = subprocess.Popen([rerun_executable(), *args], stdin=subprocess.DEVNULL,
-                                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                     start_new_session=True, preexec_fn=None if keep else _die_with_parent)
+        fd, self.log = tempfile.mkstemp(prefix="rig-viewer-", suffix=".log")
+        with os.fdopen(fd, "w") as log:
+            self.proc = subprocess.Popen([rerun_executable(), *args], stdin=subprocess.DEVNULL,
+                                         stdout=log, stderr=log, start_new_session=True,
+                                         preexec_fn=None if keep else _die_with_parent)
         if not keep:
             atexit.register(self.stop)
 
-    def wait_listening(self, timeout_s: float = 15.0) -> bool:
-        """Wait until the process listens on its port (False if it exits or times out)."""
+    def wait_listening(self, timeout_s: float = 15.0, settle_s: float = 0.0) -> bool:
+        """Wait until the process listens on its port and is still running ``settle_s``
+        later (a viewer that cannot open its window listens, then exits); False if it exits
+        or times out."""
         end = time.monotonic() + timeout_s
         while time.monotonic() < end:
             if self.proc.poll() is not None:
                 return False
             if listening(self.host, self.port):
-                return True
+                time.sleep(settle_s)
+                return self.proc.poll() is None
             time.sleep(0.1)
         return False
 
@@ -143,7 +150,7 @@ def start_desktop_viewer(port: int, bind: str = LOOPBACK) -> ViewerProcess | Non
     (it is the user's window). None if it did not come up."""
     v = ViewerProcess(["--bind", bind, "--port", str(port), "--expect-data-soon"], _connect_host(bind), port,
                       "desktop viewer", keep=True)
-    if v.wait_listening():
+    if v.wait_listening(settle_s=2.0):
         return v
     v.stop()
     return None
@@ -270,8 +277,10 @@ class LiveStream:
         return done + step * len(new)
 
     def close(self) -> None:
-        """Hand over what is queued and disconnect (waits at most a few seconds)."""
-        self.rec.flush(timeout_sec=5.0)
+        """Hand over what is queued and disconnect (waits at most a few seconds; a viewer that
+        went away loses the rest of the live rows, never the file)."""
+        with contextlib.suppress(RuntimeError):
+            self.rec.flush(timeout_sec=5.0)
         self.rec.disconnect()
 
 
@@ -332,7 +341,8 @@ class Session:
             if start_desktop_viewer(port, self.bind):
                 self.say(f"viewer: started a desktop viewer on {host}:{port}")
                 return grpc_url(host, port)
-            self.say("viewer: the desktop viewer did not start; writing run.rrd only")
+            self.say("viewer: the desktop viewer did not start (no window? graphics driver?); writing run.rrd "
+                     "only (--viewer serve shows it in a browser)")
             return None
         self.say(f"viewer: no viewer listens on {host}:{port} and there is no display: writing run.rrd only "
                  "(start one with `rerun --bind 127.0.0.1`, or use --viewer serve, or `rig view RUN_DIR` later)")
@@ -369,7 +379,11 @@ class Session:
             stream.close()
         if self.url is None or not Path(path).exists():
             return False
-        send_file(path, self.url, stream.recording_id if stream else None)
+        try:
+            send_file(path, self.url, stream.recording_id if stream else None)
+        except RuntimeError as e:   # the viewer went away: the file is there, say so and go on
+            self.say(f"viewer: the viewer at {self.url} did not take the recording ({e}); it is in {path}")
+            return False
         return True
 
     def wait(self) -> None:
@@ -464,7 +478,9 @@ def view(target, web: bool = False, port: int | None = None, web_port: int | Non
         say(f"viewer: opened {rrd} in a desktop viewer (listening on {host}:{p})")
     else:
         if not web:
-            say("viewer: no viewer listens and there is no display: serving the web viewer instead")
+            say("viewer: no viewer listens and no desktop viewer opened here: serving the web viewer instead")
         s = Session("serve", port if web else None, web_port, bind, say).open()
-    s.show(rrd)
+    if not s.show(rrd) and s.mode == "live" and not web:
+        s = Session("serve", None, web_port, bind, say).open()
+        s.show(rrd)
     return s

@@ -68,7 +68,7 @@ def test_view_serves_a_finished_run_where_there_is_no_display(tmp_path):
     said = []
     s = viewer.view(out.folder, port=free_port(), web_port=free_port(), say=said.append)
     try:
-        assert s.mode == "serve" and s.web and any("no display" in m for m in said)
+        assert s.mode == "serve" and s.web and any("serving the web viewer" in m for m in said)
         assert {ip for ip, _ in _listening_sockets(s.server.proc.pid)} == {"127.0.0.1"}
     finally:
         s.close()

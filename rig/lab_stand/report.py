@@ -208,11 +208,11 @@ def blueprint(run: Run) -> rrb.Blueprint:
     cursor, the summary, the parameters and the stick/slip events."""
     return rrb.Blueprint(rrb.Vertical(
         rrb.Horizontal(
-            rrb.TimeSeriesView(origin="/signals/displacement", name="displacements (mm)"),
+            rec_.series_view("/signals/displacement", "displacements (mm)"),
             mechanism_view(run), column_shares=[3, 2]),
         rrb.Horizontal(
-            rrb.TimeSeriesView(origin="/signals/force", name="contact forces (N)"),
-            rrb.TimeSeriesView(origin="/signals/speed", name="speeds (mm/s); red band: block stuck")),
+            rec_.series_view("/signals/force", "contact forces (N)"),
+            rec_.series_view("/signals/speed", "speeds (mm/s); red band: block stuck")),
         rrb.Horizontal(*_spectrum_views(run), column_shares=[4, 3, 4, 3]),
         rrb.Horizontal(
             rrb.Tabs(rrb.TextDocumentView(origin="/summary", name="summary"),
@@ -323,12 +323,8 @@ def mechanism(run: Run, rec, root: str = "/stand") -> None:
                                       half_sizes=[[half_len, belt_h / 2]], colors=[GREY], radii=[-1.0]), static=True)
     travel = gain * np.concatenate([[0.0], np.cumsum(0.5 * (s["belt_speed_m_s"][1:] + s["belt_speed_m_s"][:-1])
                                                      * np.diff(run.time_s))])[idx]
-    spacing = 0.02
-    n = int(2 * half_len / spacing)
-    mx = -half_len + np.mod(np.arange(n)[None, :] * spacing + travel[:, None], 2 * half_len)
-    marks = np.stack([np.stack([mx, np.full_like(mx, belt_top)], -1),
-                      np.stack([mx, np.full_like(mx, belt_top - belt_h)], -1)], axis=2)
-    rec_.send_strips(rec, f"{root}/belt/marks", t, _screen(marks), colors=[GREY], radii=[-1.0])
+    rec_.send_marks(rec, f"{root}/belt/marks", t, (-half_len, half_len), (-belt_top, -belt_top + belt_h), 0.02,
+                    travel, colors=[GREY], radii=[-1.0])
     _label(rec, f"{root}/belt/label", [-half_len + 0.03, belt_top - belt_h - 0.009], "belt", GREY)
     # the block, red while it sticks, and its rotor
     rec_.send_translation(rec, f"{root}/block", t, _screen(block))
@@ -360,7 +356,7 @@ def mechanism(run: Run, rec, root: str = "/stand") -> None:
                                                        colors=[GREEN], radii=[-3.0]), static=True)
         rec_.send_rotation(rec, f"{root}/pendulum/bar", t, -phi)   # y down: the turn reverses
         rec.log(f"{root}/pendulum/pivot", rr.Points2D([[0.0, 0.0]], colors=[GREEN], radii=[-4.0]), static=True)
-        _label(rec, f"{root}/pendulum/label", [-r / 2, 0.009], "pendulum", GREEN)
+        _label(rec, f"{root}/pendulum/label", [-r / 2, 0.024], "pendulum", GREEN)
 
 
 def _label(rec, entity: str, at, text: str, color) -> None:

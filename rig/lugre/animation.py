@@ -49,9 +49,9 @@ def scene(run) -> Scene | None:
 
 def view(sc: Scene, root: str = "/mechanism", name: str = ""):
     """The 2D view of the scene drawn under ``root``."""
-    what = "shaft in its bearing" if sc.body == "shaft" else "mass on its spring, seen from the spring's end"
-    return rec_.mechanism_view(root, name or f"{what}; bristles: deflection z magnified (see label); "
-                               "red: stuck", sc.x_range, sc.y_range)
+    what = "shaft in its bearing" if sc.body == "shaft" else "mass on its spring (seen from its end)"
+    return rec_.mechanism_view(root, name or f"{what}; bristle deflection magnified; red: stuck",
+                               sc.x_range, sc.y_range)
 
 
 def _spring_end(run) -> np.ndarray:
@@ -100,11 +100,8 @@ def _mass(rec, run, sc: Scene, idx: np.ndarray, stuck_frames: np.ndarray, root: 
     lo, hi = sc.x_range
     rec.log(f"{root}/surface", rr.LineStrips2D([[[lo, 0.0], [hi, 0.0]]], colors=[GREY], radii=[-2.0]),
             static=True)
-    n, span = 24, hi - lo
-    mx = lo + np.mod(np.arange(n)[None, :] * span / n + travel[:, None], span)
-    marks = np.stack([np.stack([mx, np.zeros_like(mx)], -1),
-                      np.stack([mx + 0.05 * b, np.full_like(mx, 0.08 * b)], -1)], 2)
-    rec_.send_strips(rec, f"{root}/surface/marks", t, marks, colors=[GREY], radii=[-1.0])
+    rec_.send_marks(rec, f"{root}/surface/marks", t, (lo, hi), (0.0, 0.08 * b), (hi - lo) / 24, travel,
+                    colors=[GREY], radii=[-1.0])
     # the mass, red while stuck
     rec_.send_translation(rec, f"{root}/mass", t, np.column_stack([x, np.full(len(t), -gap - h / 2)]))
     rec.log(f"{root}/mass/body", rr.Boxes2D(half_sizes=[[b / 2, h / 2]], radii=[-2.0]), static=True)

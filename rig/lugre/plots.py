@@ -62,6 +62,11 @@ def chart(x_label: str, y_label: str, x_range=(0.0, 1.0), y_range=(0.0, 1.0), ro
     return recording.Chart(tuple(x_range), tuple(y_range), x_label, y_label, **{**_canvas(rows), **kw})
 
 
+def series_view(origin: str, name: str):
+    """A time-series view of a study, opening on the whole record."""
+    return recording.series_view(origin, name)
+
+
 def chart_view(origin: str, name: str, rows: int = 3) -> rrb.Spatial2DView:
     """The 2D view of a chart at ``origin`` in a study layout of ``rows`` views."""
     return chart("", "", rows=rows).view(origin, name)
@@ -159,14 +164,16 @@ def blueprint(run):
     """Velocity (stick phases as a red band), friction and z; the animated body with its
     bristles; the notes and parameters of the run."""
     names = ["velocity", "friction"] + (["z"] if "z_m" in run.signals else [])
-    series = [rrb.TimeSeriesView(origin=f"/{n}", name=n + (" (red band: stuck)" if n == "velocity" else ""))
-              for n in names]
+    titles = {"velocity": "sliding velocity [m/s] (red band: stuck)", "friction": "friction force [N]",
+              "z": "bristle deflection z [µm]"}
+    series = [recording.series_view(f"/{n}", titles[n]) for n in names]
     view = mechanism_view(run)
     side = [view] if view else []
     return rrb.Blueprint(rrb.Horizontal(rrb.Vertical(*series), rrb.Vertical(
         *side, rrb.Tabs(rrb.TextDocumentView(origin="/notes", name="lugre-run"),
                         rrb.TextDocumentView(origin="/parameters", name="parameters")),
-        row_shares=[3, 2][:len(side) + 1]), column_shares=[3, 2]), collapse_panels=True)
+        row_shares=[2 if run.context.get("body") == "mass" else 3, 2][-len(side) - 1:]), column_shares=[3, 2]),
+        collapse_panels=True)
 
 
 def record(run, rec) -> None:
@@ -234,8 +241,8 @@ def transient_figure(d):
 
 
 def transient_views():
-    return [rrb.TimeSeriesView(origin="/friction", name="F/Fn"),
-            rrb.TimeSeriesView(origin="/z_rate", name="dz/dt [m/s]")]
+    return [series_view("/friction", "F/Fn"),
+            series_view("/z_rate", "dz/dt [m/s]")]
 
 
 def transient_record(rec, d):
@@ -343,8 +350,8 @@ def breakaway_figure(d):
 
 
 def breakaway_views():
-    return [rrb.TimeSeriesView(origin="/example/velocity", name="slider velocity [m/s]"),
-            rrb.TimeSeriesView(origin="/example/friction", name="friction force [N]")]
+    return [series_view("/example/velocity", "slider velocity [m/s]"),
+            series_view("/example/friction", "friction force [N]")]
 
 
 def breakaway_record(rec, d):
@@ -387,8 +394,8 @@ def dynamic_response_figure(d):
 
 
 def dynamic_response_views():
-    return [rrb.TimeSeriesView(origin="/friction", name="friction force [N]"),
-            rrb.TimeSeriesView(origin="/velocity", name="slider velocity [m/s]"),
+    return [series_view("/friction", "friction force [N]"),
+            series_view("/velocity", "slider velocity [m/s]"),
             chart_view("/poincare", "phase portrait of the second half; dots: Poincaré section (period 60/n)")]
 
 
@@ -433,8 +440,8 @@ def lugre_vs_stribeck_figure(d):
 
 
 def lugre_vs_stribeck_views():
-    return [rrb.TimeSeriesView(origin="/velocity", name="sliding velocity [m/s]"),
-            rrb.TimeSeriesView(origin="/torque", name="friction torque [N m]")]
+    return [series_view("/velocity", "sliding velocity [m/s]"),
+            series_view("/torque", "friction torque [N m]")]
 
 
 def lugre_vs_stribeck_record(rec, d):
@@ -476,8 +483,8 @@ def linings_figure(d):
 
 
 def linings_views():
-    return [rrb.TimeSeriesView(origin="/torque", name="friction torque [N m]"),
-            rrb.TimeSeriesView(origin="/velocity", name="journal sliding velocity [m/s]")]
+    return [series_view("/torque", "friction torque [N m]"),
+            series_view("/velocity", "journal sliding velocity [m/s]")]
 
 
 def linings_record(rec, d):

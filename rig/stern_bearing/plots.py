@@ -135,9 +135,9 @@ def blueprint(run=None) -> rrb.Blueprint:
     mech = mechanism_view(run) if run is not None else rrb.Spatial2DView(origin="/mechanism",
                                                                           name="slider on the belt")
     return rrb.Blueprint(rrb.Horizontal(
-        rrb.Vertical(rrb.TimeSeriesView(origin="/displacement", name="x, y [m]"),
-                     rrb.TimeSeriesView(origin="/velocity", name="x', y' [m/s]; red band: stuck"),
-                     rrb.TimeSeriesView(origin="/force", name="N, friction [N]")),
+        rrb.Vertical(rec_.series_view("/displacement", "x, y [m]"),
+                     rec_.series_view("/velocity", "x', y' [m/s]; red band: stuck"),
+                     rec_.series_view("/force", "N, friction [N]")),
         rrb.Vertical(mech,
                      rec_.Chart((0, 1), (0, 1), "", "", **CHARTS["phase"]).view(
                          "/phase", "phase portrait: red steady orbit, grey belt speed, white state at the cursor"),
@@ -167,9 +167,16 @@ def record(run, rec) -> None:
                       chart=rec_.spectrum_chart(3.0, rec_.spectrum_range_db(level, span_db=100.0), unit,
                                                 **CHARTS["spectrum"]))
     mechanism(run, rec)
-    measured = "\n".join(f"- {k}: {v}" for k, v in run.measured.items())
+    measured = "\n".join(f"- {k}: {_short(v)}" for k, v in run.measured.items())
     rec_.log_markdown(rec, "/notes", f"# {run.title}\n\ncritical mu (linear) = {_critical_mu(run):.4f}\n\n"
                       + (f"{measured}\n\n" if measured else "") + run.params.to_markdown())
+
+
+def _short(v) -> str:
+    """A measured value as short text (4 significant digits; a dict as its items)."""
+    if isinstance(v, dict):
+        return ", ".join(f"{k} {_short(x)}" for k, x in v.items())
+    return f"{v:.4g}" if isinstance(v, float) else str(v)
 
 
 def _record_phase(rec, run) -> None:
@@ -233,11 +240,8 @@ def mechanism(run, rec, root: str = "/mechanism") -> None:
     grey = (150, 150, 150)  # screen coordinates: y down, the belt's surface at 0
     rec.log(f"{root}/belt", rr.Boxes2D(centers=[[0.0, 0.06 * u]], half_sizes=[[1.6 * u, 0.06 * u]],
                                           colors=[grey], radii=[-1.0]), static=True)
-    n_marks, span = 16, 3.2 * u
-    travel = p["v_b"] * t
-    mx = -1.6 * u + np.mod(np.arange(n_marks)[None, :] * span / n_marks + travel[:, None], span)
-    marks = np.stack([np.stack([mx, np.zeros_like(mx)], -1), np.stack([mx, np.full_like(mx, 0.12 * u)], -1)], 2)
-    rec_.send_strips(rec, f"{root}/belt/marks", t, marks, colors=[grey], radii=[-1.0])
+    rec_.send_marks(rec, f"{root}/belt/marks", t, (-1.6 * u, 1.6 * u), (0.0, 0.12 * u), 0.2 * u, p["v_b"] * t,
+                    colors=[grey], radii=[-1.0])
     rec.log(f"{root}/belt/label", rr.Points2D([[-0.9 * u, 0.22 * u]], radii=[0.0001], colors=[grey],
                                                  labels=[f"belt, v_b = {p['v_b']:g} m/s ->"], show_labels=True),
             static=True)
