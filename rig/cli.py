@@ -184,7 +184,8 @@ def _add_viewer(p: argparse.ArgumentParser, modes: bool = True) -> None:
         p.add_argument("--viewer", choices=MODES, default="file",
                        help="file: write run.rrd (default); live: also stream to a viewer on 127.0.0.1 "
                        "(started where there is a display); serve: also host the web viewer on 127.0.0.1")
-    p.add_argument("--port", type=int, help="live: the viewer's port (default 9876); serve: the data port")
+    p.add_argument("--port", type=int, help=("live: the viewer's port (default 9876); serve: the data port" if modes
+                                             else "the port of a viewer listening, or of the one started (9876)"))
     p.add_argument("--web-port", type=int, help="the web viewer's port (default 9090)")
     p.add_argument("--bind", default="127.0.0.1",
                    help="address viewers started here listen on (default 127.0.0.1: this machine only)")

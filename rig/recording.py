@@ -110,6 +110,17 @@ def band(values: np.ndarray, flags: np.ndarray) -> np.ndarray:
     return np.where(flags, values, np.nan)
 
 
+def log_band(rec: rr.RecordingStream, entity: str, time_s: np.ndarray, values: np.ndarray, flags: np.ndarray,
+             name: str, color=STICK_COLOR, width: float = 5.0, max_rate_hz: float = 500.0) -> None:
+    """:func:`band` as a thick series, thinned to about ``max_rate_hz`` samples per second
+    but keeping the first and last sample of every phase (none is lost, each keeps its ends)."""
+    t, flags = np.asarray(time_s, float), np.asarray(flags, bool)
+    step = max(1, int(round(1.0 / (max_rate_hz * (t[1] - t[0]))))) if len(t) > 1 else 1
+    edges = np.flatnonzero(np.diff(flags.astype(int))) + 1
+    keep = np.unique(np.concatenate([np.arange(0, len(t), step), edges, edges - 1, [len(t) - 1]]))
+    log_series(rec, entity, t[keep], band(np.asarray(values, float), flags)[keep], name, [color], widths=[width])
+
+
 def log_run_signals(run, rec: rr.RecordingStream) -> None:
     """The plain recording of a :class:`rig.run.Run`: every signal as its own series, the
     title and the parameters as documents (the views of a rig add more)."""

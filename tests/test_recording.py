@@ -108,9 +108,13 @@ def test_lab_stand_recording_holds_its_views(lab):
     # the stick band is the belt speed while stuck, a gap elsewhere; one event per change
     t, band = _column(store, "/signals/speed/stuck", "Scalars:scalars")
     stuck = report.stuck(run)
+    at = np.searchsorted(run.time_s, t)
     band = np.array(band, float).ravel()
-    np.testing.assert_array_equal(np.isfinite(band), stuck)
-    np.testing.assert_allclose(band[stuck], 1e3 * run["belt_speed_m_s"][stuck])
+    np.testing.assert_allclose(run.time_s[at], t)
+    np.testing.assert_array_equal(np.isfinite(band), stuck[at])
+    np.testing.assert_allclose(band[stuck[at]], 1e3 * run["belt_speed_m_s"][at][stuck[at]])
+    edges = np.flatnonzero(np.diff(stuck.astype(int))) + 1
+    assert set(edges) | set(edges - 1) <= set(at) and len(at) < len(run.time_s) / 2   # thinned, no phase end lost
     changes = int(np.count_nonzero(np.diff(stuck.astype(int))))
     assert len(_column(store, "/events", "TextLog:text")[1]) == min(changes, 2 * rec_.MAX_EVENTS) > 0
 

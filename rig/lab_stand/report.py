@@ -236,8 +236,7 @@ def record(run: Run, rec) -> None:
     belt_mm = 1e3 * s["belt_speed_m_s"]
     rec_.log_series(rec, "/signals/speed", t, np.column_stack([belt_mm, 1e3 * s["block_vx_m_s"]]),
                     ["belt", "block"])
-    rec_.log_series(rec, "/signals/speed/stuck", t, rec_.band(belt_mm, stick), "block stuck",
-                    [rec_.STICK_COLOR], widths=[6.0])
+    rec_.log_band(rec, "/signals/speed/stuck", t, belt_mm, stick, "block stuck", width=6.0)
     rec_.log_phases(rec, "/events", t, stick)
     spectra = _observed_mm(run)[2]
     sp = spectra.spectrum

@@ -183,8 +183,7 @@ def record(run, rec) -> None:
     v = run["sliding_velocity_m_s"]
     stuck = animation.stuck(run)
     recording.log_series(rec, "velocity", t, v, "sliding velocity [m/s]")
-    recording.log_series(rec, "velocity/stuck", t, recording.band(v, stuck), "stuck",
-                         [recording.STICK_COLOR], widths=[5.0])
+    recording.log_band(rec, "velocity/stuck", t, v, stuck, "stuck")
     recording.log_series(rec, "friction", t, run["friction_force_N"], "friction force [N]")
     if "z_m" in run.signals:
         recording.log_series(rec, "z", t, run["z_m"] * 1e6, "z [µm]")

@@ -155,8 +155,7 @@ def record(run, rec) -> None:
     stick = np.asarray(run["stick"], bool)
     rec_.log_series(rec, "/displacement", t, np.column_stack([run["x_m"], run["y_m"]]), ["x", "y"])
     rec_.log_series(rec, "/velocity", t, np.column_stack([run["vx_m_s"], run["vy_m_s"]]), ["x'", "y'"])
-    rec_.log_series(rec, "/velocity/stuck", t, rec_.band(run["vx_m_s"], stick), "stuck (x' = v_b)",
-                    [rec_.STICK_COLOR], widths=[5.0])
+    rec_.log_band(rec, "/velocity/stuck", t, run["vx_m_s"], stick, "stuck (x' = v_b)")
     rec_.log_series(rec, "/force", t, np.column_stack([run["normal_force_N"], run["friction_force_N"]]),
                     ["N", "friction"])
     rec_.log_phases(rec, "/events", t, stick)
