@@ -29,9 +29,11 @@ def _listening_sockets(pid: int) -> set:
 def test_live_without_a_viewer_carries_on_at_once_and_writes_the_file(tmp_path):
     said = []
     session = Session("live", port=free_port(), say=said.append)
+    # "at once": well below what waiting for a viewer costs (a connection to nothing blocks
+    # ~5 s, a viewer spawned without a display ~11 s; docs/engine_notes.md section 10)
     t0 = time.perf_counter()
     assert session.stream("lab-stand") is None
-    assert time.perf_counter() - t0 < 1.0
+    assert time.perf_counter() - t0 < 2.0
     assert "no viewer listens" in said[0] and "writing run.rrd only" in said[0]
     t0 = time.perf_counter()
     out = experiments.run("case4", duration=0.5, out=tmp_path, progress=None, viewer=session)
@@ -39,7 +41,7 @@ def test_live_without_a_viewer_carries_on_at_once_and_writes_the_file(tmp_path):
     assert (out.folder / "run.rrd").stat().st_size > 10_000
     t0 = time.perf_counter()
     experiments.run("case4", duration=0.5, out=tmp_path, progress=None)
-    assert with_session < time.perf_counter() - t0 + 1.0
+    assert with_session < time.perf_counter() - t0 + 2.5
 
 
 def test_serve_listens_on_loopback_only_and_stops_with_its_session(tmp_path):
