@@ -117,6 +117,11 @@ def _mass(rec, run, sc: Scene, idx: np.ndarray, stuck_frames: np.ndarray, root: 
     rec_.send_strips(rec, f"{root}/bristles", t, np.stack([roots, tips], axis=2), colors=[BRISTLE], radii=[-1.5])
     _label(rec, f"{root}/bristles/label", [0.5 * (lo + hi), 0.3 * b],
            f"bristles: z x{gain:.3g} (largest |z| {1e6 * np.max(np.abs(run['z_m'])):.3g} µm)")
+    if run.context.get("drive") == "velocity":   # no body: the surface slides under a held block
+        _label(rec, f"{root}/mass/held", [0.0, -0.75 * h], "held; the surface slides at v(t)")
+        _friction_arrow(rec, f"{root}/friction", run, idx, t, np.column_stack([x, np.full(len(t), -gap)]),
+                        [1.0, 0.0], 0.8 * b)
+        return
     # the spring from the mass to its driven end
     rec_.send_strips(rec, f"{root}/spring", t, np.stack(
         [np.column_stack([x + b / 2, np.full(len(t), -gap - h / 2)]),
