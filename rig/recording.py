@@ -426,7 +426,7 @@ def spectrogram_chart(t_range, f_max: float, width: float = 420.0, height: float
 
 
 def log_spectrogram(rec: rr.RecordingStream, entity: str, times_s: np.ndarray, freqs_hz: np.ndarray,
-                    level_db: np.ndarray, unit: str, t_range=None, floor_db: float | None = None,
+                    level_db: np.ndarray, floor_db: float | None = None, *, unit: str = "1", t_range=None,
                     chart: Chart | None = None) -> Chart:
     """A spectrogram (``level_db`` of shape (len(freqs), len(times)), dB re 1 ``unit``) on a
     chart: time in s across, frequency in Hz up, a colour bar in dB re 1 ``unit`` spanning
@@ -467,7 +467,7 @@ def spectrum_chart(f_max: float, level_range: tuple = (-100.0, 0.0), unit: str =
 
 
 def log_spectrum(rec: rr.RecordingStream, entity: str, freqs_hz: np.ndarray, level_db: np.ndarray,
-                 unit: str, color=PALETTE[0], label: str = "whole record", cursor=None,
+                 color=PALETTE[0], *, unit: str = "1", label: str = "whole record", cursor=None,
                  chart: Chart | None = None) -> Chart:
     """A magnitude spectrum (dB re 1 ``unit``) as a line over frequency in Hz, on a chart.
 

@@ -242,11 +242,11 @@ def record(run: Run, rec) -> None:
     sp = spectra.spectrum
     t_range = (float(t[0]), float(t[-1]))
     for band, sg, f_max in (("high", spectra.high, spectra.high_hz), ("low", spectra.low, spectra.low_hz)):
-        rec_.log_spectrogram(rec, f"/spectrogram/{band}", sg.times_s, sg.freqs_hz, sg.level_db, "mm",
+        rec_.log_spectrogram(rec, f"/spectrogram/{band}", sg.times_s, sg.freqs_hz, sg.level_db, unit="mm",
                              chart=rec_.spectrogram_chart(t_range, f_max, **SPECTROGRAM))
         keep = sp.freqs_hz <= f_max
         levels = rec_.spectrum_range_db(sp.level_db[keep], sg.level_db)
-        rec_.log_spectrum(rec, f"/spectrum/{band}", sp.freqs_hz[keep], sp.level_db[keep], "mm",
+        rec_.log_spectrum(rec, f"/spectrum/{band}", sp.freqs_hz[keep], sp.level_db[keep], unit="mm",
                           cursor=(sg.times_s, sg.freqs_hz, sg.level_db),
                           chart=rec_.spectrum_chart(f_max, levels, "mm", **SPECTRUM))
     mechanism(run, rec)

@@ -162,7 +162,7 @@ def record(run, rec) -> None:
     rec_.log_phases(rec, "/events", t, run["normal_force_N"] <= 0.0, ("contact lost", "contact regained"))
     _record_phase(rec, run)
     f, level, unit, _ = spectrum(run)
-    rec_.log_spectrum(rec, "/spectrum", f, level, unit, label="y",
+    rec_.log_spectrum(rec, "/spectrum", f, level, unit=unit, label="y",
                       chart=rec_.spectrum_chart(3.0, rec_.spectrum_range_db(level, span_db=100.0), unit,
                                                 **CHARTS["spectrum"]))
     mechanism(run, rec)
