@@ -396,7 +396,7 @@ def motor_force(p, programs, full: bool, xp=ESYM):
 
 def simulate(params: ParameterSet, options: Options | None = None, duration: float = 10.0, *,
              programs: ls.Programs | None = None, state0=None, seed: int = 0, progress=None,
-             parts=None) -> Run:
+             parts=None, stream=None) -> Run:
     """Build and run the stand for ``duration`` s; return the sensor signals as a :class:`Run`.
 
     Parameters and options as in :func:`build`. Sensors are sampled at
@@ -411,7 +411,8 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     ``frame_vx_m_s``, ``frame_vy_m_s`` too; the block's motion and the lasers are then
     relative to the room, ``belt_speed_m_s`` and ``v_rel_m_s`` to the frame (the belt's
     drive sits on it). ``progress(fraction)`` is called as the solve advances; ``parts``
-    adds the user's own parts (:func:`build`).
+    adds the user's own parts (:func:`build`); ``stream`` (a viewer's live hook,
+    :class:`rig.viewer.LiveStream`) sends the sensors as they are written.
 
     The step h is checked against the stiff parts (:func:`models.lab_stand.stiff_rates`): a
     step the user set too coarse is refused with the step needed; the default step is
@@ -429,6 +430,7 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     rate = params["sensor_rate"]
     model = build(params, options, programs, state0, parts)
     on_chunk = (lambda t: progress(t / duration)) if progress else None
+    on_chunk = stream(model.mbs, model.sensors, on_chunk) if stream else on_chunk
     stats = solve_explicit(model.mbs, duration, params["h"], 1.0 / rate, check=_bounds(model), on_chunk=on_chunk)
     t, signals = _signals(model, duration, seed)
     frame = ", compliant frame" if options["frame"] == "compliant" else ""
