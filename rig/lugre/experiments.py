@@ -5,6 +5,7 @@ other work shared it (``rig run --all --group lugre``: 63 s in all).
 """
 from rig.lugre import parameters as p
 from rig.lugre import studies
+from rig.lugre.readings import with_readings
 from rig.lugre.rig import run_options
 from rig.study import Experiment, no_options
 
@@ -14,13 +15,18 @@ def _experiment(name, run, params, default_duration=None, wall_s=1.0, options=no
                       default_duration, wall_s)
 
 
+def _sec5(name, study, params, default_duration=None, wall_s=1.0):
+    """A sec. 5 study that also reports every reading of Table 1 (rig.lugre.readings)."""
+    return _experiment(name, with_readings(name, study), params, default_duration, wall_s)
+
+
 EXPERIMENTS = [
     _experiment("lugre-stribeck-curves", studies.stribeck_curves, p.STRIBECK_SET, wall_s=0.5),
-    _experiment("lugre-transient", studies.transient, p.TRANSIENT_SET, wall_s=0.5),
-    _experiment("lugre-presliding", studies.presliding, p.PRESLIDING_SET, 1.2, wall_s=0.7),
-    _experiment("lugre-hysteresis", studies.hysteresis, p.HYSTERESIS_SET, 1.2, wall_s=1.7),
-    _experiment("lugre-breakaway", studies.breakaway, p.BREAKAWAY_SET, wall_s=15.0),
-    _experiment("lugre-dynamic-response", studies.dynamic_response, p.DYNAMIC_SET, 40.0, wall_s=9.0),
+    _sec5("lugre-transient", studies.transient, p.TRANSIENT_SET, wall_s=0.5),
+    _sec5("lugre-presliding", studies.presliding, p.PRESLIDING_SET, 1.2, wall_s=0.7),
+    _sec5("lugre-hysteresis", studies.hysteresis, p.HYSTERESIS_SET, 1.2, wall_s=1.7),
+    _sec5("lugre-breakaway", studies.breakaway, p.BREAKAWAY_SET, wall_s=15.0),
+    _sec5("lugre-dynamic-response", studies.dynamic_response, p.DYNAMIC_SET, 40.0, wall_s=9.0),
     _experiment("lugre-vs-stribeck", studies.lugre_vs_stribeck, p.COMPARE_SET, 60.0, wall_s=6.0),
     _experiment("lugre-linings", studies.linings, p.LININGS_SET, 40.0, wall_s=25.0),
     _experiment("lugre-run", studies.lugre_run, p.RUN_SET, 20.0, wall_s=1.0, options=run_options),

@@ -316,7 +316,8 @@ def breakaway(req: RunRequest) -> StudyResult:
                               "linear_estimate_N_per_s": critical_pull_rate(model, ps["m"], ps["xi"], v_d)}
     br = [r["breakaway_force_N"] for r in ramp]
     measured.update({"rates_N_per_s": rates, "ramp": ramp, "pull": pull, "critical": critical,
-                     "ramp_breakaway_falls_with_rate": bool(br[0] > br[-1])})
+                     "ramp_breakaway_falls_with_rate": bool(br[0] > br[-1]),
+                     "ramp_breakaway_last_over_first": br[-1] / br[0]})
     notes.append("signals.parquet: the pull test at the lowest rate, 0.1 m/s")
     ex = examples[SPEEDS[0]]
     table = {"time_s": ex.time_s, "slider_velocity_m_s": ex["sliding_velocity_m_s"],
