@@ -1,10 +1,18 @@
-"""Cost of a simulated second of the LuGre pull test: Exudyn solvers against scipy solve_ivp.
+"""Cost of the LuGre pull test at equal accuracy: Exudyn solvers against scipy LSODA.
 
-Same equations for all (models.lugre_oscillator.rhs; Exudyn evaluates them as a recorded symbolic function
-in C++, scipy calls them in Python). Mass 1 kg, k = 2 N/m, dragged at 0.1 m/s, 20 s of
-stick-slip, output at 1 kHz. Accuracy: largest |x - x_ref| against LSODA at rtol 1e-10.
-Median wall time of 3 runs. Run: ``python tests/benchmarks/bench_lugre.py``.
+Same equations for all (models.lugre_oscillator.rhs; Exudyn evaluates them as a recorded symbolic
+function in C++, scipy calls them in Python). Mass 1 kg, k = 2 N/m, dragged at 0.1 m/s, 20 s
+of stick-slip, output at 1 kHz. Accuracy: largest |x - x_ref| against scipy Radau at rtol 1e-10,
+itself checked against Exudyn DOPRI5 at rtol 1e-10 (printed). LSODA is no reference: its error
+stops falling near 4e-6 m (Canudas set) whatever its rtol (measured here).
+
+For every Exudyn implicit step the cheapest LSODA run at least as accurate is found and the
+cost ratio printed ("LSODA cannot" when no rtol reaches that accuracy). Wall time: median of
+``--repeat`` runs (3), measured in one process so that the ratios share the machine's load.
+Run: ``python tests/benchmarks/bench_lugre.py [--repeat N] [--sets Canudas1995,NBR]``.
 """
+import argparse
+import os
 import statistics
 import sys
 import warnings
@@ -17,37 +25,68 @@ warnings.simplefilter("ignore")
 
 from models.friction_materials import NAMED_SETS, lugre_from_set  # noqa: E402
 from models.lugre_oscillator import Drive, Oscillator  # noqa: E402
-from rig.lugre.rig import simulate_model as simulate  # noqa: E402
-from rig.lugre.rig import solve_scipy  # noqa: E402
+from rig.lugre.rig import simulate_model, solve_scipy  # noqa: E402
 
 T = 20.0
-CASES = [("Exudyn GeneralizedAlpha h=5e-4", lambda f, b, d: simulate(f, b, d, T, h=5e-4)),
-         ("Exudyn GeneralizedAlpha h=2e-4", lambda f, b, d: simulate(f, b, d, T, h=2e-4)),
-         ("Exudyn DOPRI5 rtol=1e-6", lambda f, b, d: simulate(f, b, d, T, solver="DOPRI5", rtol=1e-6)),
-         ("Exudyn RK44 (stable step)", lambda f, b, d: simulate(f, b, d, T, solver="RK44")),
-         ("scipy LSODA rtol=1e-8", lambda f, b, d: solve_scipy(f, b, d, T, method="LSODA", rtol=1e-8)),
-         ("scipy Radau rtol=1e-6", lambda f, b, d: solve_scipy(f, b, d, T, method="Radau", rtol=1e-6))]
+LSODA_RTOLS = (1e-5, 1e-6, 1e-7, 1e-8, 1e-10)
+STEPS = (1e-3, 5e-4, 3e-4, 2e-4, 1e-4)
 
 
-def main():
+def cases():
+    """(label, kind, run(model, body, drive) -> Run)."""
+    out = [(f"scipy LSODA rtol={r:g}", "lsoda",
+            lambda f, b, d, r=r: solve_scipy(f, b, d, T, method="LSODA", rtol=r)) for r in LSODA_RTOLS]
+    out += [(f"Exudyn GeneralizedAlpha h={h:g}", "exudyn",
+             lambda f, b, d, h=h: simulate_model(f, b, d, T, h=h)) for h in STEPS]
+    out += [(f"Exudyn DOPRI5 rtol={r:g}", "dopri",
+             lambda f, b, d, r=r: simulate_model(f, b, d, T, solver="DOPRI5", rtol=r)) for r in (1e-6, 1e-8)]
+    out += [("scipy Radau rtol=1e-6", "radau", lambda f, b, d: solve_scipy(f, b, d, T, method="Radau", rtol=1e-6))]
+    return out
+
+
+def bench_set(set_name: str, repeat: int) -> None:
     body, drive = Oscillator(1.0, 0.0, 2.0), Drive("pull", Omega=0.1)
-    for set_name in ("Canudas1995", "NBR"):
-        model = lugre_from_set(NAMED_SETS[set_name]())
-        ref = solve_scipy(model, body, drive, T, method="LSODA", rtol=1e-10)
-        print(f"\n{set_name}: pull test, {T:g} s simulated "
-              f"(z relaxes at up to {model.relaxation_rate(0.2):.3g} 1/s)")
-        print(f"{'solver':<34}{'s per simulated s':>18}{'max |x err| [m]':>18}")
-        costs = {}
-        for name, run in CASES:
-            walls = []
-            for _ in range(3):
-                r = run(model, body, drive)
-                walls.append(r.stats.wall_s)
-            costs[name] = statistics.median(walls) / T
-            print(f"{name:<34}{costs[name]:>18.4g}{np.max(np.abs(r['x_m'] - ref['x_m'])):>18.2e}")
-        best_exu = min((c, n) for n, c in costs.items() if n.startswith("Exudyn"))
-        for ref_name in ("scipy LSODA rtol=1e-8", "scipy Radau rtol=1e-6"):
-            print(f"ratio {best_exu[1]} / {ref_name}: {best_exu[0] / costs[ref_name]:.2f}")
+    model = lugre_from_set(NAMED_SETS[set_name]())
+    ref = solve_scipy(model, body, drive, T, method="Radau", rtol=1e-10)
+    check = simulate_model(model, body, drive, T, solver="DOPRI5", rtol=1e-10)
+    print(f"\n{set_name}: pull test, {T:g} s simulated (z relaxes at up to "
+          f"{model.relaxation_rate(0.2):.3g} 1/s); reference Radau 1e-10, "
+          f"Exudyn DOPRI5 1e-10 differs by {np.max(np.abs(check['x_m'] - ref['x_m'])):.1e} m")
+    print(f"{'solver':<34}{'s per simulated s':>18}{'max |x err| [m]':>17}{'steps or nfev':>15}")
+    rows = []
+    for label, kind, run in cases():
+        walls = []
+        for _ in range(repeat):
+            r = run(model, body, drive)
+            walls.append(r.stats.wall_s)
+        cost = statistics.median(walls) / T
+        err = float(np.max(np.abs(r["x_m"] - ref["x_m"])))
+        count = (r.context["solver_info"].get("nfev") if kind in ("lsoda", "radau")
+                 else r.stats.steps if kind == "exudyn" else None)   # DOPRI5: adaptive, not counted
+        rows.append((label, kind, cost, err))
+        print(f"{label:<34}{cost:>18.4g}{err:>17.2e}{count if count else '-':>15}")
+    lsoda = [(c, e, n) for n, k, c, e in rows if k == "lsoda"]
+    best = min(e for _, e, _ in lsoda)
+    print(f"equal accuracy (LSODA's best error at any rtol: {best:.2e} m):")
+    for label, kind, cost, err in rows:
+        if kind != "exudyn":
+            continue
+        ok = [(c, n) for c, e, n in lsoda if e <= err]
+        if ok:
+            c, n = min(ok)
+            print(f"  {label:<32} / cheapest LSODA as accurate ({n}): {cost / c:.2f}")
+        else:
+            print(f"  {label:<32}: LSODA cannot reach {err:.2e} m at any rtol tried")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--sets", default="Canudas1995,NBR")
+    args = ap.parse_args(argv)
+    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+    for name in args.sets.split(","):
+        bench_set(name, args.repeat)
 
 
 if __name__ == "__main__":
