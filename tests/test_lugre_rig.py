@@ -199,3 +199,17 @@ def test_studies_run_quick(tmp_path, name, settings, duration, figure, holds):
     assert "/notes" in entities and "/parameters" in entities and len(entities) >= 4
 
 
+
+
+def test_implicit_step_converges_to_a_tight_reference():
+    """The rig's default solve (implicit, h = 2e-4 s) against scipy Radau at rtol 1e-10 on the
+    Canudas 1995 pull test through its first slip (12 s): second-order convergence, and the
+    default step within 1.5e-6 m (measured 7.9e-7; the benchmark: tests/benchmarks/bench_lugre.py)."""
+    model = lugre_from_set(NAMED_SETS["Canudas1995"]())
+    body, drive = Oscillator(1.0, 0.0, 2.0), Drive("pull", Omega=0.1)
+    ref = solve_scipy(model, body, drive, 12.0, method="Radau", rtol=1e-10)
+    assert np.mean(np.abs(ref["sliding_velocity_m_s"]) > 0.05) > 0.05      # it slips
+    err = {h: float(np.max(np.abs(simulate_model(model, body, drive, 12.0, h=h)["x_m"] - ref["x_m"])))
+           for h in (4e-4, 2e-4)}
+    assert err[2e-4] < 1.5e-6
+    assert err[4e-4] / err[2e-4] > 2.0                                     # second order: 4

@@ -167,6 +167,17 @@ def table_lines(table: dict) -> list[str]:
             for r in table["rows"]]
 
 
+def table_markdown(table: dict) -> str:
+    """The table as markdown (docs/findings_lugre.md): one row per statement, ``*`` = match."""
+    cols = list(table["rows"][0]["values"])
+    lines = ["| statement | paper | " + " | ".join(f"`{c}`" for c in cols) + " | criterion |",
+             "| --- " * (len(cols) + 3) + "|"]
+    for r in table["rows"]:
+        cells = [_fmt(v) + (" *" if k in r["matching_readings"] else "") for k, v in r["values"].items()]
+        lines.append(f"| {r['statement']} | {_fmt(r['paper'])} | " + " | ".join(cells) + f" | {r['criterion']} |")
+    return "\n".join(lines)
+
+
 def readings_figure(table: dict, title: str):
     """The table as a figure: statements down, paper and readings across, matches marked."""
     import matplotlib.pyplot as plt

@@ -29,7 +29,7 @@ from rig.lugre.rig import simulate_model, solve_scipy  # noqa: E402
 
 T = 20.0
 LSODA_RTOLS = (1e-5, 1e-6, 1e-7, 1e-8, 1e-10)
-STEPS = (1e-3, 5e-4, 3e-4, 2e-4, 1e-4)
+STEPS = (1e-3, 5e-4, 2.5e-4, 2e-4, 1e-4)   # each divides the 1 ms output period
 
 
 def cases():
