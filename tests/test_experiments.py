@@ -17,6 +17,9 @@ from rig import cli, experiments
 EXPERIMENTS = list(experiments.all_experiments())
 # quick forms that are still sweeps: fewer points here (their own tests cover the rest)
 SETTINGS = {"fig4-bifurcation": {"k1_count": 2}, "lugre-breakaway": {"rate_min": 30}}
+# the LuGre sec. 5 studies without their table of readings (tests/test_lugre_readings.py runs one)
+SETTINGS.update({n: {**SETTINGS.get(n, {}), "readings": 0} for n in (
+    "lugre-transient", "lugre-presliding", "lugre-hysteresis", "lugre-breakaway", "lugre-dynamic-response")})
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 # the script that runs each experiment (``main("NAME", ...)``); the others run it directly
 SCRIPT = {m.group(1): p for p in sorted(SCENARIOS.glob("*.py"))

@@ -165,17 +165,17 @@ def test_bad_settings_leave_no_output(tmp_path, capsys):
 STUDIES = [
     ("lugre-stribeck-curves", {}, None, "stribeck_curves",
      lambda m: m["largest_g"] == "NBR" and m["fastest_g_drop"] == ["NU", "NBR"]),
-    ("lugre-transient", {}, None, "transient",
+    ("lugre-transient", {"readings": 0}, None, "transient",
      lambda m: all(abs(r["final_mu"] / r["steady_mu"] - 1) < 1e-3 for r in m["speeds"].values())
      and m["lower_speed_higher_friction"]),
-    ("lugre-hysteresis", {}, 0.6, "hysteresis",
+    ("lugre-hysteresis", {"readings": 0}, 0.6, "hysteresis",
      lambda m: all(r["mu_range"][1] < 0.1799 for r in m["runs"].values())),
-    ("lugre-presliding", {}, 0.6, "presliding_loops",
+    ("lugre-presliding", {"readings": 0}, 0.6, "presliding_loops",
      lambda m: m["larger_alpha_larger_displacement"]
      and all(r["max_z_over_bound"] <= 1 + 1e-6 for r in m["runs"].values())),
-    ("lugre-breakaway", {"rate_min": 10.0}, None, "breakaway",
+    ("lugre-breakaway", {"rate_min": 10.0, "readings": 0}, None, "breakaway",
      lambda m: all(abs(r["breakaway_force_N"] / 0.1799 - 1) < 0.01 for r in m["ramp"])),
-    ("lugre-dynamic-response", {}, 12.0, "dynamic_response",
+    ("lugre-dynamic-response", {"readings": 0}, 12.0, "dynamic_response",
      lambda m: all(abs(r["psd_peak_Hz"] - r["forcing_Hz"]) < 0.2 for r in m["runs"].values())),
     ("lugre-vs-stribeck", {}, 24.0, "lugre_vs_stribeck",
      lambda m: abs(m["frequency_difference_pct"]) < 2.0),

@@ -41,6 +41,12 @@ SHAFT = [
 ]
 
 
+#: Whether a sec. 5 study also runs under every reading of Table 1's units (rig.lugre.readings).
+READINGS = _P("readings", 1.0, "-", "chosen: on (0: the study as asked only, about 7x cheaper)",
+              "1: report the study under every reading of Table 1 (models.lugre_readings)",
+              low_open=False, high=1.0)
+
+
 def study_set(name: str, extra: list[Parameter], friction: bool = True) -> ParameterSet:
     """The study's parameter set: friction (NBR) + body + drive entries."""
     entries = (friction_entries() if friction else []) + extra
@@ -57,18 +63,19 @@ STRIBECK_SET = ParameterSet(f"{PAPER} sec. 5.1", [
 
 
 #: sec. 5.2: friction transient from rest.
-TRANSIENT_SET = study_set("sec. 5.2", [])
+TRANSIENT_SET = study_set("sec. 5.2", [READINGS])
 
 
 #: sec. 5.3: pre-sliding loops of a free mass.
 PRESLIDING_SET = study_set("sec. 5.3", MASS + [
     _P("cycles", 2.0, "-", "chosen: two load cycles (closure is judged on the second)",
-       "load cycles per run")])
+       "load cycles per run"), READINGS])
 
 
 #: sec. 5.4: friction-velocity hysteresis.
 HYSTERESIS_SET = study_set("sec. 5.4", [
-    _P("cycles", 2.0, "-", "chosen: two velocity cycles; the loop is the last", "cycles per run")])
+    _P("cycles", 2.0, "-", "chosen: two velocity cycles; the loop is the last", "cycles per run"),
+    READINGS])
 
 
 #: sec. 5.5: break-away force against force rate.
@@ -77,7 +84,7 @@ BREAKAWAY_SET = study_set("sec. 5.5", MASS + [
     _P("rate_max", 1000.0, "N/s", "chosen (paper: pure sliding near 100 N/s)", "highest force rate"),
     _P("n_rates", 9.0, "-", "chosen", "number of rates (log-spaced)", low=2.0, low_open=False),
     _P("xi", 0.01, "-", "chosen: a lightly damped pulling spring (paper gives none)",
-       "damping ratio of the pulling spring, c = 2 xi sqrt(k m)", low_open=False)])
+       "damping ratio of the pulling spring, c = 2 xi sqrt(k m)", low_open=False), READINGS])
 
 
 #: sec. 5.6: mass-spring on a moving surface.
@@ -87,7 +94,7 @@ DYNAMIC_SET = study_set("sec. 5.6", MASS + [
     _P("v", 0.1, "m/s", "chosen: the lowest speed of secs. 5.2-5.5",
        "surface speed scale: vb = v (sin(2 pi n t/60) + 1.5)"),
     _P("t_drop", 10.0, "s", "chosen: transient dropped before the Poincare section and PSD",
-       "start of the analysed window")])
+       "start of the analysed window"), READINGS])
 
 
 #: sec. 4: LuGre against the static Stribeck law on the shaft.

@@ -15,6 +15,7 @@ import numpy as np
 
 from models.friction_materials import lugre_from_set
 from models.lugre_readings import READINGS, apply_reading, presliding_ratio_bound
+from models.parameters import ParameterError
 from rig.lugre import studies
 from rig.lugre.parameters import SPEEDS
 from rig.study import RunRequest, StudyResult
@@ -132,7 +133,8 @@ def readings_table(name: str, study, req: RunRequest, main: dict) -> dict:
     values = {"as run": main}
     for i, reading in enumerate(READINGS):
         req.progress(i / len(READINGS), f"reading {reading}")
-        sub = replace(req, params=apply_reading(req.params, reading), progress=lambda f, m="": None)
+        sub = replace(req, params=apply_reading(req.params, reading).updated(readings=0),
+                      progress=lambda f, m="": None)
         values[reading] = _measure(name, study, sub)
     rows = []
     for claim in CLAIMS[name]:
@@ -201,7 +203,11 @@ def readings_figure(table: dict, title: str):
 def with_readings(name: str, study):
     """The study ``name`` followed by its readings table (see module doc)."""
     def run(req: RunRequest) -> StudyResult:
+        if req.params["readings"] not in (0.0, 1.0):
+            raise ParameterError(f"readings = {req.params['readings']:g} must be 0 (off) or 1 (on)")
         result = study(req)
+        if req.params["readings"] == 0:
+            return result
         table = readings_table(name, study, req, result.measured)
         result.measured["readings"] = table
         result.figures["readings"] = lambda: readings_figure(table, result.title)

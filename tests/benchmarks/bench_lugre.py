@@ -7,14 +7,16 @@ itself checked against Exudyn DOPRI5 at rtol 1e-10 (printed). LSODA is no refere
 stops falling near 4e-6 m (Canudas set) whatever its rtol (measured here).
 
 For every Exudyn implicit step the cheapest LSODA run at least as accurate is found and the
-cost ratio printed ("LSODA cannot" when no rtol reaches that accuracy). Wall time: median of
-``--repeat`` runs (3), measured in one process so that the ratios share the machine's load.
+cost ratio printed ("LSODA cannot" when no rtol reaches that accuracy). Cost: CPU time of the
+whole call (Exudyn: build, symbolic recording and solve; scipy: the solve), the least of
+``--repeat`` runs (3): on a shared machine CPU time is steadier than wall time, and the ratios
+are measured in one process.
 Run: ``python tests/benchmarks/bench_lugre.py [--repeat N] [--sets Canudas1995,NBR]``.
 """
 import argparse
 import os
-import statistics
 import sys
+import time
 import warnings
 from pathlib import Path
 
@@ -52,14 +54,15 @@ def bench_set(set_name: str, repeat: int) -> None:
     print(f"\n{set_name}: pull test, {T:g} s simulated (z relaxes at up to "
           f"{model.relaxation_rate(0.2):.3g} 1/s); reference Radau 1e-10, "
           f"Exudyn DOPRI5 1e-10 differs by {np.max(np.abs(check['x_m'] - ref['x_m'])):.1e} m")
-    print(f"{'solver':<34}{'s per simulated s':>18}{'max |x err| [m]':>17}{'steps or nfev':>15}")
+    print(f"{'solver':<34}{'CPU s per sim. s':>18}{'max |x err| [m]':>17}{'steps or nfev':>15}")
     rows = []
     for label, kind, run in cases():
-        walls = []
+        cpu = []
         for _ in range(repeat):
+            t0 = time.process_time()
             r = run(model, body, drive)
-            walls.append(r.stats.wall_s)
-        cost = statistics.median(walls) / T
+            cpu.append(time.process_time() - t0)
+        cost = min(cpu) / T
         err = float(np.max(np.abs(r["x_m"] - ref["x_m"])))
         count = (r.context["solver_info"].get("nfev") if kind in ("lsoda", "radau")
                  else r.stats.steps if kind == "exudyn" else None)   # DOPRI5: adaptive, not counted
