@@ -18,7 +18,7 @@ from models.lugre_readings import (
 from models.parameters import ParameterError
 from rig.lugre import studies
 from rig.lugre.parameters import PRESLIDING_SET
-from rig.lugre.readings import CLAIMS, readings_table, table_lines
+from rig.lugre.readings import CLAIMS, readings_table, table_lines, with_readings
 from rig.lugre.rig import simulate_model
 from rig.study import RunRequest, no_options
 
@@ -99,3 +99,14 @@ def test_every_reading_runs_in_the_presliding_table():
     assert all(v > 9.0 for v in ratio["values"].values())
     assert len(table_lines(table)) == len(table["rows"])
     assert np.isfinite(table["readings"]["lab-shaft"]["Fn"])
+
+
+def test_readings_switch():
+    run = with_readings("lugre-presliding", studies.presliding)
+    with pytest.raises(ParameterError, match="readings = 0.5 must be 0"):
+        run(RunRequest(PRESLIDING_SET.updated(readings=0.5), no_options(), quick=True))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        off = run(RunRequest(PRESLIDING_SET.updated(readings=0), no_options(), duration=0.3, quick=True,
+                             progress=lambda f, m="": None))
+    assert "readings" not in off.measured and "readings" not in off.figures

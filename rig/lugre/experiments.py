@@ -1,7 +1,9 @@
 """The experiments of the LuGre rig, in the order ``rig list`` names them.
 
 ``wall_s``: wall time of a full run (not ``--quick``), measured on the 2-core machine while
-other work shared it (``rig run --all --group lugre``: 63 s in all).
+other work shared it (``rig run --all --group lugre``: 63 s in all, 2026-12-15). The five
+sec. 5 studies with their readings tables: measured 2026-12-18 at a load average of 16-30 on
+the 2 cores (``rig run lugre-transient ...``, docs/findings_lugre.md).
 """
 from rig.lugre import parameters as p
 from rig.lugre import studies
@@ -22,11 +24,11 @@ def _sec5(name, study, params, default_duration=None, wall_s=1.0):
 
 EXPERIMENTS = [
     _experiment("lugre-stribeck-curves", studies.stribeck_curves, p.STRIBECK_SET, wall_s=0.5),
-    _sec5("lugre-transient", studies.transient, p.TRANSIENT_SET, wall_s=0.5),
-    _sec5("lugre-presliding", studies.presliding, p.PRESLIDING_SET, 1.2, wall_s=0.7),
-    _sec5("lugre-hysteresis", studies.hysteresis, p.HYSTERESIS_SET, 1.2, wall_s=1.7),
-    _sec5("lugre-breakaway", studies.breakaway, p.BREAKAWAY_SET, wall_s=15.0),
-    _sec5("lugre-dynamic-response", studies.dynamic_response, p.DYNAMIC_SET, 40.0, wall_s=9.0),
+    _sec5("lugre-transient", studies.transient, p.TRANSIENT_SET, wall_s=4.6),
+    _sec5("lugre-presliding", studies.presliding, p.PRESLIDING_SET, 1.2, wall_s=12.3),
+    _sec5("lugre-hysteresis", studies.hysteresis, p.HYSTERESIS_SET, 1.2, wall_s=57.5),
+    _sec5("lugre-breakaway", studies.breakaway, p.BREAKAWAY_SET, wall_s=436.0),
+    _sec5("lugre-dynamic-response", studies.dynamic_response, p.DYNAMIC_SET, 40.0, wall_s=347.0),
     _experiment("lugre-vs-stribeck", studies.lugre_vs_stribeck, p.COMPARE_SET, 60.0, wall_s=6.0),
     _experiment("lugre-linings", studies.linings, p.LININGS_SET, 40.0, wall_s=25.0),
     _experiment("lugre-run", studies.lugre_run, p.RUN_SET, 20.0, wall_s=1.0, options=run_options),

@@ -11,7 +11,10 @@ cost ratio printed ("LSODA cannot" when no rtol reaches that accuracy). Cost: CP
 whole call (Exudyn: build, symbolic recording and solve; scipy: the solve), the least of
 ``--repeat`` runs (3): on a shared machine CPU time is steadier than wall time, and the ratios
 are measured in one process.
-Run: ``python tests/benchmarks/bench_lugre.py [--repeat N] [--sets Canudas1995,NBR]``.
+``--conditioning``: the implicit error at h = 1e-3 ... 1e-4 s as the rig has it, with Newton's
+tolerances tightened to 1e-10 / 1e-12, and with z integrated as z / z_bound (all states of
+order one): is the error Newton's or the step's?
+Run: ``python tests/benchmarks/bench_lugre.py [--repeat N] [--sets Canudas1995,NBR] [--conditioning]``.
 """
 import argparse
 import os
@@ -82,14 +85,49 @@ def bench_set(set_name: str, repeat: int) -> None:
             print(f"  {label:<32}: LSODA cannot reach {err:.2e} m at any rtol tried")
 
 
+def conditioning(set_name: str) -> None:
+    """Implicit error with tight Newton tolerances and with a scaled z (see module doc)."""
+    import models.lugre_oscillator as osc
+    import rig.lugre.rig as lugre_rig
+
+    body, drive = Oscillator(1.0, 0.0, 2.0), Drive("pull", Omega=0.1)
+    model = lugre_from_set(NAMED_SETS[set_name]())
+    ref = solve_scipy(model, body, drive, T, method="Radau", rtol=1e-10)
+    settings, rhs = lugre_rig._settings, lugre_rig.rhs
+
+    def tight(*a):
+        ss = settings(*a)
+        ss.timeIntegration.newton.relativeTolerance = 1e-10
+        ss.timeIntegration.newton.absoluteTolerance = 1e-12
+        return ss
+
+    def scaled(t, q, friction, b, d, xp=osc.SCALAR):     # state [q, q', z / z_bound]
+        zb = friction.z_bound()
+        out = rhs(t, [q[0], q[1], q[2] * zb], friction, b, d, xp)
+        return [out[0], out[1], out[2] * (1.0 / zb)]
+
+    print(f"\n{set_name}: implicit error [m] against Radau 1e-10")
+    try:
+        for h in STEPS:
+            errs = []
+            for s_fn, r_fn in ((settings, rhs), (tight, rhs), (settings, scaled)):
+                lugre_rig._settings, lugre_rig.rhs = s_fn, r_fn
+                x = simulate_model(model, body, drive, T, h=h)["x_m"]
+                errs.append(float(np.max(np.abs(x - ref["x_m"]))))
+            print(f"  h = {h:<8g} as is {errs[0]:.3e}   tight Newton {errs[1]:.3e}   z / z_bound {errs[2]:.3e}")
+    finally:
+        lugre_rig._settings, lugre_rig.rhs = settings, rhs
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--sets", default="Canudas1995,NBR")
+    ap.add_argument("--conditioning", action="store_true", help="only the conditioning check")
     args = ap.parse_args(argv)
     print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     for name in args.sets.split(","):
-        bench_set(name, args.repeat)
+        conditioning(name) if args.conditioning else bench_set(name, args.repeat)
 
 
 if __name__ == "__main__":
