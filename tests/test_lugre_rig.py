@@ -165,17 +165,17 @@ def test_bad_settings_leave_no_output(tmp_path, capsys):
 STUDIES = [
     ("lugre-stribeck-curves", {}, None, "stribeck_curves",
      lambda m: m["largest_g"] == "NBR" and m["fastest_g_drop"] == ["NU", "NBR"]),
-    ("lugre-transient", {}, None, "transient",
+    ("lugre-transient", {"readings": 0}, None, "transient",
      lambda m: all(abs(r["final_mu"] / r["steady_mu"] - 1) < 1e-3 for r in m["speeds"].values())
      and m["lower_speed_higher_friction"]),
-    ("lugre-hysteresis", {}, 0.6, "hysteresis",
+    ("lugre-hysteresis", {"readings": 0}, 0.6, "hysteresis",
      lambda m: all(r["mu_range"][1] < 0.1799 for r in m["runs"].values())),
-    ("lugre-presliding", {}, 0.6, "presliding_loops",
+    ("lugre-presliding", {"readings": 0}, 0.6, "presliding_loops",
      lambda m: m["larger_alpha_larger_displacement"]
      and all(r["max_z_over_bound"] <= 1 + 1e-6 for r in m["runs"].values())),
-    ("lugre-breakaway", {"rate_min": 10.0}, None, "breakaway",
+    ("lugre-breakaway", {"rate_min": 10.0, "readings": 0}, None, "breakaway",
      lambda m: all(abs(r["breakaway_force_N"] / 0.1799 - 1) < 0.01 for r in m["ramp"])),
-    ("lugre-dynamic-response", {}, 12.0, "dynamic_response",
+    ("lugre-dynamic-response", {"readings": 0}, 12.0, "dynamic_response",
      lambda m: all(abs(r["psd_peak_Hz"] - r["forcing_Hz"]) < 0.2 for r in m["runs"].values())),
     ("lugre-vs-stribeck", {}, 24.0, "lugre_vs_stribeck",
      lambda m: abs(m["frequency_difference_pct"]) < 2.0),
@@ -199,3 +199,17 @@ def test_studies_run_quick(tmp_path, name, settings, duration, figure, holds):
     assert "/notes" in entities and "/parameters" in entities and len(entities) >= 4
 
 
+
+
+def test_implicit_step_converges_to_a_tight_reference():
+    """The rig's default solve (implicit, h = 2e-4 s) against scipy Radau at rtol 1e-10 on the
+    Canudas 1995 pull test through its first slip (12 s): second-order convergence, and the
+    default step within 1.5e-6 m (measured 7.9e-7; the benchmark: tests/benchmarks/bench_lugre.py)."""
+    model = lugre_from_set(NAMED_SETS["Canudas1995"]())
+    body, drive = Oscillator(1.0, 0.0, 2.0), Drive("pull", Omega=0.1)
+    ref = solve_scipy(model, body, drive, 12.0, method="Radau", rtol=1e-10)
+    assert np.mean(np.abs(ref["sliding_velocity_m_s"]) > 0.05) > 0.05      # it slips
+    err = {h: float(np.max(np.abs(simulate_model(model, body, drive, 12.0, h=h)["x_m"] - ref["x_m"])))
+           for h in (4e-4, 2e-4)}
+    assert err[2e-4] < 1.5e-6
+    assert err[4e-4] / err[2e-4] > 2.0                                     # second order: 4
