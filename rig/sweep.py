@@ -1,13 +1,18 @@
-"""Parameter sweeps: one function over many parameter points, in parallel, resumable.
+"""Parameter sweeps: one function over many parameter points, on Dask, resumable.
 
-``run_sweep(func, points, checkpoint)`` evaluates ``func(point) -> dict`` for every point on
-worker processes and appends each result to a JSON-lines checkpoint file the moment it
-arrives. Ctrl-C stops the sweep and keeps what is computed; running the same sweep again
-with the same checkpoint skips the points already done. An exception in one point is
-recorded with its message and the sweep goes on.
+``run_sweep(func, points, store)`` evaluates ``func(point) -> dict`` for every point and
+stores each result in a Parquet store (:mod:`rig.sweep_store`) the moment it arrives. The
+points run on ``dask.distributed``: an embedded local cluster by default (one single-threaded
+worker process per core, every listener on 127.0.0.1, no dashboard; kept for the next sweep
+of this process, so workers keep their imports), or a running cluster given by its scheduler
+address; ``workers=1`` runs in this process (for debugging). Ctrl-C, kill -9 or a lost worker
+lose nothing stored: the same call again computes only what is missing. A point whose
+function raises (a diverged run, ``RunFailed``, a worker lost for good) is stored with its
+error, and retried on the next run; the sweep goes on.
 
-``func`` must be a top-level (picklable) function; each worker builds its own model (Exudyn
-models with user functions cannot be pickled, docs/engine_notes.md section 7).
+``func`` must be picklable (a top-level function or a ``functools.partial`` of one); each
+worker builds its own model (Exudyn models with user functions cannot be pickled,
+docs/engine_notes.md section 7).
 
 >>> pts = grid(model=[0, 1], k1=[83.0, 84.0])
 >>> [(p["model"], p["k1"]) for p in pts]
@@ -15,22 +20,29 @@ models with user functions cannot be pickled, docs/engine_notes.md section 7).
 """
 from __future__ import annotations
 
+import atexit
 import itertools
 import json
 import math
-import multiprocessing as mp
 import os
-import signal
 import sys
 import time
 import traceback
+import uuid
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-_FORMAT = "friction-rig sweep checkpoint 1"
+from rig.sweep_store import Store, StoreBusy, StoreMismatch, read_store
+
+#: The old name of :class:`rig.sweep_store.StoreMismatch` (a store of another sweep).
+CheckpointMismatch = StoreMismatch
+#: The old name of :func:`rig.sweep_store.read_store`.
+read_checkpoint = read_store
+__all__ = ["CheckpointMismatch", "StoreBusy", "StoreMismatch", "SweepProgress", "SweepResult", "grid",
+           "point_key", "read_checkpoint", "read_store", "run_sweep"]
 
 
 # --- points -----------------------------------------------------------------------------------
@@ -83,13 +95,15 @@ class SweepProgress:
     Attributes
     ----------
     done, total : int
-        Points finished (including those resumed from the checkpoint) and all points.
+        Points finished (including those from the store) and all points.
     computed : int
-        Points computed in this run.
+        Points computed in this run (failed ones included).
     failed : int
-        Points whose function raised (in this run and resumed).
+        Points of this run whose function raised.
     elapsed_s : float
-        Wall time of this run so far, s.
+        Wall time since this run started computing, s.
+    resumed : int
+        Points taken from the store.
     """
 
     done: int
@@ -97,27 +111,35 @@ class SweepProgress:
     computed: int
     failed: int
     elapsed_s: float
+    resumed: int = 0
 
     @property
     def fraction(self) -> float:
         return self.done / self.total if self.total else 1.0
 
     @property
+    def left(self) -> int:
+        return self.total - self.done
+
+    @property
     def rate_per_s(self) -> float:
-        """Points computed per wall-clock second in this run."""
+        """Points computed per wall-clock second in this run (0 before the first)."""
         return self.computed / self.elapsed_s if self.elapsed_s > 0 else 0.0
 
     @property
     def eta_s(self) -> float:
-        """Expected wall time to finish, s (inf before the first point)."""
+        """Expected wall time to finish, s, from this run's rate (inf before the first point)."""
+        if self.left == 0:
+            return 0.0
         rate = self.rate_per_s
-        return (self.total - self.done) / rate if rate > 0 else math.inf
+        return self.left / rate if rate > 0 else math.inf
 
     def __str__(self) -> str:
         eta = "?" if math.isinf(self.eta_s) else _clock(self.eta_s)
-        fail = f", {self.failed} failed" if self.failed else ""
-        return (f"{self.done}/{self.total} points ({100 * self.fraction:.0f}%{fail}), "
-                f"{self.rate_per_s:.2f} points/s, elapsed {_clock(self.elapsed_s)}, ETA {eta}")
+        store = f", {self.resumed} from the store" if self.resumed else ""
+        return (f"{self.done}/{self.total} points ({100 * self.fraction:.0f}%), {self.failed} failed, "
+                f"{self.left} left{store}, {self.rate_per_s:.2f} points/s, elapsed {_clock(self.elapsed_s)}, "
+                f"ETA {eta}")
 
 
 def _clock(s: float) -> str:
@@ -126,16 +148,27 @@ def _clock(s: float) -> str:
 
 
 class StderrProgress:
-    """Default progress report: one line on stderr at most every ``every_s`` s, and at the end."""
+    """Default progress: one line on stderr updated in place (tqdm), and a closing line."""
 
-    def __init__(self, every_s: float = 2.0, label: str = "sweep"):
-        self.every_s, self.label, self._last = every_s, label, -math.inf
+    def __init__(self, label: str = "sweep"):
+        self.label, self._bar = label, None
 
     def __call__(self, state: SweepProgress) -> None:
-        now = time.monotonic()
-        if now - self._last >= self.every_s or state.done == state.total:
-            self._last = now
-            print(f"  {self.label}: {state}", file=sys.stderr, flush=True)
+        from tqdm import tqdm
+
+        if self._bar is None:
+            self._bar = tqdm(total=state.total, initial=state.done, desc=f"  {self.label}:", file=sys.stderr,
+                             bar_format="{desc} {n}/{total} |{bar:20}|{postfix}", dynamic_ncols=True,
+                             mininterval=0.5 if sys.stderr.isatty() else 30.0)
+        self._bar.set_postfix_str(str(state).split(", ", 1)[1], refresh=False)
+        self._bar.update(state.done - self._bar.n)
+        if state.left == 0:
+            self.close()
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None
 
 
 # --- result -----------------------------------------------------------------------------------
@@ -166,7 +199,7 @@ class SweepResult:
     computed: int = 0
     resumed: int = 0
     elapsed_s: float = 0.0
-    checkpoint: Path | None = None
+    checkpoint: Path | None = None  # the store folder
 
     @property
     def failed(self) -> list[int]:
@@ -198,89 +231,17 @@ class SweepResult:
         os.replace(tmp, path)
 
 
-# --- checkpoint -------------------------------------------------------------------------------
-
-class CheckpointMismatch(ValueError):
-    """The checkpoint file belongs to a sweep with another context."""
-
-
-def read_checkpoint(path: str | os.PathLike, context: Mapping | None = None) -> dict[str, dict]:
-    """The records of a checkpoint by point key (the last record of a key wins).
-
-    A last line cut short by a crash is ignored. Raises :class:`CheckpointMismatch` if the
-    file's context differs from ``context``.
-    """
-    path = Path(path)
-    if not path.exists():
-        return {}
-    records = {}
-    with path.open("r", encoding="utf-8") as f:
-        lines = f.read().split("\n")
-    header = _parse(lines[0]) if lines else None
-    if not header or header.get("format") != _FORMAT:
-        raise CheckpointMismatch(f"{path} is not a sweep checkpoint (first line: {lines[0][:80]!r})")
-    if context is not None and header.get("context") != _plain(context):
-        raise CheckpointMismatch(f"{path} holds a sweep with another context "
-                                 f"({header.get('context')} != {_plain(context)}); "
-                                 "use another checkpoint path or delete this file")
-    for line in lines[1:]:
-        rec = _parse(line)
-        if rec is not None and "key" in rec:
-            records[rec["key"]] = rec
-    return records
-
-
-def _parse(line: str):
-    try:
-        return json.loads(line) if line.strip() else None
-    except json.JSONDecodeError:
-        return None  # a line cut short by a crash
-
-
-class _Checkpoint:
-    """Append-only JSON lines; each record is one complete line written and fsynced at once."""
-
-    def __init__(self, path: Path, context: Mapping | None):
-        path.parent.mkdir(parents=True, exist_ok=True)
-        new = not path.exists() or path.stat().st_size == 0
-        self.file = path.open("a", encoding="utf-8")
-        if new:
-            self._write({"format": _FORMAT, "context": _plain(context)})
-        else:
-            self._terminate_cut_line(path)
-
-    def _terminate_cut_line(self, path: Path) -> None:
-        with path.open("rb") as f:
-            f.seek(-1, os.SEEK_END)
-            if f.read(1) != b"\n":
-                self.file.write("\n")  # a crash cut the last record: start a fresh line
-
-    def _write(self, record: dict) -> None:
-        self.file.write(json.dumps(record, allow_nan=False) + "\n")
-        self.file.flush()
-        os.fsync(self.file.fileno())
-
-    def append(self, key: str, point, result, error, wall_s: float) -> None:
-        self._write({"key": key, "point": _plain(point), "result": _plain(result),
-                     "error": error, "wall_s": wall_s})
-
-    def close(self) -> None:
-        self.file.close()
-
-
 # --- running ----------------------------------------------------------------------------------
-
-def _ignore_sigint() -> None:
-    """Workers leave Ctrl-C to the parent, which stops the pool and keeps the checkpoint."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
 
 _INTERRUPT = "__interrupted__"
 
 
-def _evaluate(task):
-    """Run ``func(point)`` in a worker: ``(index, result, error, wall_s)``; never raises."""
-    func, index, point = task
+class _FuncInterrupt(KeyboardInterrupt):
+    """``func`` itself raised KeyboardInterrupt (no signal reached the workers)."""
+
+
+def _evaluate(func, index, point):
+    """Run ``func(point)``: ``(index, result, error, wall_s)``; never raises."""
     t0 = time.perf_counter()
     try:
         result = func(dict(point))
@@ -289,10 +250,14 @@ def _evaluate(task):
         return index, _plain(result), None, time.perf_counter() - t0
     except KeyboardInterrupt:
         return index, None, _INTERRUPT, time.perf_counter() - t0
-    except Exception as e:  # recorded, not fatal: the sweep goes on
-        where = traceback.extract_tb(e.__traceback__)[-1]
-        msg = f"{type(e).__name__}: {e} (at {Path(where.filename).name}:{where.lineno})"
-        return index, None, msg, time.perf_counter() - t0
+    except Exception as e:  # recorded as a failed point, retried next run: the sweep goes on
+        return index, None, _error_text(e), time.perf_counter() - t0
+
+
+def _error_text(e: BaseException) -> str:
+    tb = traceback.extract_tb(e.__traceback__)
+    where = f" (at {Path(tb[-1].filename).name}:{tb[-1].lineno})" if tb else ""
+    return f"{type(e).__name__}: {e}{where}"
 
 
 def default_workers() -> int:
@@ -304,30 +269,32 @@ def default_workers() -> int:
 
 
 def run_sweep(func: Callable[[dict], Mapping], points: Sequence[Mapping],
-              checkpoint: str | os.PathLike, workers: int | None = None,
+              store: str | os.PathLike, workers: int | None = None,
               progress: Callable[[SweepProgress], None] | str | None = "stderr",
-              context: Mapping | None = None, mp_context: str = "spawn") -> SweepResult:
-    """Evaluate ``func`` at every point, in parallel, resumable from ``checkpoint``.
+              context: Mapping | None = None, scheduler: str | None = None) -> SweepResult:
+    """Evaluate ``func`` at every point, on Dask, resumable from ``store``.
 
     Parameters
     ----------
     func : callable(dict) -> dict
-        A top-level function; its result must be JSON-like (numbers, strings, lists, arrays).
+        Picklable; its result must be JSON-like (numbers, strings, lists, arrays, dicts;
+        NaN and inf are stored as null). It raises to fail a point (e.g. ``RunFailed``).
     points : sequence of dict
         Parameter points (see :func:`grid`); duplicates are evaluated once.
-    checkpoint : path
-        JSON-lines file that receives every result as it arrives; points already in it are
-        skipped (a failed point is retried).
+    store : path
+        The store folder (:mod:`rig.sweep_store`); points already stored are not computed
+        again, failed ones are retried. Its lock refuses a second sweep into it
+        (:class:`StoreBusy`).
     workers : int, optional
-        Worker processes (default: all cores). 1 runs in this process, without a pool.
+        Local worker processes (default: all cores); 1 runs in this process. Ignored with
+        ``scheduler``.
     progress : callable(SweepProgress), optional
-        Called after every point; "stderr" (default): a line on stderr every 2 s; None: silent.
+        Called after every point; "stderr" (default): one line updated in place; None: silent.
     context : mapping, optional
-        What else defines the sweep (fixed parameters, duration, code version). Stored in
-        the checkpoint; resuming from a checkpoint of another context raises
-        :class:`CheckpointMismatch` rather than mixing results.
-    mp_context : str
-        ``multiprocessing`` start method ("spawn": workers start clean, safe with threads).
+        What else defines the sweep (fixed parameters, duration, code version), kept in the
+        store: a store of another context raises :class:`StoreMismatch` rather than mixing.
+    scheduler : str, optional
+        Address of a running Dask scheduler (``tcp://HOST:PORT``) to run the points on.
 
     Returns
     -------
@@ -336,38 +303,47 @@ def run_sweep(func: Callable[[dict], Mapping], points: Sequence[Mapping],
     Raises
     ------
     KeyboardInterrupt
-        On Ctrl-C (or if ``func`` raises it), after the pool is stopped; everything computed
-        so far is in the checkpoint.
+        On Ctrl-C (or if ``func`` raises it); everything finished so far is in the store.
     """
-    checkpoint = Path(checkpoint)
+    store = Path(store)
     if progress == "stderr":
         progress = StderrProgress()
     points = [_plain(dict(p)) for p in points]
     keys = [point_key(p) for p in points]
-    t_start = time.perf_counter()
-    done = {k: r for k, r in read_checkpoint(checkpoint, context).items() if r.get("error") is None}
+    context = None if context is None else _plain(context)
+    book = Store(store, context)
+    try:
+        return _run(func, points, keys, book, workers, progress, scheduler)
+    finally:
+        book.close()
+        if hasattr(progress, "close"):
+            progress.close()
+
+
+def _run(func, points, keys, book, workers, progress, scheduler) -> SweepResult:
+    book.pack()
+    done = {k: r for k, r in book.records().items() if r["error"] is None}
     result = SweepResult(points, [None] * len(points), [None] * len(points), [math.nan] * len(points),
-                         checkpoint=checkpoint)
-    where = {}
+                         checkpoint=book.path)
+    where: dict[str, list[int]] = {}
     for i, k in enumerate(keys):
         where.setdefault(k, []).append(i)
-    for k, idx in where.items():
-        if k in done:
-            for i in idx:
-                result.results[i], result.wall_s[i] = done[k]["result"], done[k]["wall_s"]
-    result.resumed = sum(len(where[k]) for k in where if k in done)
-    todo = [(func, idx[0], points[idx[0]]) for k, idx in where.items() if k not in done]
-    state = {"done": result.resumed, "computed": 0, "failed": 0}
+    for k in where.keys() & done.keys():
+        for i in where[k]:
+            result.results[i], result.wall_s[i] = done[k]["result"], done[k]["wall_s"]
+    result.resumed = sum(len(where[k]) for k in where.keys() & done.keys())
+    todo = [(idx[0], points[idx[0]]) for k, idx in where.items() if k not in done]
+    state = {"done": result.resumed, "computed": 0, "failed": 0, "t0": time.perf_counter()}
 
     def report():
         if progress is not None:
             progress(SweepProgress(state["done"], len(points), state["computed"], state["failed"],
-                                   time.perf_counter() - t_start))
+                                   time.perf_counter() - state["t0"], result.resumed))
 
     def receive(index, res, err, wall):
         if err == _INTERRUPT:
-            raise KeyboardInterrupt
-        book.append(keys[index], points[index], res, err, wall)
+            raise _FuncInterrupt
+        book.put(keys[index], points[index], res, err, wall)
         for i in where[keys[index]]:
             result.results[i], result.errors[i], result.wall_s[i] = res, err, wall
         state["done"] += len(where[keys[index]])
@@ -375,34 +351,112 @@ def run_sweep(func: Callable[[dict], Mapping], points: Sequence[Mapping],
         state["failed"] += err is not None
         report()
 
-    book = _Checkpoint(checkpoint, context)
-    workers = default_workers() if workers is None else int(workers)
     try:
-        report()
-        if workers <= 1 or len(todo) <= 1:
-            for task in todo:
-                receive(*_evaluate(task))
+        if todo and (scheduler or (workers or default_workers()) > 1 and len(todo) > 1 and not _in_worker()):
+            client = _client(scheduler, workers or default_workers())
+            state["t0"] = time.perf_counter()  # the rate counts computing, not the cluster's start
+            report()
+            _run_dask(client, func, todo, receive, close=scheduler is not None)
         else:
-            _run_pool(todo, min(workers, len(todo)), mp_context, receive)
+            report()
+            for index, point in todo:
+                receive(*_evaluate(func, index, point))
     except KeyboardInterrupt:
-        print(f"\n  sweep interrupted: {state['done']}/{len(points)} points kept in {checkpoint}; "
+        if hasattr(progress, "close"):
+            progress.close()
+        print(f"\n  sweep interrupted: {state['done']}/{len(points)} points kept in {book.path}; "
               "run the same sweep again to resume", file=sys.stderr, flush=True)
         raise
-    finally:
-        book.close()
+    if progress is not None and not todo:
+        print(f"  sweep: {len(points)} of {len(points)} points from the store ({book.path})", file=sys.stderr)
+    book.pack()
     result.computed = state["computed"]
-    result.elapsed_s = time.perf_counter() - t_start
+    result.elapsed_s = time.perf_counter() - state["t0"]
     return result
 
 
-def _run_pool(todo, workers, mp_context, receive) -> None:
-    pool = mp.get_context(mp_context).Pool(workers, initializer=_ignore_sigint)
+# --- Dask ---------------------------------------------------------------------------------------
+
+_LOCAL: dict = {}  # the embedded cluster of this process: {"workers": n, "cluster": ..., "client": ...}
+
+
+def _in_worker() -> bool:
+    """True inside a Dask worker (a study sweeping inside a sweep point runs serially there)."""
+    if "distributed" not in sys.modules:
+        return False
+    from distributed import get_worker
     try:
-        for item in pool.imap_unordered(_evaluate, todo, chunksize=1):
+        get_worker()
+        return True
+    except ValueError:
+        return False
+
+
+def _client(scheduler: str | None, workers: int):
+    """A client of the scheduler at ``scheduler``, or of this process's local cluster."""
+    from distributed import Client, LocalCluster
+
+    if scheduler:
+        return Client(scheduler, timeout="20s", set_as_default=False)
+    if _LOCAL.get("workers") != workers or _LOCAL["client"].status != "running":
+        close_local_cluster()
+        import logging
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                               dashboard_address=None, worker_dashboard_address=None,
+                               silence_logs=logging.ERROR)
+        client = Client(cluster, set_as_default=False)
+        client.register_plugin(_ignore_ctrl_c_plugin(), name="friction-rig-ignore-ctrl-c")
+        _LOCAL.update(workers=workers, cluster=cluster, client=client)
+        atexit.register(close_local_cluster)  # registered after distributed's own: runs before them
+    return _LOCAL["client"]
+
+
+def _ignore_ctrl_c_plugin():
+    """A worker plugin: local workers leave Ctrl-C (sent to the whole terminal's process group)
+    to the sweep, which stops them and keeps the store (set up on restarted workers too)."""
+    from distributed import WorkerPlugin
+
+    class IgnoreCtrlC(WorkerPlugin):
+        def setup(self, worker) -> None:
+            import signal
+            import threading
+            if threading.current_thread() is threading.main_thread():
+                signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+    return IgnoreCtrlC()
+
+
+def close_local_cluster() -> None:
+    """Stop this process's local cluster (at exit, after Ctrl-C, or to free its workers)."""
+    if _LOCAL:
+        client, cluster = _LOCAL.pop("client"), _LOCAL.pop("cluster")
+        _LOCAL.clear()
+        try:
+            client.close()
+            cluster.close()
+        except Exception:  # noqa: BLE001 - workers already gone (a kill, Ctrl-C): nothing left to stop
+            pass
+
+
+def _run_dask(client, func, todo, receive, close: bool) -> None:
+    """Submit every point; receive results as they finish. Dask reruns the task of a lost
+    worker on another; a point whose workers kept dying (``KilledWorker``) fails."""
+    from distributed import as_completed
+
+    tag = uuid.uuid4().hex[:12]
+    futures = {client.submit(_evaluate, func, i, p, key=f"sweep-{tag}-{i}", pure=False): i for i, p in todo}
+    try:
+        for fut in as_completed(futures, loop=client.loop):
+            try:
+                item = fut.result()
+            except Exception as e:  # noqa: BLE001 - a lost worker or a func that would not unpickle
+                item = futures[fut], None, _error_text(e), math.nan
             receive(*item)
-        pool.close()
-    except BaseException:
-        pool.terminate()  # Ctrl-C: stop the workers now, the checkpoint has the rest
+    except KeyboardInterrupt as e:
+        client.cancel(list(futures))
+        if not close and not isinstance(e, _FuncInterrupt):
+            close_local_cluster()  # a Ctrl-C reached its workers too
         raise
     finally:
-        pool.join()
+        if close:
+            client.close()

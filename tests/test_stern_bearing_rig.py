@@ -15,7 +15,7 @@ from rig.experiments import run as run_experiment
 from rig.run import Run
 from rig.stern_bearing import rig as rig_sb
 from rig.stern_bearing import studies
-from rig.sweep import read_checkpoint, run_sweep
+from rig.sweep import read_store, run_sweep
 
 #: mu = 0.43, F = 15 N, k_nl = 5 N/m^3, v_b = 0.15 m/s: stick-slip without contact loss
 STICK_SLIP = rig_sb.parameters(sample_period=0.01)
@@ -171,10 +171,9 @@ SWEEP_BASE = studies.amplitude_parameters()
 
 
 def test_interrupted_sweep_resumes_from_checkpoint(tmp_path):
-    cache = tmp_path / "cache.jsonl"
+    cache = tmp_path / "store"
     first = run_sweep(studies.sweep_point_for(SWEEP_BASE, 5.0), [{"mu": 0.2}], cache, workers=1, progress=None)
-    with open(cache, "a") as f:
-        f.write('{"key": "cut off')  # a line cut by Ctrl-C is skipped
+    (cache / "parts" / ".tmp-cut").write_text("a part cut by a kill")  # ignored, and removed
     again = run_sweep(studies.sweep_point_for(SWEEP_BASE, 5.0), [{"mu": 0.2}, {"mu": 0.25}], cache,
                       workers=1, progress=None)
     assert again.resumed == 1 and again.computed == 1 and again.results[0] == first.results[0]
@@ -188,7 +187,7 @@ def test_failed_and_diverged_points_fail_and_are_retried(tmp_path):
     with pytest.raises(studies.SweepFailed, match="1 of 2 points failed.*too coarse"), \
             studies._checkpoint(req, "test", {"n": 1}) as path:
         studies._sweep(points, SWEEP_BASE, 20.0, path, req, "test sweep")
-    records = read_checkpoint(path)
+    records = read_store(path)
     assert sorted(r["error"] is None for r in records.values()) == [False, True]
     assert all(r["result"] is None for r in records.values() if r["error"])
     again = run_sweep(studies.sweep_point_for(SWEEP_BASE, 20.0), points, path, workers=1, progress=None,

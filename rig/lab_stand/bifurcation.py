@@ -161,7 +161,7 @@ def study_setup(p: ParameterSet, quick: bool = False, duration: float | None = N
 def checkpoint_path(cache: Path, fixed: dict) -> Path:
     """Where a study keeps its points: in the cache folder, named by its set-up."""
     digest = hashlib.sha1(json.dumps({"v": _VERSION, **fixed}, sort_keys=True).encode()).hexdigest()[:10]
-    return Path(cache) / f"fig4-bifurcation.{digest}.checkpoint.jsonl"
+    return Path(cache) / f"fig4-bifurcation.{digest}.sweep"
 
 
 def run_study(p: ParameterSet, fixed: dict, checkpoint: Path, progress="stderr", workers=None) -> SweepResult:

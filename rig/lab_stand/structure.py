@@ -126,7 +126,7 @@ def run_sweep_study(req: RunRequest) -> StudyResult:
     points = grid(mode_hz=[float(f) for f in modes], exciter=["on", "off"])
     with _cache(req.cache) as cache:
         digest = hashlib.sha1(json.dumps({"v": _VERSION, **fixed}, sort_keys=True).encode()).hexdigest()[:10]
-        ck = cache / f"frame-mode-sweep.{digest}.checkpoint.jsonl"
+        ck = cache / f"frame-mode-sweep.{digest}.sweep"
         req.progress(0.0, f"frame modes: {len(points)} runs of {duration:g} s")
         res = run_sweep(partial(mode_point, fixed), points, ck, workers=1 if req.quick else None,
                         progress=lambda s: req.progress(0.95 * s.fraction, f"frame modes: {s}"),

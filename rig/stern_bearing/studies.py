@@ -9,11 +9,12 @@
 
 Each takes a :class:`rig.study.RunRequest` and returns a :class:`rig.run.Run` (``shaft-run``)
 or a :class:`rig.study.StudyResult`. Sweeps of rig runs go through :func:`rig.sweep.run_sweep`
-on :data:`WORKERS` processes with a checkpoint in ``req.cache``: after Ctrl-C, or a point that
+on :data:`WORKERS` Dask workers with a sweep store in ``req.cache``: after Ctrl-C, or a point that
 failed, the same command resumes and computes only what is missing.
 """
 from __future__ import annotations
 
+import shutil
 import tempfile
 import time
 from contextlib import contextmanager, suppress
@@ -114,6 +115,8 @@ def sweep_point(point: dict, base: ParameterSet, duration: float, kbm_duration: 
         raise RunDiverged(f"non-finite amplitudes at {point}: {out}")
     out["growth_ratio"] = out["x"] / p["dx0"]
     out["envelope_slope_1_s"] = envelope_slope(run.time_s, run["x_m"], duration)
+    if np.isnan(out["envelope_slope_1_s"]):  # NaN > 0 is False: it would pass for "stable"
+        raise RunDiverged(f"no envelope growth rate at {point} (the envelope is not finite)")
     out["unstable"] = bool(out["growth_ratio"] > 1.5 or out["envelope_slope_1_s"] > 0.0)
     out["sim_wall_s"] = run.stats.wall_s
     for variant in VARIANTS if kbm_duration else ():
@@ -131,15 +134,15 @@ def sweep_point_for(base: ParameterSet, duration: float, kbm_duration: float | N
 
 @contextmanager
 def _checkpoint(req: RunRequest, name: str, context: dict):
-    """The checkpoint file of a study's sweeps, in ``req.cache`` (one per set-up); removed when
+    """The sweep store of a study's sweeps, in ``req.cache`` (one per set-up); removed when
     the study has finished, kept when it stopped (Ctrl-C, a failed point) for the next run."""
     if req.cache is None:
         with tempfile.TemporaryDirectory() as folder:
-            yield Path(folder) / f"{name}.jsonl"
+            yield Path(folder) / f"{name}.sweep"
         return
-    path = Path(req.cache) / f"{name}-{sha1(point_key(context).encode()).hexdigest()[:12]}.jsonl"
+    path = Path(req.cache) / f"{name}-{sha1(point_key(context).encode()).hexdigest()[:12]}.sweep"
     yield path
-    path.unlink(missing_ok=True)
+    shutil.rmtree(path, ignore_errors=True)
     with suppress(OSError):  # the cache folder goes too once no other checkpoint is in it
         path.parent.rmdir()
 
