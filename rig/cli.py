@@ -14,6 +14,7 @@ Examples
 ``rig run case4 --viewer serve``               the web viewer on 127.0.0.1 for a browser
 ``rig view runs/case4/latest``                 a finished run in a viewer (web where no display)
 ``rig compare runs/case1/latest runs/case2/latest``  the runs side by side, named by what differs
+``rig sweep case4 --param k1=83:88:0.5``       case 4 at each k1, on Dask; resumable
 ``rig fit data.csv --columns v,F``             fit Fc, Fs, vs, sigma2 of the LuGre steady
                                                curve (eq. 5) to measured points
 """
@@ -229,6 +230,9 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--columns", help="VELOCITY,FRICTION column names (default: found by name)")
     f.add_argument("--out", help="output folder (default: runs/fit-<file name>)")
     f.set_defaults(func=_cmd_fit)
+    from rig import sweep_cli  # `rig sweep`: its own module
+
+    sweep_cli.add_parser(sub)
     return p
 
 
