@@ -401,6 +401,8 @@ def _client(scheduler: str | None, workers: int):
     if _LOCAL.get("workers") != workers or _LOCAL["client"].status != "running":
         close_local_cluster()
         import logging
+        import warnings
+        warnings.filterwarnings("ignore", message="Port 8787 is already in use")  # another cluster's: any port will do
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                                dashboard_address=None, worker_dashboard_address=None,
                                silence_logs=logging.ERROR)
