@@ -377,6 +377,8 @@ def _run(func, points, keys, book, workers, progress, scheduler) -> SweepResult:
 
 # --- Dask ---------------------------------------------------------------------------------------
 
+#: The scheduler's HTTP server (health routes; no dashboard) on a free loopback port, not 8787.
+LOOPBACK_HTTP = {"dashboard": False, "dashboard_address": "127.0.0.1:0"}
 _LOCAL: dict = {}  # the embedded cluster of this process: {"workers": n, "cluster": ..., "client": ...}
 
 
@@ -401,11 +403,9 @@ def _client(scheduler: str | None, workers: int):
     if _LOCAL.get("workers") != workers or _LOCAL["client"].status != "running":
         close_local_cluster()
         import logging
-        import warnings
-        warnings.filterwarnings("ignore", message="Port 8787 is already in use")  # another cluster's: any port will do
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                               dashboard_address=None, worker_dashboard_address=None,
-                               silence_logs=logging.ERROR)
+                               dashboard_address=None, worker_dashboard_address=None, silence_logs=logging.ERROR,
+                               scheduler_kwargs=LOOPBACK_HTTP)
         client = Client(cluster, set_as_default=False)
         client.register_plugin(_ignore_ctrl_c_plugin(), name="friction-rig-ignore-ctrl-c")
         _LOCAL.update(workers=workers, cluster=cluster, client=client)

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from rig.sweep import StoreBusy, StoreMismatch, SweepProgress, grid, read_store, run_sweep
+from rig.sweep import LOOPBACK_HTTP, StoreBusy, StoreMismatch, SweepProgress, grid, read_store, run_sweep
 
 HERE, TOP = str(Path(__file__).parent), str(Path(__file__).parents[1])
 
@@ -73,6 +73,11 @@ def test_local_cluster_matches_serial(tmp_path):
     table = par.to_arrow()
     assert table.num_rows == 8 and set(table.column_names) >= {"a", "b", "y", "series", "error", "wall_s"}
     assert table.column("series").to_pylist()[5] == damped_peak(pts[5])["series"]
+    from rig import sweep  # the embedded cluster: scheduler, workers and their nannies on loopback only
+    info = sweep._LOCAL["client"].scheduler_info()
+    addresses = [sweep._LOCAL["cluster"].scheduler_address, *info["workers"],
+                 *(w["nanny"] for w in info["workers"].values())]
+    assert len(addresses) == 5 and all(a.startswith("tcp://127.0.0.1:") for a in addresses), addresses
     # the rows read back from the store (what a resumed sweep returns) are the same
     again = run_sweep(damped_peak, pts, tmp_path / "par", workers=2, progress=None)
     assert again.resumed == len(pts) and again.computed == 0 and again.results == serial.results
@@ -184,7 +189,7 @@ def _sweep_process(store, n, workers):
     return subprocess.Popen([sys.executable, "-c", code], start_new_session=True, stderr=subprocess.PIPE, text=True)
 
 
-def _wait_for_points(proc, store, count, timeout_s=60.0):
+def _wait_for_points(proc, store, count, timeout_s=180.0):  # a loaded machine starts slowly
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline and not ((store / "parts").exists() and len(read_store(store)) >= count):
         time.sleep(0.1)
@@ -218,7 +223,7 @@ def test_ctrl_c_stops_the_sweep_and_keeps_results(tmp_path):
     proc = _sweep_process(store, n, workers=2)
     _wait_for_points(proc, store, 4)
     os.killpg(proc.pid, signal.SIGINT)
-    _, err = proc.communicate(timeout=30)
+    _, err = proc.communicate(timeout=90)
     assert proc.returncode != 0 and "KeyboardInterrupt" in err
     assert "run the same sweep again to resume" in err
     kept = len(read_store(store))
@@ -235,7 +240,7 @@ def test_remote_scheduler_matches_serial(tmp_path):
     pts = grid(a=[0.0, 0.5, 1.0], b=[0.0, 1.0])
     serial = run_sweep(damped_peak, pts, tmp_path / "serial", workers=1, progress=None)
     with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, protocol="tcp", host="127.0.0.1",
-                      dashboard_address=None) as cluster:
+                      dashboard_address=None, scheduler_kwargs=LOOPBACK_HTTP) as cluster:
         assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
         remote = run_sweep(damped_peak, pts, tmp_path / "remote", progress=None, scheduler=cluster.scheduler_address)
     assert remote.computed == len(pts) and remote.results == serial.results

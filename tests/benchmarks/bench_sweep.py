@@ -90,7 +90,8 @@ def main(argv=None) -> int:
         old = old_pool_module(tmp)
         t = timed(lambda: old.run_sweep(func, points(), store() / "ck.jsonl", workers=2, progress=None))
         rows.append((f"old spawn pool ({OLD_POOL_COMMIT}), 2 workers, fresh", t))
-        with LocalCluster(n_workers=1, threads_per_worker=1, host="127.0.0.1", dashboard_address=None) as one:
+        with LocalCluster(n_workers=1, threads_per_worker=1, host="127.0.0.1", dashboard_address=None,
+                          scheduler_kwargs=sweep.LOOPBACK_HTTP) as one:
             for label in ("fresh", "warm"):
                 t = timed(lambda: sweep.run_sweep(func, points(), store(), progress=None,
                                                   scheduler=one.scheduler_address))
