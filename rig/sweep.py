@@ -82,7 +82,7 @@ def grid(**axes: Iterable) -> list[dict]:
 
 
 def point_key(point: Mapping) -> str:
-    """The identity of a point in a checkpoint: canonical JSON (sorted keys, exact floats)."""
+    """The identity of a point in a store: canonical JSON (sorted keys, exact floats)."""
     return json.dumps(_plain(point), sort_keys=True, allow_nan=False)
 
 
@@ -187,7 +187,7 @@ class SweepResult:
     wall_s : list of float
         Wall time of each point's evaluation, s (NaN if not reached).
     computed, resumed : int
-        Points evaluated in this run and points taken from the checkpoint.
+        Points evaluated in this run and points taken from the store.
     elapsed_s : float
         Wall time of the whole run, s.
     """
