@@ -2,6 +2,7 @@
 
 ``wall_s`` is the wall time of a full (not ``--quick``) run measured on the 2-core machine.
 """
+from rig.stern_bearing import basin
 from rig.stern_bearing import studies as s
 from rig.stern_bearing.rig import default_options
 from rig.study import Experiment
@@ -10,7 +11,7 @@ GROUP = "stern-bearing"
 
 
 def _exp(name, run, parameters, default_duration, wall_s) -> Experiment:
-    return Experiment(name, s.TITLES[name], GROUP, run, parameters, default_options, default_duration, wall_s)
+    return Experiment(name, s.TITLES.get(name) or basin.TITLE, GROUP, run, parameters, default_options, default_duration, wall_s)
 
 
 EXPERIMENTS = [
@@ -20,4 +21,5 @@ EXPERIMENTS = [
     _exp("shaft-kbm-amplitudes", s.kbm_study, s.run_parameters, 305.0, 8.0),
     _exp("shaft-linear-vs-numerical", s.linear_vs_numerical, s.linear_vs_numerical_parameters, 250.0, 150.0),
     _exp("shaft-amplitudes", s.amplitudes_study, s.amplitude_parameters, 300.0, 110.0),
+    _exp(basin.NAME, basin.basin_study, basin.basin_parameters, 150.0, 600.0),
 ]

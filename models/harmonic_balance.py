@@ -1,0 +1,168 @@
+"""Pure-slip limit cycle of the stern-bearing model by harmonic balance with N harmonics.
+
+Both coordinates are truncated Fourier series in theta = w t,
+
+    x = a0 + sum_{k=1..N} (a_k cos k theta + b_k sin k theta),   y likewise,
+
+and the residuals of the equations of motion (sgn(v_b - x') = +1, contact force
+max(k2 y + k_nl y^3, 0)) are made orthogonal to every retained harmonic. The residuals are
+formed in the time domain on M >= 8N samples and projected by FFT (alternating frequency-time);
+the phase is fixed by b_1 of x = 0, which frees one unknown for w. N = 1 (mean plus one
+harmonic) is what first-order KBM computes; the amplitude converges as N grows
+(docs/stern_bearing_derivation.md, section 7).
+
+The trivial solution (the equilibrium) is removed by solving for the shape u / A and the
+amplitude A = a_1 of x: the residual divided by A has no root at A = 0 off mu_c. The start
+is the Hopf normal form's cycle (``models.hopf``); each N starts from the solution with N - 1.
+The result says whether its cycle really stays in pure slip (max x' < v_b) and in contact.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import root
+
+from models.hopf import hopf_point
+from models.stern_bearing import contact_force, equilibrium, stiffness
+
+
+@dataclass(frozen=True)
+class HBResult:
+    """A harmonic-balance limit cycle.
+
+    Attributes
+    ----------
+    n_harmonics : int
+        N.
+    omega : float
+        Angular frequency (rad/s).
+    coefficients : ndarray (2, 2N+1)
+        Per coordinate (x, y): a0, a1..aN, b1..bN (m).
+    amp_x, amp_y, amp_vx, amp_vy : float
+        Half peak-to-peak amplitudes of x, y (m) and x', y' (m/s), as the rig measures them.
+    max_vx, min_contact_force : float
+        Largest x' (m/s) and smallest N (N) on the cycle.
+    pure_slip : bool
+        max x' < v_b and N > 0 throughout: the cycle is a solution of the full model.
+    residual : float
+        Largest harmonic residual (N) at the solution.
+    """
+
+    n_harmonics: int
+    omega: float
+    coefficients: np.ndarray
+    amp_x: float
+    amp_y: float
+    amp_vx: float
+    amp_vy: float
+    max_vx: float
+    min_contact_force: float
+    pure_slip: bool
+    residual: float
+
+
+class _Balance:
+    """Residual of the harmonic balance for one parameter point and N."""
+
+    def __init__(self, m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu, n, samples=None):
+        self.m, self.c, self.F, self.k2, self.k_nl, self.mu, self.n = m, (c1, c2), F, k2, k_nl, mu, n
+        st = stiffness(k, k1, theta_deg)
+        self.K = np.array([[st.k11, st.kc], [st.kc, st.ks]])
+        self.M = samples or max(64, 8 * n)  # 8 samples per harmonic: the cubic term aliases little
+        self.th = np.linspace(0.0, 2 * np.pi, self.M, endpoint=False)
+        kk = np.arange(1, n + 1)[:, None]
+        self.cos, self.sin = np.cos(kk * self.th), np.sin(kk * self.th)
+
+    def motion(self, coef, w):
+        """q, q', q'' (2, M) on the time grid from the coefficients (2, 2N+1)."""
+        n = self.n
+        a0, a, b = coef[:, :1], coef[:, 1:n + 1], coef[:, n + 1:]
+        kw = w * np.arange(1, n + 1)
+        q = a0 + a @ self.cos + b @ self.sin
+        dq = (b * kw) @ self.cos - (a * kw) @ self.sin
+        ddq = -(a * kw ** 2) @ self.cos - (b * kw ** 2) @ self.sin
+        return q, dq, ddq
+
+    def residual(self, coef, w):
+        """Harmonic coefficients (2, 2N+1) of the force residual (N)."""
+        q, dq, ddq = self.motion(coef, w)
+        N = contact_force(q[1], self.k2, self.k_nl)
+        r = self.m * ddq + np.array(self.c)[:, None] * dq + self.K @ q
+        r[0] -= self.mu * N
+        r[1] += N - self.F
+        R = np.fft.rfft(r, axis=1)[:, :self.n + 1] / self.M
+        return np.concatenate([R[:, :1].real, 2 * R[:, 1:].real, -2 * R[:, 1:].imag], axis=1)
+
+    def unpack(self, u):
+        """Unknowns -> coefficients (2, 2N+1) and w; u = (A, w, shape without a_1 and b_1 of x)."""
+        A, w, rest = u[0], u[1], u[2:]
+        return A * np.insert(rest, [1, self.n], [1.0, 0.0]).reshape(2, 2 * self.n + 1), w
+
+    def pack(self, coef, w):
+        A = coef[0, 1]
+        shape = (coef / A).ravel()
+        return np.concatenate([[A, w], np.delete(shape, [1, self.n + 1])])
+
+    def equations(self, u, offset):
+        coef, w = self.unpack(u)
+        coef = coef + offset
+        return (self.residual(coef, w) / u[0]).ravel()
+
+
+def _solve(bal: _Balance, coef, w, offset):
+    """Newton (MINPACK hybrd) on the scaled unknowns from (coef, w); None if it fails."""
+    sol = root(bal.equations, bal.pack(coef - offset, w), args=(offset,), method="hybr",
+               options={"xtol": 1e-12})
+    # hybrd may report "no progress" at a start that already solves the system (N padded)
+    if not (sol.success or np.max(np.abs(bal.equations(sol.x, offset))) < 1e-9):
+        return None
+    c, w = bal.unpack(sol.x)
+    return c + offset, float(w)
+
+
+def harmonic_balance(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, n_harmonics=8) -> HBResult:
+    """The pure-slip limit cycle with ``n_harmonics`` harmonics (SI units; scalars).
+
+    Starts from the Hopf normal form's cycle (the first-order amplitude at ``mu``, or, where
+    the onset is subcritical or mu < mu_c, a guess of 0.05 m) and raises the number of
+    harmonics one at a time.
+
+    Raises
+    ------
+    ValueError
+        ``n_harmonics`` not an integer >= 1, or Newton found no cycle from the start.
+    """
+    if int(n_harmonics) != n_harmonics or n_harmonics < 1:
+        raise ValueError(f"n_harmonics must be an integer >= 1, got {n_harmonics!r}")
+    n_harmonics = int(n_harmonics)
+    args = dict(m=m, k=k, k1=k1, k2=k2, theta_deg=theta_deg, c1=c1, c2=c2, F=F, k_nl=k_nl)
+    eq = equilibrium(**{a: args[a] for a in ("m", "k", "k1", "k2", "theta_deg", "F", "k_nl")}, mu=mu)
+    hopf = hopf_point(**args)
+    A = hopf.amplitude_x(mu)
+    A = A if np.isfinite(A) else 0.05
+    q = hopf.q * (A / abs(hopf.q[0]))
+    coef, w = np.zeros((2, 3)), hopf.omega
+    coef[:, 0] = [float(eq.x), float(eq.y)]
+    coef[:, 1], coef[:, 2] = q[:2].real, -q[:2].imag  # Re(q e^{i th}) = Re q cos - Im q sin
+    offset = np.zeros_like(coef)
+    for n in range(1, n_harmonics + 1):
+        bal = _Balance(**args, mu=mu, n=n)
+        if n > 1:  # pad the previous solution with a zero harmonic
+            coef = np.insert(coef, [n, 2 * n - 1], 0.0, axis=1)
+        offset = np.zeros_like(coef)
+        offset[:, 0] = coef[:, 0]  # the mean is solved relative to its start: well scaled
+        found = _solve(bal, coef, w, offset)
+        if found is None:
+            raise ValueError(f"harmonic balance found no cycle with {n} harmonics at mu = {mu:g}, "
+                             f"F = {F:g} N, k_nl = {k_nl:g} N/m^3 (start amplitude {A:.3g} m)")
+        coef, w = found
+    fine = _Balance(**args, mu=mu, n=n_harmonics, samples=2048)  # peaks between the nodes
+    q, dq, _ = fine.motion(coef, w)
+    N = contact_force(q[1], k2, k_nl)
+    half = [float(np.ptp(s) / 2) for s in (q[0], q[1], dq[0], dq[1])]
+    return HBResult(n_harmonics=n_harmonics, omega=w, coefficients=coef, amp_x=half[0], amp_y=half[1],
+                    amp_vx=half[2], amp_vy=half[3], max_vx=float(dq[0].max()),
+                    min_contact_force=float(N.min()),
+                    pure_slip=bool(dq[0].max() < v_b and N.min() > 0),
+                    residual=float(np.max(np.abs(bal.residual(coef, w)))))
