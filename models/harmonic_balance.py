@@ -122,22 +122,27 @@ def _solve(bal: _Balance, coef, w, offset):
 
 
 def harmonic_balance(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, n_harmonics=8) -> HBResult:
-    """The pure-slip limit cycle with ``n_harmonics`` harmonics (SI units; scalars).
+    """The pure-slip limit cycle with ``n_harmonics`` harmonics (SI units; scalars): the last
+    of :func:`harmonic_balance_orders`."""
+    return harmonic_balance_orders(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, n_harmonics)[-1]
 
-    Starts from the Hopf normal form's cycle (the first-order amplitude at ``mu``, or, where
-    the onset is subcritical or mu < mu_c, a guess of 0.05 m) and raises the number of
-    harmonics one at a time.
+
+def harmonic_balance_orders(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, n_max=8) -> list[HBResult]:
+    """The pure-slip limit cycle with 1, 2, ..., ``n_max`` harmonics (SI units; scalars).
+
+    Starts from the Hopf normal form's cycle (its amplitude at ``mu``; a guess of 0.05 m where
+    it predicts none: subcritical, or mu < mu_c) and raises the number of harmonics one at a
+    time, each from the solution before.
 
     Raises
     ------
     ValueError
-        ``n_harmonics`` not an integer >= 1, or Newton found no cycle from the start.
+        ``n_max`` not an integer >= 1, or Newton found no cycle.
     """
-    if int(n_harmonics) != n_harmonics or n_harmonics < 1:
-        raise ValueError(f"n_harmonics must be an integer >= 1, got {n_harmonics!r}")
-    n_harmonics = int(n_harmonics)
+    if int(n_max) != n_max or n_max < 1:
+        raise ValueError(f"the number of harmonics must be an integer >= 1, got {n_max!r}")
     args = dict(m=m, k=k, k1=k1, k2=k2, theta_deg=theta_deg, c1=c1, c2=c2, F=F, k_nl=k_nl)
-    eq = equilibrium(**{a: args[a] for a in ("m", "k", "k1", "k2", "theta_deg", "F", "k_nl")}, mu=mu)
+    eq = equilibrium(m, k, k1, k2, theta_deg, F, k_nl, mu)
     hopf = hopf_point(**args)
     A = hopf.amplitude_x(mu)
     A = A if np.isfinite(A) else 0.05
@@ -145,8 +150,8 @@ def harmonic_balance(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, n_harmon
     coef, w = np.zeros((2, 3)), hopf.omega
     coef[:, 0] = [float(eq.x), float(eq.y)]
     coef[:, 1], coef[:, 2] = q[:2].real, -q[:2].imag  # Re(q e^{i th}) = Re q cos - Im q sin
-    offset = np.zeros_like(coef)
-    for n in range(1, n_harmonics + 1):
+    out = []
+    for n in range(1, int(n_max) + 1):
         bal = _Balance(**args, mu=mu, n=n)
         if n > 1:  # pad the previous solution with a zero harmonic
             coef = np.insert(coef, [n, 2 * n - 1], 0.0, axis=1)
@@ -157,11 +162,16 @@ def harmonic_balance(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, n_harmon
             raise ValueError(f"harmonic balance found no cycle with {n} harmonics at mu = {mu:g}, "
                              f"F = {F:g} N, k_nl = {k_nl:g} N/m^3 (start amplitude {A:.3g} m)")
         coef, w = found
-    fine = _Balance(**args, mu=mu, n=n_harmonics, samples=2048)  # peaks between the nodes
+        out.append(_result(bal, _Balance(**args, mu=mu, n=n, samples=2048), coef, w, v_b))
+    return out
+
+
+def _result(bal: _Balance, fine: _Balance, coef, w, v_b) -> HBResult:
+    """The cycle measured on the fine grid (peaks fall between the solver's nodes)."""
     q, dq, _ = fine.motion(coef, w)
-    N = contact_force(q[1], k2, k_nl)
+    N = contact_force(q[1], bal.k2, bal.k_nl)
     half = [float(np.ptp(s) / 2) for s in (q[0], q[1], dq[0], dq[1])]
-    return HBResult(n_harmonics=n_harmonics, omega=w, coefficients=coef, amp_x=half[0], amp_y=half[1],
+    return HBResult(n_harmonics=bal.n, omega=w, coefficients=coef, amp_x=half[0], amp_y=half[1],
                     amp_vx=half[2], amp_vy=half[3], max_vx=float(dq[0].max()),
                     min_contact_force=float(N.min()),
                     pure_slip=bool(dq[0].max() < v_b and N.min() > 0),

@@ -18,7 +18,7 @@ EXPERIMENTS = [
     _exp("shaft-run", s.shaft_run, s.run_parameters, 300.0, 3.0),
     _exp("shaft-stability-map", s.stability_map, s.stability_parameters, None, 2.0),
     _exp("shaft-critical-curves", s.critical_curves_study, s.stability_parameters, None, 4.0),
-    _exp("shaft-kbm-amplitudes", s.kbm_study, s.run_parameters, 305.0, 8.0),
+    _exp("shaft-kbm-amplitudes", s.kbm_study, s.kbm_parameters, 305.0, 8.0),
     _exp("shaft-linear-vs-numerical", s.linear_vs_numerical, s.linear_vs_numerical_parameters, 250.0, 150.0),
     _exp("shaft-amplitudes", s.amplitudes_study, s.amplitude_parameters, 300.0, 110.0),
     _exp(basin.NAME, basin.basin_study, basin.basin_parameters, 150.0, 600.0),

@@ -24,12 +24,14 @@ from pathlib import Path
 import numpy as np
 
 from models import stern_bearing as sb
+from models.harmonic_balance import harmonic_balance_orders
+from models.hopf import hopf_point
 from models.kbm_averaging import VARIANTS, kbm_amplitudes
-from models.parameters import Parameter, ParameterSet
+from models.parameters import Parameter, ParameterError, ParameterSet
 from rig.engine import RunDiverged, RunFailed
 from rig.run import Run
 from rig.signals import dominant_frequency, envelope_slope
-from rig.stern_bearing import plots
+from rig.stern_bearing import onset_plots, plots
 from rig.stern_bearing.rig import parameters, regime, simulate, steady_amplitudes
 from rig.study import RunRequest, StudyResult
 from rig.sweep import point_key, run_sweep
@@ -62,6 +64,14 @@ def _release() -> Parameter:
 def run_parameters() -> ParameterSet:
     """The amplitude-study set, the release dx0 and the rig's controls (runs sampled at 5 ms)."""
     return parameters(sb.amplitude_parameters(), _release())
+
+
+def kbm_parameters() -> ParameterSet:
+    """:func:`run_parameters` and the number of harmonics of the harmonic balance."""
+    n = Parameter("n_harmonics", 8, "-", "chosen: the amplitude converges to 1e-6 by N = 5",
+                  low=1, high=32, description="harmonics of the harmonic balance (1: what first-order KBM keeps)")
+    p = run_parameters()
+    return ParameterSet(p.name, [p.parameter(k) for k in p] + [n], p.note)
 
 
 def stability_parameters() -> ParameterSet:
@@ -290,7 +300,11 @@ def kbm_study(req: RunRequest) -> StudyResult:
             kbms[variant] = kbm_amplitudes(**sb.params_args(p, kbm_amplitudes), variant=variant,
                                            dx0=p["dx0"], t_end=kbm_t)
             case[f"kbm_{variant}"] = {**_errors(kbms[variant], amp), "frequency_rad_s": kbms[variant].frequency}
+        case["harmonic_balance"] = _harmonic_balance(p, amp, case["kbm_slip"]["x"]["kbm"])
         if case["regime"] == "pure slip":
+            figures[f"harmonic_balance_mu{mu:g}"] = partial(
+                onset_plots.harmonic_balance_figure, case["harmonic_balance"]["by_N"], amp["x"],
+                case["kbm_slip"]["x"]["kbm"], case["harmonic_balance"]["normal_form"], mu)
             kbms["second"] = kbm_amplitudes(**sb.params_args(p, kbm_amplitudes), variant="slip",
                                             dx0=p["dx0"], t_end=kbm_t, second_harmonic=True)
             case["kbm_slip_second_harmonic"] = _errors(kbms["second"], amp)
@@ -299,9 +313,31 @@ def kbm_study(req: RunRequest) -> StudyResult:
         cases[f"mu={mu:g}"] = case
         runs[f"mu{mu:g}"] = run
         figures[f"kbm_vs_numerical_mu{mu:g}"] = partial(plots.kbm_figure, run, kbms, fig_no)
+    hopf = hopf_point(**sb.params_args(base, hopf_point))
     measured = {"duration_s": t_end, "cases": cases,
-                "critical_mu_linear": sb.critical_mu(**sb.params_args(base, sb.critical_mu))}
+                "critical_mu_linear": sb.critical_mu(**sb.params_args(base, sb.critical_mu)),
+                "onset": {"type": hopf.onset, "l1": hopf.l1, "l1_first_order_kbm": hopf.l1_first_order,
+                          "l1_terms": hopf.terms, "kbm_over_true_amplitude_at_onset": hopf.kbm_ratio,
+                          "frequency_at_onset_rad_s": hopf.omega}}
     return _result("shaft-kbm-amplitudes", req, measured, figures=figures, runs=runs)
+
+
+def _harmonic_balance(p: ParameterSet, amp: dict, kbm_x: float) -> dict:
+    """Harmonic balance with 1..n_harmonics harmonics (pure slip) against the rig's amplitudes
+    ``amp`` and first-order KBM's x amplitude (m); the Hopf normal form's amplitude at mu."""
+    n = p["n_harmonics"]
+    if n != int(n):
+        raise ParameterError(f"parameter 'n_harmonics' = {n:g} must be a whole number in [1, 32]")
+    orders = harmonic_balance_orders(**sb.params_args(p, harmonic_balance_orders), n_max=int(n))
+    rows = [{"n_harmonics": r.n_harmonics, "x": r.amp_x, "y": r.amp_y, "vx": r.amp_vx,
+             "frequency_rad_s": r.omega, "pure_slip": r.pure_slip, "max_vx": r.max_vx,
+             **{f"relative_error_{k}": (getattr(r, f"amp_{k}") - amp[k]) / amp[k] for k in ("x", "y", "vx")}}
+            for r in orders]
+    hopf = hopf_point(**sb.params_args(p, hopf_point))
+    return {"by_N": rows, "first_order_kbm_relative_error_x": (kbm_x - amp["x"]) / amp["x"],
+            "valid": orders[-1].pure_slip,
+            "normal_form": {"amplitude_x": hopf.amplitude_x(p["mu"]),
+                            "amplitude_x_first_order": hopf.amplitude_x(p["mu"], first_order=True)}}
 
 
 # --- shaft-linear-vs-numerical (Fig. 12) ----------------------------------------------------------
