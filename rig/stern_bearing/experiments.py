@@ -11,7 +11,8 @@ GROUP = "stern-bearing"
 
 
 def _exp(name, run, parameters, default_duration, wall_s) -> Experiment:
-    return Experiment(name, s.TITLES.get(name) or basin.TITLE, GROUP, run, parameters, default_options, default_duration, wall_s)
+    title = basin.TITLE if name == basin.NAME else s.TITLES[name]
+    return Experiment(name, title, GROUP, run, parameters, default_options, default_duration, wall_s)
 
 
 EXPERIMENTS = [

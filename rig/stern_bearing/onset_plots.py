@@ -51,7 +51,8 @@ def fig12_basin_figure(measured: dict, F_fine, mu_c_lin, p):
     ax.plot(sub, np.interp(sub, F_fine, mu_c_lin), "^", color="k", ms=6, mfc="none",
             label="Hopf normal form: subcritical (l1 > 0)")
     dot = measured["red_dot"]
-    ax.plot([dot["F"]], [dot["mu"]], "o", color="red", ms=10, mec="k", label=f"paper's red dot F={dot['F']:g}, mu={dot['mu']:g}")
+    ax.plot([dot["F"]], [dot["mu"]], "o", color="red", ms=10, mec="k",
+            label=f"paper's red dot F={dot['F']:g}, mu={dot['mu']:g}")
     ax.set_xlabel("F [N]")
     ax.set_ylabel("mu")
     ax.set_title(f"(a) Fig. 12 with the release, k_nl = {p['k_nl']:g} N/m^3 ({measured['duration_s']:g} s runs)",
@@ -84,7 +85,8 @@ def basin_map_figure(measured: dict, p):
     ax.plot([ln["lowest_cycle_mu"] for ln in lines], [ln["dx0"] for ln in lines], "k-", lw=1.2,
             label="lowest mu in stick-slip (bisected)")
     if lines:
-        ax.axvline(lines[0]["linear_mu_c"], color="tab:blue", lw=2, label=f"linear mu_c = {lines[0]['linear_mu_c']:.3f}")
+        mu_c = lines[0]["linear_mu_c"]
+        ax.axvline(mu_c, color="tab:blue", lw=2, label=f"linear mu_c = {mu_c:.3f}")
     ax.set_yscale("log")
     ax.set_xlabel("mu")
     ax.set_ylabel("release dx0 [m]")
