@@ -122,3 +122,17 @@ def hopf_point(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, dmu=1e-6) -> HopfPoint:
     return HopfPoint(mu_c=float(mu_c), omega=w, l1=sum(terms.values()),
                      l1_first_order=terms["cubic"] + terms["mean_shift"], terms=terms,
                      growth_slope=slope, q=q)
+
+
+def supercritical_ranges(m, k, k1, k2, theta_deg, c1, c2, k_nl, F_values) -> list[tuple[float, float]]:
+    """The intervals of the preload F (N) on the grid ``F_values`` where the onset is
+    supercritical (l1 < 0), as (first, last) grid values; subcritical elsewhere."""
+    args = dict(m=m, k=k, k1=k1, k2=k2, theta_deg=theta_deg, c1=c1, c2=c2, k_nl=k_nl)
+    sup = [hopf_point(**args, F=float(F)).l1 < 0 for F in F_values]
+    out, start = [], None
+    for F, s, nxt in zip(F_values, sup, sup[1:] + [False]):
+        start = F if s and start is None else start
+        if s and not nxt:
+            out.append((float(start), float(F)))
+            start = None
+    return out

@@ -27,7 +27,7 @@ from functools import partial
 import numpy as np
 
 from models import stern_bearing as sb
-from models.hopf import hopf_point
+from models.hopf import hopf_point, supercritical_ranges
 from models.parameters import ParameterSet
 from rig.engine import RunDiverged
 from rig.signals import envelope_slope
@@ -45,6 +45,8 @@ FIG12_F = (8.0, 11.0, 14.0, 21.0, 28.0, 35.0, 42.0)
 RELEASES = (0.01, 0.1, 0.3, 1.0)
 MAP_RELEASES = (0.01, 0.03, 0.1, 0.3, 0.6, 1.0, 2.0)
 KNL_LINES = ((5.0, (0.3,)), (20.0, (0.3,)))
+#: The preloads (N) on which the onset type is scanned (0.25 N apart).
+SCAN_F = list(np.arange(1.0, 50.001, 0.25))
 QUICK = {"F": (8.0, 35.0), "releases": (0.01, 0.3), "map_releases": (0.01, 0.3), "knl": (),
          "fractions": (0.75, 1.02)}
 
@@ -222,6 +224,9 @@ def basin_study(req: RunRequest) -> StudyResult:
                 "lines": [ln.as_dict() for ln in lines], "onset_by_F": onset, "onset_at_map_F_by_k_nl": onset_knl,
                 "red_dot": {"F": F0, "mu": p["mu"], "k_nl": k0, "linear_mu_c": _mu_c(p, F0, k0),
                             "verdict_by_release": {f"{d:g}": v for d, v in dot.items()}},
+                "supercritical_F_ranges_by_k_nl": {
+                    f"{k:g}": supercritical_ranges(**sb.params_args(p, supercritical_ranges, k_nl=k), F_values=SCAN_F)
+                    for k in sorted({ln.k_nl for ln in lines})},
                 "failed_points": sweep.failed,
                 "timing": {"points_computed": sweep.points, "wall_time_s": sweep.wall_s, "workers": sweep.workers,
                            "cpu_time_in_points_s": float(sum(r["sim_wall_s"] for r in sweep.rows))}}

@@ -39,17 +39,25 @@ def fig12_basin_figure(measured: dict, F_fine, mu_c_lin, p):
     cmap = colormaps["autumn"]
     for i, (d, b) in enumerate(sorted(keep.items())):
         color = cmap(i / max(1, len(keep) - 1) * 0.8)
-        ax.plot(b[:, 0], b[:, 1], "o-", color=color, lw=1.4, ms=4,
-                label=f"numerical: lowest mu in stick-slip, release {d:g} m")
-        axr.plot(b[:, 0], b[:, 1] / np.interp(b[:, 0], F_fine, mu_c_lin), "o-", color=color, label=f"{d:g} m")
+        lin = np.interp(b[:, 0], F_fine, mu_c_lin)
+        # measured: the lowest mu in stick-slip, bar down to the highest decaying mu below it;
+        # between the preloads the fraction of mu_c is interpolated (dashed)
+        ax.errorbar(b[:, 0], b[:, 1], yerr=[np.nan_to_num(b[:, 1] - b[:, 2]), 0 * b[:, 1]], fmt="o",
+                    color=color, ms=4, capsize=2, label=f"numerical boundary, release {d:g} m")
+        inside = (F_fine >= b[0, 0]) & (F_fine <= b[-1, 0])
+        frac = np.interp(F_fine[inside], b[:, 0], b[:, 1] / lin)
+        ax.plot(F_fine[inside], frac * mu_c_lin[inside], "--", color=color, lw=1.2)
+        axr.plot(b[:, 0], b[:, 1] / lin, "o-", color=color, label=f"{d:g} m")
     if keep:
         widest = keep[max(keep)]
-        ax.fill_between(widest[:, 0], widest[:, 1], np.interp(widest[:, 0], F_fine, mu_c_lin),
-                        where=widest[:, 1] < np.interp(widest[:, 0], F_fine, mu_c_lin), color="tab:red",
-                        alpha=0.12, label=f"conflicting: linearly stable, stick-slip from {max(keep):g} m")
-    sub = [float(F) for F, o in measured["onset_by_F"].items() if o["onset"] == "subcritical"]
-    ax.plot(sub, np.interp(sub, F_fine, mu_c_lin), "^", color="k", ms=6, mfc="none",
-            label="Hopf normal form: subcritical (l1 > 0)")
+        inside = (F_fine >= widest[0, 0]) & (F_fine <= widest[-1, 0])
+        frac = np.interp(F_fine[inside], widest[:, 0], widest[:, 1] / np.interp(widest[:, 0], F_fine, mu_c_lin))
+        ax.fill_between(F_fine[inside], frac * mu_c_lin[inside], mu_c_lin[inside], where=frac < 1.0,
+                        color="tab:red", alpha=0.12,
+                        label=f"conflicting: linearly stable, stick-slip from a {max(keep):g} m release")
+    for i, (lo, hi) in enumerate(measured["supercritical_F_ranges_by_k_nl"][f"{p['k_nl']:g}"]):
+        ax.axvspan(lo, hi, color="tab:blue", alpha=0.08,
+                   label=None if i else "Hopf normal form: supercritical (l1 < 0); subcritical outside")
     dot = measured["red_dot"]
     ax.plot([dot["F"]], [dot["mu"]], "o", color="red", ms=10, mec="k",
             label=f"paper's red dot F={dot['F']:g}, mu={dot['mu']:g}")
@@ -91,7 +99,7 @@ def basin_map_figure(measured: dict, p):
     ax.set_xlabel("mu")
     ax.set_ylabel("release dx0 [m]")
     ax.set_title(f"(a) basin of the stick-slip cycle at F = {F0:g} N, k_nl = {k0:g} N/m^3", fontsize=9)
-    ax.legend(fontsize=7, loc="lower left")
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3)
     for k_nl in sorted({ln["k_nl"] for ln in measured["lines"] if ln["F"] == F0}):
         ls = sorted([ln for ln in measured["lines"] if ln["F"] == F0 and ln["k_nl"] == k_nl], key=lambda ln: ln["dx0"])
         axk.plot([ln["dx0"] for ln in ls], [ln["lowest_cycle_fraction_of_mu_c"] for ln in ls], "o-",
