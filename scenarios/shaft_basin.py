@@ -3,7 +3,7 @@
 Set-up: the Fig. 12 set (k_nl = 10 N/m^3; the paper's red dot F = 35 N, mu = 0.87). Per preload
 F = 8..42 N and release dx0 = 0.01, 0.1, 0.3, 1 m (at F = 35 N also 0.03, 0.6, 2 m, and
 k_nl = 5, 20 at 0.3 m) the lowest mu whose 150 s run ends in stick-slip: a grid of mu at
-0.3..1.02 mu_c, bisected twice. Beside it the onset type of the Hopf normal form per F.
+0.3..1.02 mu_c, bisected once. Beside it the onset type of the Hopf normal form per F.
 Runs on 2 worker processes; Ctrl-C keeps finished points for the next run.
 
 Run: ``python scenarios/shaft_basin.py [--out DIR] [--quick] [--set NAME=VALUE]``.

@@ -39,6 +39,8 @@ from rig.sweep import run_sweep
 NAME = "shaft-basin"
 TITLE = "Stern bearing Fig. 12: basin of the stick-slip cycle over (mu, F) and release, k_nl = 10"
 WORKERS = 2
+#: Bisection rounds after the grid (each halves the bracket: 0.15 mu_c -> 0.075 mu_c).
+ROUNDS = 1
 #: The grid of each line: mu as fractions of the linear critical mu.
 FRACTIONS = (0.3, 0.45, 0.6, 0.75, 0.9, 1.02)
 FIG12_F = (8.0, 11.0, 14.0, 21.0, 28.0, 35.0, 42.0)
@@ -200,13 +202,13 @@ def onset_types(p: ParameterSet, F_values, k_nl: float) -> dict:
 
 
 def basin_study(req: RunRequest) -> StudyResult:
-    """The basin search (see module docstring): 150 s runs (30 s quick), 2 bisection rounds."""
+    """The basin search (see module docstring): 150 s runs (30 s quick), :data:`ROUNDS` bisection rounds."""
     from rig.stern_bearing.studies import _checkpoint
     p = req.params
     t_end = req.duration_or(150.0, 30.0)
     cfg = QUICK if req.quick else {"F": FIG12_F, "releases": RELEASES, "map_releases": MAP_RELEASES,
                                    "knl": KNL_LINES, "fractions": FRACTIONS}
-    rounds = 0 if req.quick else 2
+    rounds = 0 if req.quick else ROUNDS
     F0, k0 = p["F"], p["k_nl"]
     keys = {(F, k0, d) for F in cfg["F"] for d in cfg["releases"]}
     keys |= {(F0, k0, d) for d in cfg["map_releases"]} | {(F0, k, d) for k, ds in cfg["knl"] for d in ds}
@@ -215,9 +217,8 @@ def basin_study(req: RunRequest) -> StudyResult:
     with _checkpoint(req, NAME, context) as checkpoint:
         sweep = _Sweeper(req, p, t_end, checkpoint)
         search(lines, cfg["fractions"], rounds, sweep)
-        releases = sorted(set(cfg["releases"]) | set(cfg["map_releases"]))
-        dot = dict(zip(releases, sweep([{"F": F0, "k_nl": k0, "dx0": d, "mu": p["mu"]} for d in releases],
-                                       "red dot")))
+        dot = dict(zip(cfg["releases"], sweep([{"F": F0, "k_nl": k0, "dx0": d, "mu": p["mu"]}
+                                                for d in cfg["releases"]], "red dot")))
     onset = onset_types(p, sorted({ln.F for ln in lines if ln.k_nl == k0}), k0)
     onset_knl = {f"{k:g}": onset_types(p, [F0], k)[f"{F0:g}"] for k in sorted({ln.k_nl for ln in lines})}
     measured = {"duration_s": t_end, "fractions_of_mu_c": list(cfg["fractions"]), "bisection_rounds": rounds,
@@ -254,7 +255,10 @@ def onset_check(measured: dict) -> dict:
         lns = [ln for ln in measured["lines"] if f"{ln['F']:g}" == key and ln["k_nl"] == k0]
         fr = [ln["lowest_cycle_fraction_of_mu_c"] for ln in lns if np.isfinite(ln["lowest_cycle_mu"])]
         lowest = min(fr) if fr else float("nan")
-        numerical = "subcritical" if lowest < 1.0 else "supercritical"
+        if not np.isfinite(lowest):  # NaN < 1 is False: it must not read as "supercritical"
+            numerical = "no cycle found"
+        else:
+            numerical = "subcritical" if lowest < 1.0 else "supercritical"
         out[key] = {"normal_form": o["onset"], "lowest_cycle_fraction_of_mu_c": lowest,
                     "numerical": numerical, "agree": numerical == o["onset"]}
     return out

@@ -155,9 +155,10 @@ def harmonic_balance_figure(hb_rows: list, numerical_x: float, kbm_x: float, nor
     ax.plot(n, x, "o-", color="tab:green", label="harmonic balance, N harmonics")
     ax.axhline(numerical_x, color="tab:red", lw=1.5, label=f"rig {numerical_x:.5f} m")
     ax.axhline(kbm_x, color="tab:blue", ls="--", label=f"first-order KBM {kbm_x:.5f} m")
-    for key, ls in (("amplitude_x", ":"), ("amplitude_x_first_order", "-.")):
+    for key, ls, what in (("amplitude_x", ":", "all three terms"),
+                          ("amplitude_x_first_order", "-.", "without the 2nd harmonic")):
         if np.isfinite(normal_form.get(key, np.nan)):
-            ax.axhline(normal_form[key], color="gray", ls=ls, label=f"Hopf normal form ({key[12:] or 'all terms'})")
+            ax.axhline(normal_form[key], color="gray", ls=ls, label=f"Hopf normal form, {what}")
     ax.set_xlabel("N (harmonics)")
     ax.set_ylabel("x amplitude [m]")
     ax.set_title(f"(a) pure-slip cycle at mu = {mu:g}", fontsize=9)

@@ -287,6 +287,7 @@ def kbm_study(req: RunRequest) -> StudyResult:
     """Figs. 10-11: the rig (305 s; 40 s quick) against both KBM variants at mu = 0.31 and 0.43;
     in pure slip also KBM with a quasi-static second harmonic (beyond the paper)."""
     base = req.params
+    _harmonics(base)  # refused before any run
     t_end = req.duration_or(305.0, 40.0)
     kbm_t = max(t_end, 300.0)
     cases, runs, figures = {}, {}, {}
@@ -322,13 +323,17 @@ def kbm_study(req: RunRequest) -> StudyResult:
     return _result("shaft-kbm-amplitudes", req, measured, figures=figures, runs=runs)
 
 
-def _harmonic_balance(p: ParameterSet, amp: dict, kbm_x: float) -> dict:
-    """Harmonic balance with 1..n_harmonics harmonics (pure slip) against the rig's amplitudes
-    ``amp`` and first-order KBM's x amplitude (m); the Hopf normal form's amplitude at mu."""
+def _harmonics(p: ParameterSet) -> int:
     n = p["n_harmonics"]
     if n != int(n):
         raise ParameterError(f"parameter 'n_harmonics' = {n:g} must be a whole number in [1, 32]")
-    orders = harmonic_balance_orders(**sb.params_args(p, harmonic_balance_orders), n_max=int(n))
+    return int(n)
+
+
+def _harmonic_balance(p: ParameterSet, amp: dict, kbm_x: float) -> dict:
+    """Harmonic balance with 1..n_harmonics harmonics (pure slip) against the rig's amplitudes
+    ``amp`` and first-order KBM's x amplitude (m); the Hopf normal form's amplitude at mu."""
+    orders = harmonic_balance_orders(**sb.params_args(p, harmonic_balance_orders), n_max=_harmonics(p))
     rows = [{"n_harmonics": r.n_harmonics, "x": r.amp_x, "y": r.amp_y, "vx": r.amp_vx,
              "frequency_rad_s": r.omega, "pure_slip": r.pure_slip, "max_vx": r.max_vx,
              **{f"relative_error_{k}": (getattr(r, f"amp_{k}") - amp[k]) / amp[k] for k in ("x", "y", "vx")}}
