@@ -136,3 +136,22 @@ def supercritical_ranges(m, k, k1, k2, theta_deg, c1, c2, k_nl, F_values) -> lis
             out.append((float(start), float(F)))
             start = None
     return out
+
+
+def onset_survey(m, k, k1, k2, theta_deg, c1, c2, k_nl_values, F_values) -> dict:
+    """Over a (k_nl, F) grid: the range of first-order KBM's amplitude ratio at onset (where
+    both onsets are supercritical) and the points where first-order KBM gets the onset type
+    wrong (sign of l1_first_order differs from that of l1)."""
+    args = dict(m=m, k=k, k1=k1, k2=k2, theta_deg=theta_deg, c1=c1, c2=c2)
+    ratios, wrong = [], []
+    for k_nl in k_nl_values:
+        for F in F_values:
+            h = hopf_point(**args, F=float(F), k_nl=float(k_nl))
+            if np.isfinite(h.kbm_ratio):
+                ratios.append(h.kbm_ratio)
+            if np.sign(h.l1) != np.sign(h.l1_first_order):
+                wrong.append({"k_nl": float(k_nl), "F": float(F), "onset": h.onset})
+    return {"kbm_ratio_min": float(min(ratios)) if ratios else float("nan"),
+            "kbm_ratio_max": float(max(ratios)) if ratios else float("nan"),
+            "supercritical_points": len(ratios), "points": len(k_nl_values) * len(F_values),
+            "wrong_onset_type": wrong}

@@ -30,6 +30,7 @@ def test_a_non_finite_measure_is_a_failed_point_never_stable():
             "envelope_slope_1_s": -0.05}
     assert basin.verdict(good, -0.05) == "decays"
     assert basin.verdict(good, -0.5) == "undecided"  # decays, but far slower than linear theory says
+    assert basin.verdict(good, 0.01) == "cycle"  # shrinking onto a cycle: the equilibrium repels
     for key in ("x", "growth_ratio", "envelope_slope_1_s"):
         with pytest.raises(RunDiverged, match="non-finite"):
             basin.verdict({**good, key: float("nan")}, -0.05)

@@ -69,9 +69,10 @@ def verdict(m: dict, linear_rate: float) -> str:
     max Re lambda (1/s) of its equilibrium.
 
     "cycle": stick or contact loss in the last 20 % (the equilibrium slides, so neither
-    happens there), or grown beyond 1.5 dx0, or still growing; "decays": the envelope falls at
-    least at half the linear rate; "undecided": it falls more slowly, or the equilibrium is
-    linearly unstable and the run neither grew nor stuck.
+    happens there), or grown beyond 1.5 dx0, or still growing, or a finite oscillation about a
+    linearly unstable equilibrium (it cannot settle there: a large release shrinking onto the
+    small supercritical cycle just above mu_c); "decays": below mu_c, the envelope falls at
+    least at half the linear rate; "undecided": below mu_c, it falls more slowly.
 
     Raises
     ------
@@ -84,7 +85,9 @@ def verdict(m: dict, linear_rate: float) -> str:
     if m["stick_fraction"] > 0 or m["contact_lost_fraction"] > 0 or m["growth_ratio"] > 1.5 \
             or m["envelope_slope_1_s"] > 0:
         return "cycle"
-    return "decays" if linear_rate < 0 and m["envelope_slope_1_s"] <= 0.5 * linear_rate else "undecided"
+    if linear_rate > 0:
+        return "cycle" if m["x"] > 0 else "undecided"
+    return "decays" if m["envelope_slope_1_s"] <= 0.5 * linear_rate else "undecided"
 
 
 def basin_point(point: dict, base: ParameterSet, duration: float) -> dict:
@@ -158,6 +161,8 @@ class _Sweeper:
                 self.failed.append({**pt, "error": err})
                 out.append("failed")
             else:
+                # judged again from the measures: a checkpoint of older code keeps its numbers
+                r = {**r, "verdict": verdict(r, r["linear_rate_1_s"])}
                 self.rows.append({**pt, **r})
                 out.append(r["verdict"])
         self.wall_s += res.elapsed_s
