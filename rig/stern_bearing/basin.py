@@ -235,7 +235,7 @@ def basin_study(req: RunRequest) -> StudyResult:
                     for k in sorted({ln.k_nl for ln in lines})},
                 "failed_points": sweep.failed,
                 "timing": {"points_computed": sweep.points, "wall_time_s": sweep.wall_s, "workers": sweep.workers,
-                           "cpu_time_in_points_s": float(sum(r["sim_wall_s"] for r in sweep.rows))}}
+                           "run_wall_time_summed_s": float(sum(r["sim_wall_s"] for r in sweep.rows))}}
     measured["onset_check"] = onset_check(measured)
     F_fine = np.linspace(2.0, 50.0, 97)
     mc_lin = sb.critical_mu(**sb.params_args(p, sb.critical_mu, F=F_fine))
