@@ -124,6 +124,8 @@ def sweep_point(point: dict, base: ParameterSet, duration: float, kbm_duration: 
         raise RunDiverged(f"non-finite amplitudes at {point}: {out}")
     out["growth_ratio"] = out["x"] / p["dx0"]
     out["envelope_slope_1_s"] = envelope_slope(run.time_s, run["x_m"], duration)
+    if not np.isfinite(out["growth_ratio"]) or np.isnan(out["envelope_slope_1_s"]):
+        raise RunDiverged(f"non-finite growth measures at {point}: {out}")  # NaN > 1.5 is False
     out["unstable"] = bool(out["growth_ratio"] > 1.5 or out["envelope_slope_1_s"] > 0.0)
     out["sim_wall_s"] = run.stats.wall_s
     for variant in VARIANTS if kbm_duration else ():
