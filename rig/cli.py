@@ -14,6 +14,8 @@ Examples
 ``rig run case4 --viewer serve``               the web viewer on 127.0.0.1 for a browser
 ``rig view runs/case4/latest``                 a finished run in a viewer (web where no display)
 ``rig compare runs/case1/latest runs/case2/latest``  the runs side by side, named by what differs
+``rig calibrate case3 --target block_dominant_hz=4 --free m_s``  identify parameters
+                                               (docs/calibration.md)
 ``rig fit data.csv --columns v,F``             fit Fc, Fs, vs, sigma2 of the LuGre steady
                                                curve (eq. 5) to measured points
 """
@@ -49,6 +51,10 @@ def _cmd_show(args) -> int:
     print(setup.params.to_table())
     if setup.params.note:
         print(f"\n{setup.params.note}")
+    if args.params:
+        from models.parameter_files import read_parameter_file
+        note = read_parameter_file(args.params).note
+        print(f"\nfrom {args.params}: {note}" if note else f"\nfrom {args.params}")
     if len(setup.options):
         print("\noptions:")
         rows = [(r["name"], r["value"], ", ".join(r["choices"]), r["description"])
@@ -229,6 +235,8 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--columns", help="VELOCITY,FRICTION column names (default: found by name)")
     f.add_argument("--out", help="output folder (default: runs/fit-<file name>)")
     f.set_defaults(func=_cmd_fit)
+    from rig.lab_stand import calibration
+    calibration.add_parser(sub)
     return p
 
 
