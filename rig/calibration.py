@@ -2,14 +2,17 @@
 
 The search is rig-independent: it is handed an ``evaluate(point) -> {figure: value}``
 function (top-level and picklable, so that :func:`rig.sweep.run_sweep` can run it on worker
-processes), the free parameters with their bounds and the target figures. It runs in two
-stages:
+processes), the free parameters with their bounds and the target figures. Both methods
+start from an initial design, the start point and a Latin hypercube of points inside the
+bounds (``scipy.stats.qmc``), evaluated in parallel by :func:`rig.sweep.run_sweep`; then
 
-1. an initial design: the start point and a Latin hypercube of points inside the bounds
-   (``scipy.stats.qmc``), evaluated in parallel by :func:`rig.sweep.run_sweep`;
-2. a local bounded search from the best of them: ``scipy.optimize.minimize`` with the
-   bounded Nelder-Mead method (stick-slip figures jump between frequency plateaus, so a
-   gradient method would follow noise), one evaluation at a time, until the budget is spent.
+* ``local``: ``scipy.optimize.minimize`` with the bounded Nelder-Mead method from the best
+  of them, one evaluation at a time, until the budget is spent; or
+* ``evolution``: ``scipy.optimize.differential_evolution`` with the design as its first
+  population, each generation evaluated in parallel, for the generations the budget holds.
+
+Neither uses gradients: stick-slip figures jump between frequency plateaus as parameters move
+(docs/calibration.md), so finite differences would follow the jumps.
 
 The cost is the sum over the targets of the squared relative residual
 ``((figure - target) / |target|)^2``; a figure that cannot be measured (no stick-slip, a
@@ -206,7 +209,8 @@ class Calibration:
 def search(evaluate: Callable[[dict], dict], free: Sequence[Free], targets: Mapping[str, float],
            start: Mapping[str, float], log: EvaluationLog, store: Path, *, budget: int = 40,
            n_initial: int | None = None, workers: int | None = None, context: Mapping | None = None,
-           baseline: Mapping[str, float] | None = None, progress=None, seed: int = 0) -> Calibration:
+           baseline: Mapping[str, float] | None = None, progress=None, seed: int = 0,
+           method: str = "local") -> Calibration:
     """Search the free parameters (see the module docstring).
 
     Parameters
@@ -223,7 +227,7 @@ def search(evaluate: Callable[[dict], dict], free: Sequence[Free], targets: Mapp
     store : path
         Checkpoint of the sweep machinery (a rerun of the same calibration resumes from it).
     budget : int
-        Evaluations in all (initial design included), at least ``n_initial + 1``.
+        Evaluations in all (baseline and initial design included).
     n_initial : int, optional
         Points of the initial design besides the start (default ``max(4, 4 * len(free))``).
     workers : int, optional
@@ -232,12 +236,19 @@ def search(evaluate: Callable[[dict], dict], free: Sequence[Free], targets: Mapp
         A point evaluated once beside the start, for comparison (not searched), e.g. Table 1.
     progress : callable(str), optional
         Told a one-line state after every evaluation.
+    method : str
+        ``local``: the initial design, then bounded Nelder-Mead from its best point;
+        ``evolution``: differential evolution whose first population is the initial design,
+        every generation evaluated in parallel.
     """
+    if method not in METHODS:
+        raise ParameterError(f"--method {method!r}: one of {', '.join(METHODS)}")
     d = len(free)
     n_initial = max(4, 4 * d) if n_initial is None else int(n_initial)
-    if budget < n_initial + 1:
-        raise ParameterError(f"--budget {budget} is too small: the initial design alone takes {n_initial + 1} "
-                             "evaluations")
+    needed = n_initial + 1 + (baseline is not None)
+    if budget < needed:
+        raise ParameterError(f"--budget {budget} is too small: the start, the initial design (and Table 1) "
+                             f"take {needed} evaluations")
     result = Calibration(list(free), dict(targets))
     fixed = {k: v for k, v in start.items() if k not in {f.name for f in free}}
     say = progress or (lambda s: None)
@@ -261,46 +272,92 @@ def search(evaluate: Callable[[dict], dict], free: Sequence[Free], targets: Mapp
         return c
 
     def run(points, stage, n_workers):
-        res = sweep.run_sweep(evaluate, points, store, workers=n_workers, progress=None, context=context)
-        out = []
-        for p, r, e, w in zip(points, res.results, res.errors, res.wall_s):
-            out.append(book(p, r, e, w, stage))
-        return out
+        try:
+            res = sweep.run_sweep(evaluate, points, store, workers=n_workers, context=context,
+                                  progress=(lambda st: say(f"{stage}: {st}")) if len(points) > 1 else None)
+        except KeyboardInterrupt:
+            _book_finished(points, stage)
+            raise
+        return [book(p, r, e, w, stage) for p, r, e, w in zip(points, res.results, res.errors, res.wall_s)]
 
-    from scipy.optimize import minimize
+    def _book_finished(points, stage):
+        """The points of an interrupted batch that finished (they are in the sweep's store)."""
+        done = sweep.read_checkpoint(store, context)
+        for p in points:
+            rec = done.get(sweep.point_key(p))
+            if rec is not None:
+                book(p, rec["result"], rec["error"], rec["wall_s"], stage)
+
     from scipy.stats import qmc
 
     u_start = np.array([np.clip(f.coordinate(start[f.name]), 0.0, 1.0) for f in free])
-    design = [point_of(u_start)] + [point_of(u) for u in qmc.LatinHypercube(d, seed=seed).random(n_initial)]
+    design = np.vstack([u_start, qmc.LatinHypercube(d, seed=seed).random(n_initial)])
     try:
         if baseline is not None:
-            base_row_cost = run([dict(baseline)], "baseline", 1)
-            result.start = {**log.rows[-1], "cost": base_row_cost[0]}
-        costs = run(design, "design", workers)
-        if result.start is None:
-            result.start = log.rows[-len(design)]
-        u_best = [f.coordinate(result.best[f.name]) for f in free]
-        left = budget - len(log.rows)
-        if left > 0:
-            def objective(u):
-                if result.evaluations >= budget:
-                    raise _BudgetSpent
-                return run([point_of(u)], "local", 1)[0]
-
-            simplex = _initial_simplex(np.array(u_best), 0.1)
-            try:
-                opt = minimize(objective, u_best, method="Nelder-Mead", bounds=[(0.0, 1.0)] * d,
-                               options={"maxfev": left, "initial_simplex": simplex, "xatol": 1e-4, "fatol": 1e-8})
-                result.message = f"Nelder-Mead: {opt.message}"
-            except _BudgetSpent:
-                result.message = f"Nelder-Mead: the budget of {budget} evaluations is spent"
+            run([dict(baseline)], "baseline", 1)
+            result.start = log.rows[-1]
+        if method == "evolution":
+            _evolve(run, point_of, design, budget - len(log.rows), workers, seed, result)
         else:
-            result.message = "the budget ended with the initial design"
-        del costs
+            run([point_of(u) for u in design], "design", workers)
+            _local(run, point_of, free, budget, result)
+        if result.start is None:
+            result.start = next(r for r in log.rows if r["stage"] == "design")
     except KeyboardInterrupt:
         result.interrupted = True
         result.message = f"interrupted after {len(log.rows)} evaluations: the best so far is kept"
     return result
+
+
+#: The search methods of :func:`search`.
+METHODS = ("local", "evolution")
+
+
+def _local(run, point_of, free, budget: int, result: Calibration) -> None:
+    """Bounded Nelder-Mead from the best point so far, one evaluation at a time."""
+    from scipy.optimize import minimize
+
+    left = budget - result.evaluations
+    if left <= 0:
+        result.message = "the budget ended with the initial design"
+        return
+    u_best = np.array([f.coordinate(result.best[f.name]) for f in free])
+
+    def objective(u):
+        if result.evaluations >= budget:
+            raise _BudgetSpent
+        return run([point_of(u)], "local", 1)[0]
+
+    try:
+        opt = minimize(objective, u_best, method="Nelder-Mead", bounds=[(0.0, 1.0)] * len(free),
+                       options={"maxfev": left, "initial_simplex": _initial_simplex(u_best, 0.1),
+                                "xatol": 1e-4, "fatol": 1e-8})
+        result.message = f"Nelder-Mead: {opt.message}"
+    except _BudgetSpent:
+        result.message = f"Nelder-Mead: the budget of {budget} evaluations is spent"
+
+
+def _evolve(run, point_of, design: np.ndarray, left: int, workers, seed: int, result: Calibration) -> None:
+    """``scipy.optimize.differential_evolution`` started from ``design`` as its population,
+    each generation evaluated in parallel on the sweep machinery, for as many generations as
+    the budget ``left`` holds (no gradient polish: the figures jump between plateaus)."""
+    from scipy.optimize import differential_evolution
+
+    generations = left // len(design) - 1
+    if generations < 0:
+        raise ParameterError(f"--budget: differential evolution needs at least {len(design)} evaluations for its "
+                             f"population of {len(design)} (the start and --initial points)")
+    stage = ["design"]
+
+    def evaluate_population(_func, population):
+        costs = run([point_of(u) for u in population], stage[0], workers)
+        stage[0] = "evolution"
+        return costs
+
+    opt = differential_evolution(lambda u: math.nan, [(0.0, 1.0)] * design.shape[1], init=design,
+                                 maxiter=generations, polish=False, seed=seed, tol=0.0, updating="deferred",
+                                 workers=evaluate_population)
+    result.message = f"differential evolution, {generations} generations of {len(design)}: {opt.message}"
 
 
 class _BudgetSpent(Exception):

@@ -185,7 +185,7 @@ def prepare(args) -> dict:
     if args.recording:
         t, y, column = read_recording(args.recording, case.observed)
         measured = laser_figures(t, y, case.sweep)
-        asked = [k for k, v in targets.items() if v is None] or [k for k in LASER if k in measured]
+        asked = [k for k, v in targets.items() if v is None] or list(LASER[:2])   # Figs. 5/9's figures
         missing = [k for k in asked if k not in measured]
         if missing:
             raise ParameterError(f"--target {missing[0]}: the recording gives only {', '.join(measured)}")
@@ -226,7 +226,7 @@ def command(args) -> int:
     key = hashlib.sha1(json.dumps(context, sort_keys=True).encode()).hexdigest()[:12]
     store = out.parent / ".cache" / f"calibrate-{case.name}-{key}.jsonl"
     budget = args.budget or 40
-    n_init = args.initial if args.initial is not None else min(max(4, 4 * len(free)), budget - 1)
+    n_init = args.initial if args.initial is not None else min(max(4, 4 * len(free)), budget - 2)
     log = cal.EvaluationLog(out / "evaluations.csv", free, targets)
     table1 = job["exp"].parameters()   # the case's defaults, with the calibration's options
     baseline = {f.name: table1[f.name] for f in free}
@@ -236,7 +236,8 @@ def command(args) -> int:
     try:
         result = cal.search(functools.partial(evaluate, spec), free, targets, job["start"], log, store,
                             budget=budget, n_initial=n_init, workers=args.workers, context=context,
-                            baseline=baseline, progress=cal.progress_in_place(f"calibrate {case.name}"))
+                            baseline=baseline, progress=cal.progress_in_place(f"calibrate {case.name}"),
+                            method=args.method)
     finally:
         log.close()
     print(flush=True)
@@ -260,6 +261,9 @@ def write_outputs(out: Path, job: dict, result: cal.Calibration, log: cal.Evalua
     date = time.strftime("%Y-%m-%d")
     what = _targets_text(targets, job["recording"])
     params = setup.params.updated(result.values, source=f"calibrated to {what} by rig calibrate on {date}")
+    for name in job["fixed"]:   # the values the calibration held fixed say so
+        if params.parameter(name).source == "set by user":
+            params = _with_source(params, name, f"held fixed (--set) in the calibration to {what} on {date}")
     names = list(job["fixed"]) + [f.name for f in result.free if f.name not in job["fixed"]]
     table1 = exp.parameters()
     gives_up = [f"{k} {table1[k]:g} -> {params[k]:g} {params.parameter(k).unit}" for k in names
@@ -283,6 +287,15 @@ def write_outputs(out: Path, job: dict, result: cal.Calibration, log: cal.Evalua
     write_json(out / "calibration.json", summary)
     (out / "table.md").write_text(table_markdown(summary) + "\n", encoding="utf-8")
     log.to_parquet(out / "evaluations.parquet")
+
+
+def _with_source(params, name: str, source: str):
+    """``params`` with the source of ``name`` replaced (its value unchanged)."""
+    from dataclasses import replace
+
+    from models.parameters import ParameterSet
+    return ParameterSet(params.name, [replace(params.parameter(k), source=source) if k == name else
+                                      params.parameter(k) for k in params], params.note)
 
 
 def _changed_options(options):
@@ -326,7 +339,10 @@ def add_parser(sub) -> None:
     c.add_argument("--params", metavar="FILE", help="start from a parameter file or a named set")
     c.add_argument("--duration", type=float, help="simulated time per evaluation, s (default: the case's, or the "
                    "recording's)")
-    c.add_argument("--budget", type=int, help="evaluations in all (default 40)")
+    c.add_argument("--method", choices=cal.METHODS, default="local",
+                   help="local: initial design, then bounded Nelder-Mead (default); evolution: differential "
+                   "evolution from the design, each generation in parallel")
+    c.add_argument("--budget", type=int, help="evaluations in all, Table 1 included (default 40)")
     c.add_argument("--initial", type=int, help="points of the initial design (default 4 per free parameter)")
     c.add_argument("--workers", type=int, help="processes for the initial design (default: all cores)")
     c.add_argument("--note", help="what the set is for, written into the file")
