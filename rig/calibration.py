@@ -343,10 +343,7 @@ def _evolve(run, point_of, design: np.ndarray, left: int, workers, seed: int, re
     the budget ``left`` holds (no gradient polish: the figures jump between plateaus)."""
     from scipy.optimize import differential_evolution
 
-    generations = left // len(design) - 1
-    if generations < 0:
-        raise ParameterError(f"--budget: differential evolution needs at least {len(design)} evaluations for its "
-                             f"population of {len(design)} (the start and --initial points)")
+    generations = left // len(design) - 1   # >= 0: search() refuses a budget below the design
     stage = ["design"]
 
     def evaluate_population(_func, population):

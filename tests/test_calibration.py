@@ -3,6 +3,7 @@ the parameter file it writes and the named sets shipped."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,6 +13,8 @@ from rig import calibration as cal
 from rig import cli, experiments
 from rig.lab_stand import calibration as lab_cal
 from rig.study import RunRequest
+
+DOCS = Path(__file__).resolve().parents[1] / "docs" / "calibration"
 
 
 def _bowl(point):
@@ -106,7 +109,8 @@ def test_recovers_a_value_from_a_recording_made_by_the_rig(tmp_path, capsys):
     pf = read_parameter_file(out / "calibrated.toml")
     m_s, source = pf.values["m_s"]
     assert abs(m_s - true_m_s) / true_m_s < 0.03, m_s
-    assert source.startswith("calibrated to recording measured.csv (laser_dominant_hz=") and "by rig calibrate on" in source
+    assert source.startswith("calibrated to recording measured.csv (laser_dominant_hz=")
+    assert "by rig calibrate on" in source
     loaded = experiments.prepare(exp, {}, out / "calibrated.toml", None)
     assert loaded.params["m_s"] == m_s and loaded.options["frame"] == "rigid"
     assert len((out / "evaluations.csv").read_text().strip().splitlines()) == 1 + 9   # Table 1 included
@@ -122,6 +126,8 @@ def test_named_sets_load_and_say_what_they_were_fitted_to(capsys):
     named = named_parameter_files()
     assert {"calibrated-figs579", "calibrated-eigenfrequencies"} <= set(named)
     for name in ("calibrated-figs579", "calibrated-eigenfrequencies"):
+        made = DOCS / name / "calibrated.toml"   # what the documented command wrote, shipped unchanged
+        assert named[name].read_text() == made.read_text()
         pf = read_parameter_file(name)
         assert "calibrated to" in pf.note and pf.experiment
         calibrated = [k for k, (v, s) in pf.values.items() if s.startswith("calibrated to")]

@@ -279,7 +279,8 @@ def write_outputs(out: Path, job: dict, result: cal.Calibration, log: cal.Evalua
                          full_note)
     summary = {"case": case.name, "date": date, "note": full_note, "duration_s": job["spec"]["duration"],
                "options": setup.options.changed(), "recording": job["recording"],
-               "targets": targets, "fixed": {k: params[k] for k in job["fixed"]},
+               "targets": targets, "fixed": {k: {"value": params[k], "table1": table1[k], "unit":
+                                                 params.parameter(k).unit} for k in job["fixed"]},
                "free": [{"name": f.name, "unit": f.unit, "low": f.low, "high": f.high, "table1": table1[f.name],
                          "start": job["start"][f.name], "calibrated": result.values[f.name]} for f in result.free],
                "table1": result.start, "calibrated": result.best, "evaluations": result.evaluations,
@@ -312,13 +313,13 @@ def table_markdown(summary: dict) -> str:
     rows = ["| target | value | Table 1 | calibrated | residual |", "| --- | --- | --- | --- | --- |"]
     for k, v in summary["targets"].items():
         rows.append(f"| `{k}` | {v:.4g} | {_fmt(base.get(k))} | {_fmt(best.get(k))} | "
-                    f"{100 * best['residual_' + k]:+.2f} % |")
+                    f"{100 * best['residual_' + k]:+.3g} % |")
     rows += ["", "| parameter | Table 1 | calibrated | searched in |", "| --- | --- | --- | --- |"]
     for f in summary["free"]:
         rows.append(f"| `{f['name']}` | {f['table1']:.4g} {f['unit']} | {f['calibrated']:.5g} {f['unit']} | "
                     f"[{f['low']:.4g}, {f['high']:.4g}] |")
     for k, v in summary["fixed"].items():
-        rows.append(f"| `{k}` (fixed, --set) | | {v:.5g} | |")
+        rows.append(f"| `{k}` (held fixed, --set) | {v['table1']:.4g} {v['unit']} | {v['value']:.5g} {v['unit']} | |")
     return "\n".join(rows)
 
 
