@@ -74,6 +74,7 @@ def test_ctrl_c_keeps_the_best_so_far(tmp_path):
     (["--target", "block_dominant_hz=4", "--free", "omega_un"], "omega_un"),      # 0: bounds needed
     (["--target", "block_dominant_hz=4"], "--free"),
     (["--target", "block_dominant_hz", "--free", "m_s"], "block_dominant_hz"),    # no value, no recording
+    (["--target", "block_dominant_hz=4", "--free", "m_s", "--budget", "2"], "--budget 2"),
     (["--target", "laser_dominant_hz", "--free", "m_s", "--recording", "nofile.csv"], "nofile.csv"),
 ])
 def test_bad_input_exits_2_naming_it(tmp_path, capsys, argv, named):

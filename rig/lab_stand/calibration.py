@@ -26,6 +26,7 @@ import functools
 import hashlib
 import json
 import math
+import sys
 import time
 from pathlib import Path
 
@@ -198,8 +199,11 @@ def prepare(args) -> dict:
         raise ParameterError(f"--target {bare[0]}: give a value (NAME=VALUE) or a --recording to take it from")
     if not targets:
         raise ParameterError("name at least one target: --target NAME=VALUE (see docs/calibration.md)")
-    if args.budget is not None and args.budget < 2:
-        raise ParameterError(f"--budget {args.budget}: at least 2 evaluations")
+    budget = 40 if args.budget is None else args.budget
+    n_init = args.initial if args.initial is not None else min(max(4, 4 * len(free)), budget - 2)
+    if n_init < 1 or budget < n_init + 2:
+        raise ParameterError(f"--budget {budget} --initial {n_init}: the budget must hold Table 1, the start and "
+                             "at least one design point (budget >= initial + 2, initial >= 1)")
     if args.workers is not None and args.workers < 1:
         raise ParameterError(f"--workers {args.workers}: at least 1")
     duration = float(duration or case.default_duration)
@@ -207,7 +211,8 @@ def prepare(args) -> dict:
             "simulate": not set(targets) <= set(STATIC)}
     start = {**setup.params.differences(exp.parameters()), **{f.name: setup.params[f.name] for f in free}}
     return {"case": case, "exp": exp, "setup": setup, "free": free, "targets": targets, "spec": spec,
-            "start": start, "recording": recording, "fixed": sorted(set(start) - {f.name for f in free})}
+            "start": start, "recording": recording, "budget": budget, "n_init": n_init,
+            "fixed": sorted(set(start) - {f.name for f in free})}
 
 
 def _targets_text(targets: dict, recording) -> str:
@@ -225,8 +230,7 @@ def command(args) -> int:
     context = {"spec": spec, "targets": targets}
     key = hashlib.sha1(json.dumps(context, sort_keys=True).encode()).hexdigest()[:12]
     store = out.parent / ".cache" / f"calibrate-{case.name}-{key}.jsonl"
-    budget = args.budget or 40
-    n_init = args.initial if args.initial is not None else min(max(4, 4 * len(free)), budget - 2)
+    budget, n_init = job["budget"], job["n_init"]
     log = cal.EvaluationLog(out / "evaluations.csv", free, targets)
     table1 = job["exp"].parameters()   # the case's defaults, with the calibration's options
     baseline = {f.name: table1[f.name] for f in free}
@@ -242,7 +246,7 @@ def command(args) -> int:
         log.close()
     print(flush=True)
     if not result.best:
-        print("error: no evaluation finished; nothing to write")
+        print("error: no evaluation finished; nothing to write", file=sys.stderr)
         return 130 if result.interrupted else 3
     write_outputs(out, job, result, log, args.note or "")
     best = result.best
