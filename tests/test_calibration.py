@@ -137,3 +137,12 @@ def test_named_sets_load_and_say_what_they_were_fitted_to(capsys):
         assert all(setup.params[k] == pf.values[k][0] for k in pf.values)
         assert cli.main(["show", "case3", "--params", name]) == 0
         assert pf.note in capsys.readouterr().out
+
+
+def test_the_tables_of_docs_calibration_are_those_the_outputs_give():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("tables", DOCS.parents[1] / "scenarios" / "calibration_tables.py")
+    tables = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tables)
+    text = tables.DOC.read_text()
+    assert text.count("<!-- table: ") == 2 and tables.rewritten(text) == text
