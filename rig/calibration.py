@@ -225,7 +225,7 @@ def search(evaluate: Callable[[dict], dict], free: Sequence[Free], targets: Mapp
         The values the search starts from (fixed settings and the free parameters' values).
     log : EvaluationLog
     store : path
-        Checkpoint of the sweep machinery (a rerun of the same calibration resumes from it).
+        The store of the sweep machinery (a rerun of the same calibration resumes from it).
     budget : int
         Evaluations in all (baseline and initial design included).
     n_initial : int, optional
@@ -272,21 +272,16 @@ def search(evaluate: Callable[[dict], dict], free: Sequence[Free], targets: Mapp
         return c
 
     def run(points, stage, n_workers):
-        try:
-            res = sweep.run_sweep(evaluate, points, store, workers=n_workers, context=context,
-                                  progress=(lambda st: say(f"{stage}: {st}")) if len(points) > 1 else None)
-        except KeyboardInterrupt:
-            _book_finished(points, stage)
-            raise
-        return [book(p, r, e, w, stage) for p, r, e, w in zip(points, res.results, res.errors, res.wall_s)]
-
-    def _book_finished(points, stage):
-        """The points of an interrupted batch that finished (they are in the sweep's store)."""
-        done = sweep.read_checkpoint(store, context)
-        for p in points:
-            rec = done.get(sweep.point_key(p))
-            if rec is not None:
-                book(p, rec["result"], rec["error"], rec["wall_s"], stage)
+        # in chunks of two points per worker, booked as each chunk ends: Ctrl-C loses at most the
+        # chunk in flight from the log (its finished points stay in the store for a rerun)
+        chunk = 2 * (n_workers or sweep.default_workers())
+        costs = []
+        for i in range(0, len(points), chunk):
+            part = points[i:i + chunk]
+            res = sweep.run_sweep(evaluate, part, store, workers=n_workers, context=context,
+                                  progress=(lambda st: say(f"{stage}: {st}")) if len(part) > 1 else None)
+            costs += [book(p, r, e, w, stage) for p, r, e, w in zip(part, res.results, res.errors, res.wall_s)]
+        return costs
 
     from scipy.stats import qmc
 

@@ -14,10 +14,10 @@ Examples
 ``rig run case4 --viewer serve``               the web viewer on 127.0.0.1 for a browser
 ``rig view runs/case4/latest``                 a finished run in a viewer (web where no display)
 ``rig compare runs/case1/latest runs/case2/latest``  the runs side by side, named by what differs
-``rig calibrate case3 --target block_dominant_hz=4 --free m_s``  identify parameters
-                                               (docs/calibration.md)
 ``rig fit data.csv --columns v,F``             fit Fc, Fs, vs, sigma2 of the LuGre steady
                                                curve (eq. 5) to measured points
+``rig calibrate case3 --target block_dominant_hz=4 --free m_s``  identify parameters
+                                               (docs/calibration.md)
 """
 from __future__ import annotations
 
@@ -230,13 +230,14 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--out", help="output folder (default: a new folder under runs/compare/)")
     _add_viewer(c)
     c.set_defaults(func=_cmd_compare)
+    from rig.lab_stand import calibration  # `rig calibrate`: its own module
+
+    calibration.add_parser(sub)
     f = sub.add_parser("fit", help="fit the LuGre steady curve eq. (5) to friction-velocity points")
     f.add_argument("file", help="CSV with a header row: velocity (m/s) and friction columns")
     f.add_argument("--columns", help="VELOCITY,FRICTION column names (default: found by name)")
     f.add_argument("--out", help="output folder (default: runs/fit-<file name>)")
     f.set_defaults(func=_cmd_fit)
-    from rig.lab_stand import calibration
-    calibration.add_parser(sub)
     return p
 
 

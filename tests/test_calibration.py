@@ -61,7 +61,7 @@ def test_differential_evolution_spends_the_budget_by_generations(tmp_path):
 def test_ctrl_c_keeps_the_best_so_far(tmp_path):
     _CALLS["n"] = 0
     result, log = _search(tmp_path, _interrupted_after_three)
-    assert result.interrupted and len(log.rows) == 3
+    assert result.interrupted and len(log.rows) == 2   # chunks of 2 points: the one in flight is not booked
     assert result.best["cost"] == min(r["cost"] for r in log.rows)
 
 

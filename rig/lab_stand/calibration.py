@@ -229,7 +229,7 @@ def command(args) -> int:
         raise ParameterError(f"--out {out}: holds a calibration already; name another folder")
     context = {"spec": spec, "targets": targets}
     key = hashlib.sha1(json.dumps(context, sort_keys=True).encode()).hexdigest()[:12]
-    store = out.parent / ".cache" / f"calibrate-{case.name}-{key}.jsonl"
+    store = out.parent / ".cache" / f"calibrate-{case.name}-{key}"
     budget, n_init = job["budget"], job["n_init"]
     log = cal.EvaluationLog(out / "evaluations.csv", free, targets)
     table1 = job["exp"].parameters()   # the case's defaults, with the calibration's options
