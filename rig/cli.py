@@ -17,6 +17,8 @@ Examples
 ``rig sweep case4 --param k1=83:88:0.5``       case 4 at each k1, on Dask; resumable
 ``rig fit data.csv --columns v,F``             fit Fc, Fs, vs, sigma2 of the LuGre steady
                                                curve (eq. 5) to measured points
+``rig calibrate case3 --target block_dominant_hz=4 --free m_s``  identify parameters
+                                               (docs/calibration.md)
 """
 from __future__ import annotations
 
@@ -50,6 +52,10 @@ def _cmd_show(args) -> int:
     print(setup.params.to_table())
     if setup.params.note:
         print(f"\n{setup.params.note}")
+    if args.params:
+        from models.parameter_files import read_parameter_file
+        note = read_parameter_file(args.params).note
+        print(f"\nfrom {args.params}: {note}" if note else f"\nfrom {args.params}")
     if len(setup.options):
         print("\noptions:")
         rows = [(r["name"], r["value"], ", ".join(r["choices"]), r["description"])
@@ -225,6 +231,9 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--out", help="output folder (default: a new folder under runs/compare/)")
     _add_viewer(c)
     c.set_defaults(func=_cmd_compare)
+    from rig.lab_stand import calibration  # `rig calibrate`: its own module
+
+    calibration.add_parser(sub)
     f = sub.add_parser("fit", help="fit the LuGre steady curve eq. (5) to friction-velocity points")
     f.add_argument("file", help="CSV with a header row: velocity (m/s) and friction columns")
     f.add_argument("--columns", help="VELOCITY,FRICTION column names (default: found by name)")
