@@ -16,6 +16,7 @@ Examples
 ``rig compare runs/case1/latest runs/case2/latest``  the runs side by side, named by what differs
 ``rig fit data.csv --columns v,F``             fit Fc, Fs, vs, sigma2 of the LuGre steady
                                                curve (eq. 5) to measured points
+``rig report [--quick] [--check]``             rerun the findings' studies, rewrite their numbers
 """
 from __future__ import annotations
 
@@ -170,6 +171,12 @@ def _cmd_fit(args) -> int:
     return 0
 
 
+def _cmd_report(args) -> int:
+    from rig import findings
+
+    return findings.main(args.only, args.quick, args.check, args.out, progress=experiments.progress_to_stderr)
+
+
 def _add_settings(p: argparse.ArgumentParser) -> None:
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="change a parameter or option, named as in the paper (repeatable)")
@@ -229,6 +236,14 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--columns", help="VELOCITY,FRICTION column names (default: found by name)")
     f.add_argument("--out", help="output folder (default: runs/fit-<file name>)")
     f.set_defaults(func=_cmd_fit)
+    rp = sub.add_parser("report", help="rerun the studies behind docs/findings_*.md and rewrite their numbers")
+    rp.add_argument("--quick", action="store_true", help="the quick runs, written to docs/findings/quick/")
+    rp.add_argument("--check", action="store_true", help="write nothing; exit 1 if a stored number is stale")
+    rp.add_argument("--only", action="append", metavar="PAGE", help="only this page (repeatable): "
+                    "lab_stand, stern_bearing, lugre, bifurcation")
+    rp.add_argument("--out", default="runs/report", help="where the runs go, reused by the same code "
+                    "(default: runs/report)")
+    rp.set_defaults(func=_cmd_report)
     return p
 
 
