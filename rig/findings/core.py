@@ -30,6 +30,7 @@ from rig.study import RunRequest
 
 ROOT = Path(__file__).resolve().parents[2]
 MARKER = re.compile(r"<!-- report: (?P<spec>.+?) -->(?P<body>.*?)<!-- /report -->", re.DOTALL)
+EXPONENT = re.compile(r"e([-+])0*(\d)")
 NUMBER = re.compile(r"[-+−]?\d+(?:[.,]\d+)*(?:[eE][-+]?\d+)?")
 #: The region that says which command and commit made a page's numbers (not compared by --check).
 STAMP = "stamp"
@@ -157,7 +158,8 @@ def render(spec: str, page: Page, results: Results, stamp: str) -> str:
         value = eval(expr, names, {k: Figures(v) for k, v in results.items()})  # noqa: S307 -- the expressions are the repository's own docs
     except (AttributeError, NameError, KeyError, TypeError, SyntaxError, ZeroDivisionError) as e:
         raise ValueError(f"{page.path}: region {spec!r}: {e}") from None
-    return format(value, fmt.strip()) if fmt else str(value)
+    text = format(value, fmt.strip()) if fmt else str(value)
+    return EXPONENT.sub(lambda m: f"e{m[1].replace('+', '')}{m[2]}", text)   # 7e-06 -> 7e-6, 1e+06 -> 1e6
 
 
 def fill(text: str, page: Page, results: Results, stamp: str) -> str:

@@ -85,6 +85,11 @@ def peak_mm_s(case) -> float:
     return 1e3 * case.stick_threshold_m_s
 
 
+def plural(n: int, word: str) -> str:
+    """``one plateau``, ``2 plateaus``."""
+    return f"one {word}" if n == 1 else f"{n} {word}s"
+
+
 def plateaus(case) -> str:
     """The sweep's frequency plateaus with their spans, e.g. ``2.46 Hz (0.5–9.5 s)``."""
     return ", ".join(f"{f:.2f} Hz ({a:g}–{b:g} s)" for f, (a, b) in zip(case.sweep_plateaus_hz,
@@ -98,7 +103,7 @@ def mechanism(line100, start: str) -> Figures:
 
 FUNCTIONS = {f.__name__: f for f in (pct, belt_mm_s, imbalance_n, weight_n, free_mass_um, mode_hz,
                                      damping_ratio, bar, gravity_term_n, peak_mm_s, mechanism,
-                                     plateaus)}
+                                     plateaus, plural)}
 
 
 # --- the tables ---------------------------------------------------------------------------------

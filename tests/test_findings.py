@@ -1,0 +1,89 @@
+"""``rig report``: the findings pages' generated numbers agree with the code (the quick form, as
+CI runs it), a stale number fails the check, and the regions are what the pages say."""
+import shutil
+
+import pytest
+
+from models.parameters import ParameterError
+from rig import cli, findings
+from rig.findings import core
+
+
+@pytest.fixture(scope="module")
+def memo():
+    """The quick runs of every page, made once for the module (about 20 s of CPU)."""
+    return {}
+
+
+def _copy(root, page):
+    for rel in (page.path, page.quick_path):
+        (root / rel).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy(core.ROOT / rel, root / rel)
+
+
+def test_the_quick_report_agrees_with_the_code(memo, tmp_path, capsys):
+    # what CI runs: `rig report --quick --check` (through main, the command's function)
+    assert findings.main(None, True, True, str(tmp_path), None, memo=memo) == 0, capsys.readouterr().err
+    assert "agree with the code" in capsys.readouterr().out
+
+
+def test_a_stale_number_fails_the_check(memo, tmp_path, capsys):
+    page = findings.PAGES["lab_stand"]
+    _copy(tmp_path, page)
+    quick = tmp_path / page.quick_path
+    text = quick.read_text()
+    spec = "c3.block_dominant_hz :.2f"
+    value = core.regions(text)[[s for s, _ in core.regions(text)].index(spec)][1]
+    stale = f"{float(value) + 0.05:.2f}"    # five units of the last digit shown
+    quick.write_text(text.replace(f"<!-- report: {spec} -->{value}<", f"<!-- report: {spec} -->{stale}<"))
+    assert findings.main(["lab_stand"], True, True, str(tmp_path), None, root=tmp_path, memo=memo) == 1
+    err = capsys.readouterr().err
+    assert spec in err and stale in err and value in err
+    # writing regenerates it, and then the check passes
+    assert findings.main(["lab_stand"], True, False, str(tmp_path), None, root=tmp_path, memo=memo) == 0
+    assert quick.read_text() == text
+    assert findings.main(["lab_stand"], True, True, str(tmp_path), None, root=tmp_path, memo=memo) == 0
+
+
+def test_a_changed_table_row_fails_and_a_rounding_does_not():
+    old = "\n| a | 3.142 | 2.30 / 1e-05 |\n"
+    assert core._numbers_close(old, "\n| a | 3.143 | 2.29 / 1.1e-05 |\n")       # one unit of the last digit
+    assert not core._numbers_close(old, "\n| a | 3.145 | 2.30 / 1e-05 |\n")
+    assert not core._numbers_close(old, "\n| a | 3.142 | 2.30 / 1e-04 |\n")
+    assert not core._numbers_close(old, "\n| b | 3.142 | 2.30 / 1e-05 |\n")      # the text, too
+    stored = f"<!-- report: t -->{old}<!-- /report --> <!-- report: stamp -->commit a<!-- /report -->"
+    fresh = stored.replace("3.142", "3.2").replace("commit a", "commit b")
+    (line,) = core.differences(stored, fresh)
+    assert "region 't'" in line and "3.142" in line and "3.2" in line          # the stamp is not compared
+
+
+def test_regions_render_tables_expressions_and_refuse_what_they_cannot():
+    page = core.Page("p", "docs/p.md", (), {"t": lambda r: f"| x |\n| --- |\n| {r['s']['f']:.1f} |"},
+                     {"twice": lambda v: 2 * v})
+    res = core.Results(s={"f": 1.25, "sub": {"g": 3.0}, "parameters": {"k": 4.0}})
+    text = ("<!-- report: t -->old<!-- /report --> and <!-- report: twice(s.sub.g) + s.parameters.k :.1f -->"
+            "9<!-- /report -->")
+    filled = core.fill(text, page, res, "")
+    assert filled == ("<!-- report: t -->\n| x |\n| --- |\n| 1.2 |\n<!-- /report --> and "
+                      "<!-- report: twice(s.sub.g) + s.parameters.k :.1f -->10.0<!-- /report -->")
+    with pytest.raises(ValueError, match="region 's.missing'.*no figure 'missing'"):
+        core.fill("<!-- report: s.missing -->1<!-- /report -->", page, res, "")
+    with pytest.raises(ValueError, match=r"region .__import__\('os'\).*not defined"):
+        core.fill("<!-- report: __import__('os') -->1<!-- /report -->", page, res, "")
+    assert core.unplaced_tables("no regions", page) == ["t"]
+
+
+def test_runs_are_reused_only_by_the_same_code_and_settings():
+    s = core.Study("a", "case3", {"k1": 400.0})
+    key = core.run_key(s, False, "code1")
+    assert key == core.run_key(core.Study("b", "case3", {"k1": 400.0}), False, "code1")
+    assert len({key, core.run_key(s, False, "code2"), core.run_key(s, True, "code1"),
+                core.run_key(core.Study("a", "case3", {"k1": 401.0}), False, "code1"),
+                core.run_key(core.Study("a", "case3", {"k1": 400.0}, duration=5.0), False, "code1")}) == 5
+
+
+def test_an_unknown_page_is_refused(capsys):
+    assert cli.main(["report", "--only", "lab-stand", "--check"]) == 2
+    assert "lab_stand" in capsys.readouterr().err
+    with pytest.raises(ParameterError, match="unknown findings page"):
+        findings.select(["nope"])
