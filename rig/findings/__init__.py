@@ -70,7 +70,7 @@ def report(pages: list[Page], quick: bool = False, check: bool = False, out: str
         missing = core.unplaced_tables(text, page)
         if missing:
             raise ParameterError(f"{page.path} does not place the tables {', '.join(missing)}")
-        if not core.regions(text):
+        if not core.regions(text) or (quick and not page.quick):
             continue
         fresh = core.fill(text, page, results(page, quick, Path(out), progress, memo), core.stamp_line(command))
         target = root / (page.quick_path if quick else page.path)

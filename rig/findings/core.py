@@ -50,13 +50,16 @@ class Study:
 @dataclass(frozen=True)
 class Page:
     """A findings page: its file (relative to the repository), its studies, its tables (name ->
-    function of the results giving markdown) and the functions its inline expressions may call."""
+    function of the results giving markdown) and the functions its inline expressions may call.
+    ``quick = False``: a page whose quick runs would cost too much for the default tests; it is
+    regenerated and checked at full resolution only (``rig report [--check]``)."""
 
     name: str
     path: str
     studies: tuple[Study, ...]
     tables: Mapping[str, Callable[[Results], str]]
     functions: Mapping[str, Callable] = field(default_factory=dict)
+    quick: bool = True
 
     @property
     def quick_path(self) -> str:
@@ -75,7 +78,11 @@ class Results(dict):
 
 
 class Figures(dict):
-    """A study's figures, read as attributes (nested mappings too)."""
+    """A study's figures, read as attributes or items (nested mappings too: ``a.b["c-d"].e``)."""
+
+    def __getitem__(self, name):
+        v = dict.__getitem__(self, name)
+        return Figures(v) if isinstance(v, dict) else v
 
     def __getattr__(self, name):
         if name not in self:
