@@ -174,7 +174,12 @@ def _cmd_fit(args) -> int:
 def _cmd_report(args) -> int:
     from rig import findings
 
-    return findings.main(args.only, args.quick, args.check, args.out, progress=experiments.progress_to_stderr)
+    try:
+        return findings.main(args.only, args.quick, args.check, args.out, progress=experiments.progress_to_stderr)
+    except KeyboardInterrupt:
+        print(f"\ninterrupted; the finished runs are kept in {args.out}/ and reused by the next `rig report`",
+              file=sys.stderr)
+        return 130
 
 
 def _add_settings(p: argparse.ArgumentParser) -> None:
