@@ -19,6 +19,7 @@ Examples
                                                curve (eq. 5) to measured points
 ``rig calibrate case3 --target block_dominant_hz=4 --free m_s``  identify parameters
                                                (docs/calibration.md)
+``rig report [--quick] [--check]``             rerun the findings' studies, rewrite their numbers
 """
 from __future__ import annotations
 
@@ -177,6 +178,17 @@ def _cmd_fit(args) -> int:
     return 0
 
 
+def _cmd_report(args) -> int:
+    from rig import findings
+
+    try:
+        return findings.main(args.only, args.quick, args.check, args.out, progress=experiments.progress_to_stderr)
+    except KeyboardInterrupt:
+        print(f"\ninterrupted; the finished runs are kept in {args.out}/ and reused by the next `rig report`",
+              file=sys.stderr)
+        return 130
+
+
 def _add_settings(p: argparse.ArgumentParser) -> None:
     p.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="change a parameter or option, named as in the paper (repeatable)")
@@ -242,6 +254,14 @@ def build_parser() -> argparse.ArgumentParser:
     from rig import sweep_cli  # `rig sweep`: its own module
 
     sweep_cli.add_parser(sub)
+    rp = sub.add_parser("report", help="rerun the studies behind docs/findings_*.md and rewrite their numbers")
+    rp.add_argument("--quick", action="store_true", help="the quick runs, written to docs/findings/quick/")
+    rp.add_argument("--check", action="store_true", help="write nothing; exit 1 if a stored number is stale")
+    rp.add_argument("--only", action="append", metavar="PAGE", help="only this page (repeatable): "
+                    "lab_stand, stern_bearing, lugre, bifurcation")
+    rp.add_argument("--out", default="runs/report", help="where the runs go, reused by the same code "
+                    "(default: runs/report)")
+    rp.set_defaults(func=_cmd_report)
     return p
 
 
