@@ -44,6 +44,14 @@ from scipy.integrate import solve_ivp
 from models.angle_bar import TABLE1_J, angle_bar_inertia, mass_for_inertia
 from models.drive_programs import Constant, LinearSweep, belt_speed_from_pulley
 from models.friction import mu_eq9
+from models.lab_stand_equations import (  # noqa: F401  (re-exported: the laws of the stand)
+    RATE_CONSTANTS,
+    imbalance_force_law,
+    lambda_r,
+    motor_torque_law,
+    normal_force_law,
+    reduced_rates,
+)
 from models.numerics import NUMPY, SCALAR
 from models.options import Option, Options
 from models.parameters import Parameter, ParameterError, ParameterSet
@@ -241,7 +249,7 @@ class BaseContact:
         """Normal force N (N) of the base on the block at its vertical displacement ``y_b``
         (m, < 0 pressing into the base) and velocity ``y_b_t`` (m/s): a unilateral
         spring-damper, the base pushes and never pulls."""
-        return xp.maximum(-self.k_by * y_b - self.c_by * y_b_t, 0.0)
+        return normal_force_law(self.k_by, self.c_by, y_b, y_b_t, xp)
 
     def friction_force(self, v_rel, normal, xp=NUMPY):
         """Friction force (N) on the block, ``mu_eq9(V_rel) N``, at the sliding velocity
@@ -275,18 +283,17 @@ class Motors:
     def imbalance_force(self, theta, w, xp=NUMPY) -> tuple:
         """(x, y) force (N) of the rotor's imbalance on the block at rotor angle ``theta``
         (rad) and speed ``w`` (rad/s): m_u r_un w^2 (cos theta, sin theta), y upward."""
-        f = self.unbalance * w * w
-        return f * xp.cos(theta), f * xp.sin(theta)
+        return imbalance_force_law(self.unbalance, theta, w, xp)
 
     def exciter_torque(self, w_ref, w):
         """Torque (N m) of the exciter's motors driving the rotor toward ``w_ref`` (rad/s)."""
-        return self.d_un * (w_ref - w)
+        return motor_torque_law(self.d_un, w_ref, w)
 
     def drive_torque(self, w_ref, w):
         """Net torque (N m) of the belt drive on the pulley, friction aside, eq. (1):
         T_e - b w - T_l with the motor law T_e = d_m (w_ref - w) + b w_ref + T_l, that is
         (d_m + b) (w_ref - w); ``w_ref``, ``w`` in rad/s."""
-        return self.d_drive * (w_ref - w)
+        return motor_torque_law(self.d_drive, w_ref, w)
 
 
 # --- derived quantities ---------------------------------------------------------------------
@@ -359,12 +366,6 @@ def frame_rest_y(p) -> float:
 def pendulum_inertia(p) -> float:
     """J about the pivot (kg m^2) by the paper's formula of sec. 2.2 from a, b, m_a."""
     return angle_bar_inertia(p["a"], p["b"], p["m_a"]).J
-
-
-def lambda_r(y1, l: float, r: float):
-    """Eq. (7c): non-dimensional gravity factor of the pendulum (-), y1 in m."""
-    u = y1 / r
-    return math.sqrt(2.0) / 2.0 * l / r * (1.0 + u - u**2 / 2.0 - u**3 / 6.0)
 
 
 def check_pendulum(p) -> None:
@@ -444,9 +445,26 @@ READING = Option("reading", ("project", "literal"), "project",
                  "(rigid base, M g lambda_r in (7b), N = M g + m_a g lambda_r - k3 (y1 + x1^2/2r) - c2 y1' + F_uy)")
 
 
+def rate_constants(p, options: Options | None = None, reading: str = "project") -> tuple:
+    """The constants of the reduced equations for the parameters ``p``, the option
+    ``model`` and the ``reading`` (:data:`READING`), in the order :data:`RATE_CONSTANTS`."""
+    options = lab_stand_options() if options is None else options
+    literal = READING.check(reading, "the reference") == "literal"
+    M, attached = p["m"] + p["m_s"], p["m_a"] > 0.0
+    contact, motors = BaseContact.of(p), Motors.of(p)
+    values = {"M": M, "J": pendulum_inertia(p), "l": angle_bar_inertia(p["a"], p["b"], p["m_a"]).l if attached
+              else 0.0, "weight_torque": (M if literal else p["m_a"]) * p["g"],   # times lambda_r, in (7b)
+              "m_a_g": p["m_a"] * p["g"], "unbalance": motors.unbalance, "d_un": motors.d_un,
+              "d_drive": motors.d_drive, "attached": float(attached), "literal": float(literal),
+              "full": float(options["model"] == "full"), **{k: getattr(contact, k) for k in
+                                                           ("k_by", "c_by", "mu0", "alpha", "beta", "gamma")}}
+    return tuple(float(values[k] if k in values else p[k]) for k in RATE_CONSTANTS)
+
+
 def reference_rhs(p, options: Options | None = None, programs: Programs | None = None,
                   reading: str = "project"):
-    """Right-hand side f(t, s) of the reduced equations, state order :data:`STATE`.
+    """Right-hand side f(t, s) of the reduced equations (:func:`reduced_rates`), state order
+    :data:`STATE`.
 
     Positions x1, y1 (pendulum arc at radius r), y_b (block vertical), th_u (rotor angle),
     phi_p (pulley angle); then their velocities. ``options`` (default
@@ -461,47 +479,12 @@ def reference_rhs(p, options: Options | None = None, programs: Programs | None =
       lambda_r`` in (7b) with M = m + m_s, and the normal force of (8), ``M g + m_a g
       lambda_r - k3 (y1 + x1^2/2r) - c2 y1' + F_uy``, as it stands (not clipped at 0).
     """
-    options = lab_stand_options() if options is None else options
-    literal = READING.check(reading, "the reference") == "literal"
+    c = rate_constants(p, options, reading)
     programs = default_programs(p, options) if programs is None else programs
-    M = p["m"] + p["m_s"]
-    J = pendulum_inertia(p)
-    attached = p["m_a"] > 0.0
-    l = angle_bar_inertia(p["a"], p["b"], p["m_a"]).l if attached else 0.0
-    r, k1, k2, k3, c1, c2 = p["r"], p["k1"], p["k2"], p["k3"], p["c1"], p["c2"]
-    contact, motors, g = BaseContact.of(p), Motors.of(p), p["g"]
-    full = options["model"] == "full"
-    r_bp = p["r_bp"]
     belt, rotor = programs.belt, programs.rotor
-    weight_torque = (M if literal else p["m_a"]) * g     # times lambda_r, in (7b)
 
     def rhs(t, s):
-        x1, y1, yb, th, _phi, x1t, y1t, ybt, wu, wp = s
-        vb = r_bp * wp if full else belt(t, SCALAR)
-        s3 = y1 - yb + x1 * x1 / (2.0 * r)
-        s3t = y1t - ybt + x1 * x1t / r
-        fux, fuy = motors.imbalance_force(th, wu, SCALAR)
-        lam = lambda_r(y1, l, r) if attached else 0.0
-        if literal:   # (7a), (7b), (8) as printed: rigid base, c2 on y1' only
-            T3, T3_pend = k3 * s3, k3 * s3 + c2 * y1t
-            N = M * g + p["m_a"] * g * lam - k3 * s3 - c2 * y1t + fuy
-        else:
-            T3 = T3_pend = k3 * s3 + c2 * s3t                # tension of k3 (pulls the block up)
-            N = contact.normal_force(yb, ybt, SCALAR)
-        z1, z1t = x1 + y1, x1t + y1t
-        F = contact.friction_force(x1t - vb, N, SCALAR)
-        x1tt = (-k1 * x1 - k2 * z1 - c1 * z1t - T3 * x1 / r - F + fux) / M
-        if attached:
-            y1tt = (-k2 * z1 - c1 * z1t - T3_pend - weight_torque * lam - p["Q"] / r) * r * r / J
-        else:
-            y1tt = 0.0
-        ybtt = 0.0 if literal else (N - M * g + T3 + fuy) / M
-        wut = motors.exciter_torque(rotor(t, SCALAR), wu) / p["J_u"]
-        if full:   # F < 0 drags the belt back
-            wpt = (motors.drive_torque(belt(t, SCALAR) / r_bp, wp) + r_bp * F) / p["J_m"]
-        else:
-            wpt = 0.0  # unused: the pulley follows the program
-        return [x1t, y1t, ybt, wu, vb / r_bp, x1tt, y1tt, ybtt, wut, wpt]
+        return list(reduced_rates(c, s, belt(t, SCALAR), rotor(t, SCALAR)))
 
     return rhs
 

@@ -31,6 +31,7 @@ import numpy as np
 
 from models import lab_stand as ls
 from models.drive_programs import belt_speed_from_pulley
+from models.options import Option, Options
 from models.parameters import Parameter, ParameterError, ParameterSet
 from rig.signals import distinct_count, longest_run, map_multiplier, poincare_section, repeat_lag
 from rig.study import Experiment, RunRequest, StudyResult, check_duration
@@ -80,6 +81,20 @@ def fig4_parameters() -> ParameterSet:
     return ParameterSet("MachineDrivenChain_Fig4", params, note=table1.note)
 
 
+#: The engine that integrates the points (option ``engine``).
+ENGINE = Option("engine", ("exudyn", "batched"), "exudyn",
+                "exudyn: every (model, k1) one run of the Exudyn stand; batched: the reduced equations of "
+                "models.lab_stand for chunks of k1 in one compiled loop (numba), checked against the rig on "
+                "sampled points (rig.lab_stand.batched)")
+STAND_OPTIONS = ("noise", "belt", "frame")   # the stand's options the study passes on (its model is swept)
+
+
+def study_options() -> Options:
+    """The study's options: the engine and the stand's own choices (``model`` is swept)."""
+    stand = ls.lab_stand_options()
+    return Options("fig4-bifurcation", [ENGINE] + [stand.option(n) for n in STAND_OPTIONS])
+
+
 def k1_values(p) -> np.ndarray:
     """The swept k1 (N/m): ``k1_count`` values from ``k1_min`` to ``k1_max``."""
     n = p["k1_count"]
@@ -119,7 +134,12 @@ def section_point(fixed: dict, point: dict) -> dict:
     from rig.lab_stand.rig import simulate
 
     p = stand_parameters(fixed, point["k1"])
-    run = simulate(p, ls.lab_stand_options(model=point["model"]), fixed["duration_s"])
+    options = ls.lab_stand_options(model=point["model"], **fixed.get("stand_options", {}))
+    return take_sections(simulate(p, options, fixed["duration_s"]), fixed)
+
+
+def take_sections(run, fixed: dict) -> dict:
+    """The sections of a rig run and their measures (:func:`section_point`)."""
     t, x = run.time_s, run["block_x_m"]
     a = np.gradient(run["block_vx_m_s"], t)   # central differences at the sensor rate
     keep = t >= fixed["t_transient"]
@@ -142,9 +162,15 @@ def section_measures(name: str, xs: np.ndarray, tol: float) -> dict:
 
 # --- the study --------------------------------------------------------------------------------
 
-def study_setup(p: ParameterSet, quick: bool = False, duration: float | None = None) -> tuple[ParameterSet, dict]:
+def study_setup(p: ParameterSet, quick: bool = False, duration: float | None = None,
+                options: Options | None = None) -> tuple[ParameterSet, dict]:
     """The study's parameters (with ``quick``: :data:`QUICK_SETTINGS` where the user changed
-    nothing) and the fixed dict handed to every point; bad combinations are refused."""
+    nothing) and the fixed dict handed to every point; bad combinations are refused, among
+    them what the batched engine does not model."""
+    options = study_options() if options is None else options
+    if options["engine"] == "batched":
+        from rig.lab_stand.batched import refuse_unmodelled
+        refuse_unmodelled(p, options, fig4_parameters())
     if quick:
         mine = p.differences(fig4_parameters())
         p = p.updated({k: v for k, v in QUICK_SETTINGS.items() if k not in mine},
@@ -155,7 +181,7 @@ def study_setup(p: ParameterSet, quick: bool = False, duration: float | None = N
     check_duration(d)
     if not p["t_transient"] < d:
         raise ParameterError(f"t_transient = {p['t_transient']:g} s must be shorter than the duration {d:g} s")
-    return p, {**p.as_dict(), "duration_s": float(d)}
+    return p, {**p.as_dict(), "duration_s": float(d), "stand_options": {n: options[n] for n in STAND_OPTIONS}}
 
 
 def checkpoint_path(cache: Path, fixed: dict) -> Path:
@@ -414,15 +440,29 @@ class _RequestProgress:
 
 def run(req: RunRequest) -> StudyResult:
     """The ``fig4-bifurcation`` experiment: both models over the k1 grid, measured."""
-    p, fixed = study_setup(req.params, req.quick, req.duration)
+    p, fixed = study_setup(req.params, req.quick, req.duration, req.options)
+    engine = req.options["engine"]
     with _checkpoint_folder(req.cache) as cache:
-        ck = checkpoint_path(cache, fixed)
-        req.progress(0.0, f"fig4: {2 * int(p['k1_count'])} simulations of {fixed['duration_s']:g} s "
-                          f"(checkpoint {ck.name})")
+        if engine == "batched":
+            from rig.lab_stand import batched
+            ck = batched.checkpoint_path(cache, fixed, "sweep")
+        else:
+            ck = checkpoint_path(cache, fixed)
+        req.progress(0.0, f"fig4: {2 * int(p['k1_count'])} simulations of {fixed['duration_s']:g} s on the "
+                          f"{engine} engine (checkpoint {ck.name})")
         t0 = time.perf_counter()
-        res = run_study(p, fixed, ck, progress=_RequestProgress(req.progress))
-        wall = time.perf_counter() - t0
+        if engine == "batched":
+            res = batched.run_study(p, fixed, cache, progress=_RequestProgress(req.progress))
+            wall = time.perf_counter() - t0
+            req.progress(0.95, "fig4: re-running sampled points on the Exudyn rig (engine check)")
+            check = batched.engine_check(p, fixed, cache)
+        else:
+            res = run_study(p, fixed, ck, progress=_RequestProgress(req.progress))
+            wall = time.perf_counter() - t0
     measured = study_summary(p, fixed, res, wall, req.quick)
+    measured["engine"] = engine
+    if engine == "batched":
+        measured["engine_check"] = check
     req.progress(1.0, "fig4: done")
     kept = (f"checkpoint {ck} is kept: the same command re-uses it; delete it to recompute"
             if req.cache is not None else "no cache folder: the points were not kept")
@@ -446,4 +486,4 @@ def _checkpoint_folder(cache: Path | None):
 
 EXPERIMENT = Experiment(
     "fig4-bifurcation", "Fig. 4: bifurcation diagrams over k1 = 83-88 N/m, simplified vs full model",
-    "lab-stand", run, fig4_parameters, default_duration=FIG4_DURATION_S, wall_s=300.0)
+    "lab-stand", run, fig4_parameters, study_options, default_duration=FIG4_DURATION_S, wall_s=300.0)
