@@ -24,9 +24,10 @@ import numba
 import numpy as np
 from numba.core import caching
 from numba.extending import register_jitable
+from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from models import friction, lab_stand_equations
-from models.lab_stand_equations import reduced_rates
+from models.lab_stand_equations import RATE_CONSTANTS, reduced_rates
 
 _DEPENDENCIES = (Path(__file__), Path(friction.__file__), Path(lab_stand_equations.__file__))
 
@@ -53,7 +54,7 @@ for _law in (friction.mu_eq9, lab_stand_equations.normal_force_law, lab_stand_eq
 #: numba's options: numpy's error model (no zero-division checks: a NaN is caught by the
 #: health check), fast-math without the no-NaN/no-inf assumptions the health check needs.
 _JIT = dict(cache=True, error_model="numpy", fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
-N_STATE = 10
+N_STATE, N_CONSTANTS = 10, len(RATE_CONSTANTS)
 SECTIONS = ("poincare", "slip")          # acceleration crossing 0 from above; V_rel falling through -v_slip
 #: Status of a point: 0 ran to the end; 1 a state became NaN/inf; 2 it left :data:`BOUNDS`.
 OK, NOT_FINITE, OUT_OF_BOUNDS = 0, 1, 2
@@ -107,7 +108,7 @@ def _health(s, r):
 def _one_point(i, c, s0, v_prog, w_ref, h, n_sub, n_samples, k_keep, dt, v_slip,
                sec_x, sec_n, x_range, trace, status, t_fail):
     """Integrate point ``i`` over ``n_samples`` sensor periods, sectioning as it goes."""
-    s = s0.copy()
+    s, c = s0.copy(), to_fixed_tuple(c, N_CONSTANTS)   # a tuple: constants the compiler may hoist
     k1, k2, k3, k4, tmp = (np.empty(N_STATE), np.empty(N_STATE), np.empty(N_STATE), np.empty(N_STATE),
                            np.empty(N_STATE))
     full, r_bp, r = c[27] > 0.5, c[24], c[3]

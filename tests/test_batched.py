@@ -1,0 +1,79 @@
+"""The batched engine of Fig. 4: the compiled kernel solves the reduced equations of
+models.lab_stand and sections them as the study sections the rig's signals; against the
+Exudyn rig it stays within its stated tolerance; what it does not model is refused."""
+import numpy as np
+import pytest
+
+from models import lab_stand as ls
+from models import lab_stand_batched as kernel
+from models.parameters import ParameterError
+from rig import experiments
+from rig.lab_stand import batched
+from rig.lab_stand.bifurcation import fig4_parameters, study_options, study_setup
+from rig.signals import poincare_section
+
+V_SLIP = 0.02
+
+
+def _one(p, model):
+    o = ls.lab_stand_options(model=model)
+    pr = ls.default_programs(p, o)
+    return o, np.array([ls.rate_constants(p, o)]), np.array([ls.static_state(p, o, pr)]), pr
+
+
+@pytest.mark.parametrize("model", ["simplified", "full"])
+def test_kernel_solves_the_reference_equations_and_sections_them_like_the_study(model):
+    p = ls.machine_driven_chain_table1().updated(k1=85.0)
+    o, c, s0, pr = _one(p, model)
+    b = kernel.integrate(c, s0, [pr.belt(0.0)], [pr.rotor(0.0)], p["h"], 2000.0, 4.0, 1.0, V_SLIP, n_trace=8001)
+    t, ref = ls.solve_reference(p, o, 4.0, rtol=1e-10, atol=1e-12)
+    assert b.status[0] == kernel.OK and np.ptp(ref[:, 0]) > 5e-3          # a mm-size stick-slip
+    assert np.max(np.abs(b.trace[0] - ref[:, 0])) < 1e-6                 # RK4 at h against RK45
+    keep = t >= 1.0
+    a = np.gradient(ref[:, 5], t)
+    v_b = p["r_bp"] * ref[:, 9] if model == "full" else pr.belt(t)
+    expected = {"poincare": poincare_section(t[keep], ref[keep, 0], a[keep])[1],
+                "slip": poincare_section(t[keep], ref[keep, 0], (ref[:, 5] - v_b + V_SLIP)[keep])[1]}
+    for name, xs in expected.items():
+        got = b.sections[name][0]
+        assert got.size == xs.size > 0, name
+        assert np.max(np.abs(got - xs)) < 1e-5, name        # the study's 10 um distinct tolerance
+    assert b.x_range[0, 0] == pytest.approx(ref[keep, 0].min(), abs=1e-6)
+
+
+def test_kernel_stops_a_point_that_leaves_physics():
+    p = ls.machine_driven_chain_table1().updated(k1=85.0)
+    _o, c, s0, pr = _one(p, "simplified")
+    c2 = np.vstack([c, c])
+    c2[1, ls.RATE_CONSTANTS.index("k_by")] = 1e9            # a base far too stiff for h = 0.5 ms
+    b = kernel.integrate(c2, np.vstack([s0, s0]), [pr.belt(0.0)] * 2, [0.0] * 2, 5e-4, 2000.0, 1.0, 0.0, V_SLIP)
+    assert b.status[0] == kernel.OK and b.status[1] in (kernel.NOT_FINITE, kernel.OUT_OF_BOUNDS)
+    assert 0.0 < b.t_fail[1] < 0.1 and np.isnan(b.t_fail[0])
+
+
+def test_batched_within_its_stated_tolerance_of_the_rig(tmp_path):
+    p, fixed = study_setup(fig4_parameters().updated(k1_count=2, t_transient=2.0), duration=6.0,
+                           options=study_options().updated(engine="batched"))
+    check = batched.engine_check(p, fixed, tmp_path, workers=1)
+    assert [(r["model"], r["k1"]) for r in check["points"]] == [(m, k) for m in ("simplified", "full")
+                                                               for k in (83.0, 88.0)]
+    for row in check["points"]:
+        assert "error" not in row
+        assert row["pointwise_rel"] <= batched.TOLERANCE["pointwise_rel"], row
+        assert set(row["section_range_rel"]) == {"poincare", "slip"}
+        assert max(row["section_range_rel"].values()) <= batched.TOLERANCE["section_range_rel"], row
+        n_b, n_r = row["sections"]["poincare"]["n_points"]
+        assert n_r > 5 and abs(n_b - n_r) <= 0.2 * n_r
+    assert check["all_within_tolerance"]
+
+
+@pytest.mark.parametrize("setting, match", [({"frame": "compliant"}, "option 'frame'"),
+                                            ({"noise": "laser"}, "option 'noise'"),
+                                            ({"belt": "sweep"}, "option 'belt'"),
+                                            ({"k_fx": 1e6}, "parameter 'k_fx'")])
+def test_batched_refuses_what_it_does_not_model(tmp_path, setting, match):
+    with pytest.raises(ParameterError, match=f"{match}.*engine=exudyn"):
+        experiments.run("fig4-bifurcation", {"engine": "batched", **setting}, out=tmp_path, progress=None)
+    assert list(tmp_path.iterdir()) == []
+    study_setup(fig4_parameters(), options=study_options().updated({k: v for k, v in setting.items()
+                                                                    if k in study_options()}))  # exudyn takes it
