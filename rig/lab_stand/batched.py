@@ -44,7 +44,7 @@ TOLERANCE = {"pointwise_rel": 0.01, "section_range_rel": 0.10}
 #: Options the reduced equations model only at these values.
 MODELLED_OPTIONS = {"noise": "off", "belt": "constant", "frame": "rigid"}
 FRAME_PARAMETERS = ("m_f", "k_fx", "k_fy", "c_fx", "c_fy")
-_VERSION = 1
+_VERSION = 1   # bump when the meaning of a chunk's result changes (invalidates checkpoints)
 
 
 def refuse_unmodelled(params, options, defaults) -> None:
@@ -104,9 +104,12 @@ def chunk_point(fixed: dict, point: dict) -> dict:
 
 
 def chunks(p, chunk: int = CHUNK) -> list[dict]:
-    """The sweep points of the study: both models, the k1 grid cut into chunks."""
+    """The sweep points of the study: the k1 grid dealt into chunks of about ``chunk`` values
+    spread over the whole range (chunk j holds every n-th k1 from the j-th), both models in
+    turn: the checkpoint of an unfinished sweep covers the whole diagram at a coarser step."""
     k1 = k1_values(p).tolist()
-    return [{"model": m, "k1": k1[i:i + chunk]} for m in MODELS for i in range(0, len(k1), chunk)]
+    n = max(1, math.ceil(len(k1) / chunk))
+    return [{"model": m, "k1": k1[j::n]} for j in range(n) for m in MODELS]
 
 
 def checkpoint_path(cache: Path, fixed: dict, kind: str) -> Path:
@@ -137,6 +140,8 @@ def spread(res: SweepResult, resumed: list[bool]) -> SweepResult:
             errors.append(err)
             walls.append(row.get("solve_wall_s", math.nan))
     kept = sum(len(pt["k1"]) for pt, old in zip(res.points, resumed) if old)
+    order = sorted(range(len(points)), key=lambda i: (MODELS.index(points[i]["model"]), points[i]["k1"]))
+    points, results, errors, walls = ([seq[i] for i in order] for seq in (points, results, errors, walls))
     return SweepResult(points, results, errors, walls, computed=len(points) - kept, resumed=kept,
                        elapsed_s=res.elapsed_s, checkpoint=res.checkpoint)
 
