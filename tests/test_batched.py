@@ -9,8 +9,9 @@ from models import lab_stand_batched as kernel
 from models.parameters import ParameterError
 from rig import experiments
 from rig.lab_stand import batched
-from rig.lab_stand.bifurcation import fig4_parameters, study_options, study_setup
+from rig.lab_stand.bifurcation import fig4_parameters, k1_values, study_options, study_setup
 from rig.signals import poincare_section
+from rig.sweep import SweepResult
 
 V_SLIP = 0.02
 
@@ -77,3 +78,21 @@ def test_batched_refuses_what_it_does_not_model(tmp_path, setting, match):
     assert list(tmp_path.iterdir()) == []
     study_setup(fig4_parameters(), options=study_options().updated({k: v for k, v in setting.items()
                                                                     if k in study_options()}))  # exudyn takes it
+
+
+def test_chunks_cover_the_grid_and_spread_back_in_k1_order():
+    p = fig4_parameters().updated(k1_count=7)
+    todo = batched.chunks(p, chunk=3)
+    assert [pt["model"] for pt in todo] == ["simplified", "full"] * 3
+    assert sorted(k for pt in todo if pt["model"] == "full" for k in pt["k1"]) == k1_values(p).tolist()
+    results = [None if pt["model"] == "full" and pt["k1"][0] == 83.0 else
+               {"per_k1": [{"x_min_m": k, "error": "RunDiverged: at t = 1 s" if k == 88.0 else None}
+                           for k in pt["k1"]]} for pt in todo]
+    errors = [None if r else "ValueError: boom" for r in results]
+    res = batched.spread(SweepResult(todo, results, errors, [1.0] * 6), [True, False] * 3)
+    assert [pt["model"] for pt in res.points] == ["simplified"] * 7 + ["full"] * 7
+    assert [pt["k1"] for pt in res.points[:7]] == sorted(pt["k1"] for pt in res.points[:7])
+    assert res.resumed == 7 and res.computed == 7
+    failed = {(pt["model"], pt["k1"]): e for pt, e in zip(res.points, res.errors) if e}
+    assert failed[("simplified", 88.0)].startswith("RunDiverged") and failed[("full", 83.0)] == "ValueError: boom"
+    assert sum(e is not None for e in res.errors) == 4      # the failed chunk's 3 k1, and 88 of the simplified model
