@@ -180,7 +180,7 @@ class Batch:
 
 
 def integrate(constants, states, v_prog, w_ref, h: float, rate_hz: float, duration_s: float,
-              t_transient_s: float, v_slip: float, n_trace: int = 0, capacity: int = 4096) -> Batch:
+              t_transient_s: float, v_slip: float, n_trace: int = 0, capacity: int | None = None) -> Batch:
     """Integrate P points of the reduced equations and take their sections.
 
     Parameters
@@ -199,8 +199,9 @@ def integrate(constants, states, v_prog, w_ref, h: float, rate_hz: float, durati
         The slip section's threshold (m/s).
     n_trace : int
         Sensor samples of x1 to keep from t = 0 (for comparisons with the rig).
-    capacity : int
-        Section values kept per point and section; more raise ``OverflowError``.
+    capacity : int, optional
+        Section values kept per point and section (default: every crossing the samples can
+        hold, one per two samples); more raise ``OverflowError``.
     """
     c = np.ascontiguousarray(constants, float)
     s0 = np.ascontiguousarray(states, float)
@@ -211,6 +212,7 @@ def integrate(constants, states, v_prog, w_ref, h: float, rate_hz: float, durati
         raise ValueError(f"h = {h:g} s must divide the sensor period {dt:g} s")
     n_samples = int(round(duration_s * rate_hz))
     k_keep = int(math.ceil(t_transient_s * rate_hz - 1e-9))
+    capacity = (n_samples - k_keep) // 2 + 1 if capacity is None else int(capacity)
     sec_x, sec_n = np.zeros((p, 2, capacity)), np.zeros((p, 2), np.int64)
     x_range, trace = np.full((p, 2), np.nan), np.zeros((p, min(n_trace, n_samples + 1)))
     status, t_fail = np.zeros(p, np.int64), np.full(p, np.nan)
