@@ -30,7 +30,7 @@ from models import lab_stand as ls
 from models import lab_stand_batched as kernel
 from models.parameters import ParameterError
 from rig.lab_stand.bifurcation import MODELS, k1_values, section_measures, stand_parameters
-from rig.sweep import SweepResult, point_key, read_checkpoint, run_sweep
+from rig.sweep import SweepResult, run_sweep
 
 CHUNK = 100                 # k1 values per kernel call (a sweep point): a few seconds of work each
 CHECKS_PER_MODEL = 3        # k1 values per model re-run on the Exudyn rig
@@ -100,7 +100,7 @@ def chunk_point(fixed: dict, point: dict) -> dict:
         for name in kernel.SECTIONS:
             out.update(section_measures(name, batch.sections[name][i], fixed["distinct_tol"]))
         per_k1.append(out)
-    return {"per_k1": per_k1}
+    return {"per_k1": per_k1, "evaluated_unix_s": time.time()}
 
 
 def chunks(p, chunk: int = CHUNK) -> list[dict]:
@@ -120,11 +120,10 @@ def checkpoint_path(cache: Path, fixed: dict, kind: str) -> Path:
 
 def run_study(p, fixed: dict, cache: Path, progress="stderr", workers=None) -> SweepResult:
     """Both models over the k1 grid on the batched engine, resumable; one row per (model, k1)."""
-    path, context = checkpoint_path(cache, fixed, "sweep"), {"v": _VERSION, "engine": "batched", **fixed}
-    todo = chunks(p)
-    stored = {k for k, r in read_checkpoint(path, context).items() if r.get("error") is None}
-    res = run_sweep(partial(chunk_point, fixed), todo, path, workers=workers, progress=progress, context=context)
-    return spread(res, [point_key(pt) in stored for pt in res.points])
+    started = time.time()   # chunks evaluated before came from the checkpoint (whatever its form)
+    res = run_sweep(partial(chunk_point, fixed), chunks(p), checkpoint_path(cache, fixed, "sweep"), workers=workers,
+                    progress=progress, context={"v": _VERSION, "engine": "batched", **fixed})
+    return spread(res, [bool(r) and r.get("evaluated_unix_s", 0.0) < started for r in res.results])
 
 
 def spread(res: SweepResult, resumed: list[bool]) -> SweepResult:
