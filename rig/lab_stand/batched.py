@@ -115,7 +115,7 @@ def chunks(p, chunk: int = CHUNK) -> list[dict]:
 def checkpoint_path(cache: Path, fixed: dict, kind: str) -> Path:
     """Where the batched study keeps its chunks (``kind`` = sweep) or its rig checks (check)."""
     digest = hashlib.sha1(json.dumps({"v": _VERSION, **fixed}, sort_keys=True).encode()).hexdigest()[:10]
-    return Path(cache) / f"fig4-bifurcation.batched-{kind}.{digest}.checkpoint.jsonl"
+    return Path(cache) / f"fig4-bifurcation.batched-{kind}.{digest}.sweep"
 
 
 def run_study(p, fixed: dict, cache: Path, progress="stderr", workers=None) -> SweepResult:
