@@ -92,6 +92,9 @@ def _chosen(args) -> list:
 
 
 def _cmd_run(args) -> int:
+    if args.scheduler:  # the studies' sweeps run there (checked before anything runs)
+        from rig.sweep import use_scheduler
+        use_scheduler(args.scheduler)
     settings = parse_assignments(args.set or [])
     chosen = _chosen(args)
     # every set-up is validated before the first run starts
@@ -231,6 +234,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--duration", type=float, help="simulated time in s (time simulations only)")
     r.add_argument("--out", default="runs", help="output directory (default: runs)")
     r.add_argument("--quick", action="store_true", help="reduced resolution, for smoke tests")
+    r.add_argument("--scheduler", metavar="ADDR", help="run the studies' sweeps (Fig. 4, the stern-bearing maps, ...) "
+                   "on the Dask scheduler at tcp://HOST:PORT instead of a local cluster")
     _add_viewer(r)
     r.set_defaults(func=_cmd_run)
     v = sub.add_parser("view", help="open a finished run in a viewer (the web viewer where there is no display)")

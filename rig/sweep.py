@@ -25,6 +25,7 @@ import itertools
 import json
 import math
 import os
+import re
 import sys
 import time
 import traceback
@@ -35,6 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
+from models.parameters import ParameterError
 from rig.sweep_store import Store, StoreBusy, StoreMismatch, read_store
 
 #: The old name of :class:`rig.sweep_store.StoreMismatch` (a store of another sweep).
@@ -306,6 +308,7 @@ def run_sweep(func: Callable[[dict], Mapping], points: Sequence[Mapping],
         On Ctrl-C (or if ``func`` raises it); everything finished so far is in the store.
     """
     store = Path(store)
+    scheduler = scheduler or _SCHEDULER["address"]
     if progress == "stderr":
         progress = StderrProgress()
     points = [_plain(dict(p)) for p in points]
@@ -382,6 +385,26 @@ LOOPBACK_HTTP = {"dashboard": False, "dashboard_address": "127.0.0.1:0"}
 _LOCAL: dict = {}  # the embedded cluster of this process: {"workers": n, "cluster": ..., "client": ...}
 
 
+CONNECT_TIMEOUT_S = 20.0  # how long a scheduler address may take to answer
+_SCHEDULER: dict = {"address": None}  # set by use_scheduler: where every later sweep runs
+_ADDRESS = re.compile(r"^(tcp|tls)://[^\s:/]+:\d{1,5}$")
+
+
+def check_scheduler(address: str) -> str:
+    """``address`` if it has the form of a Dask scheduler address (``tcp://HOST:PORT``), else
+    :class:`ParameterError` naming it."""
+    if not isinstance(address, str) or not _ADDRESS.match(address) or not 0 < int(address.rsplit(":", 1)[1]) < 65536:
+        raise ParameterError(f"scheduler {address!r} is not a Dask scheduler address: tcp://HOST:PORT "
+                             "(port 1-65535)")
+    return address
+
+
+def use_scheduler(address: str | None) -> None:
+    """Run every later sweep of this process, the studies' own included, on the Dask
+    scheduler at ``address`` (``tcp://HOST:PORT``); None: back to the local cluster."""
+    _SCHEDULER["address"] = None if address is None else check_scheduler(address)
+
+
 def _in_worker() -> bool:
     """True inside a Dask worker (a study sweeping inside a sweep point runs serially there)."""
     if "distributed" not in sys.modules:
@@ -399,7 +422,11 @@ def _client(scheduler: str | None, workers: int):
     from distributed import Client, LocalCluster
 
     if scheduler:
-        return Client(scheduler, timeout="20s", set_as_default=False)
+        try:
+            return Client(check_scheduler(scheduler), timeout=f"{CONNECT_TIMEOUT_S}s", set_as_default=False)
+        except (OSError, TimeoutError) as e:
+            raise ParameterError(f"scheduler {scheduler}: no Dask scheduler answered within "
+                                 f"{CONNECT_TIMEOUT_S:g} s ({e})") from None
     if _LOCAL.get("workers") != workers or _LOCAL["client"].status != "running":
         close_local_cluster()
         import logging

@@ -30,7 +30,7 @@ from pathlib import Path
 
 from models.parameters import ParameterError, parse_assignments
 from rig import experiments
-from rig.sweep import SweepResult, run_sweep
+from rig.sweep import SweepResult, check_scheduler, run_sweep
 
 MAX_POINTS = 1000            # points a sweep may have without --yes
 HARD_MAX_POINTS = 1_000_000  # never: a typo in a step, not a study
@@ -203,6 +203,8 @@ def plan(args) -> dict:
         raise ParameterError(f"{', '.join(sorted(both))}: given by --set and --param; keep one")
     if args.workers is not None and args.workers < 1:
         raise ParameterError(f"--workers must be >= 1, got {args.workers}")
+    if args.scheduler:
+        check_scheduler(args.scheduler)
     points = sweep_points(axes, zipped=args.zip)
     if len(points) > MAX_POINTS and not args.yes:
         raise ParameterError(f"{len(points)} points (more than {MAX_POINTS}); add --yes to run them all")

@@ -244,3 +244,20 @@ def test_remote_scheduler_matches_serial(tmp_path):
         assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
         remote = run_sweep(damped_peak, pts, tmp_path / "remote", progress=None, scheduler=cluster.scheduler_address)
     assert remote.computed == len(pts) and remote.results == serial.results
+
+
+def test_a_scheduler_address_is_checked_and_used_by_every_later_sweep(tmp_path, monkeypatch):
+    from models.parameters import ParameterError
+    from rig import sweep
+
+    for bad in ("localhost:8786", "tcp://host", "tcp://h:0", "tcp://h:99999", "http://h:1"):
+        with pytest.raises(ParameterError, match="scheduler"):
+            sweep.use_scheduler(bad)
+    monkeypatch.setattr(sweep, "CONNECT_TIMEOUT_S", 1.0)
+    sweep.use_scheduler("tcp://127.0.0.1:9")  # nothing listens on the discard port
+    try:
+        with pytest.raises(ParameterError, match="no Dask scheduler answered"):
+            run_sweep(plain_square, [{"x": 1.0}, {"x": 2.0}], tmp_path / "s", progress=None)
+    finally:
+        sweep.use_scheduler(None)
+    assert sweep._SCHEDULER["address"] is None
