@@ -29,7 +29,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from models.stern_bearing import contact_force, eigenvalues, equilibrium, stiffness
+from models.parameters import ParameterError, check_value
+from models.stern_bearing import check_physical, contact_force, eigenvalues, equilibrium, stiffness
 
 VARIANTS = ("slip", "stick-slip")
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(32)
@@ -122,7 +123,8 @@ class SlowFlow:
     def __init__(self, m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, variant="stick-slip",
                  second_harmonic=False):
         if variant not in VARIANTS:
-            raise ValueError(f"variant must be one of {VARIANTS}, got {variant!r}")
+            raise ParameterError(f"variant must be one of {VARIANTS}, got {variant!r}")
+        check_physical(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu)
         if second_harmonic and variant != "slip":
             # with the sign switch on a uniform grid the slow flow turns rough and LSODA fails
             raise ValueError("the second-harmonic correction is implemented for variant='slip' only")
@@ -235,7 +237,7 @@ def start_from_displacement(dx0: float, dy0: float = 0.0):
     At t = 0 the ansatz gives x - x0 = Re X1 and x' = -w Im X1, so a release from rest
     with a displacement means real amplitudes.
     """
-    return np.array([dx0, dy0], dtype=complex)
+    return np.array([check_value("dx0", dx0, unit="m"), check_value("dy0", dy0, unit="m")], dtype=complex)
 
 
 def kbm_amplitudes(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, variant="stick-slip",

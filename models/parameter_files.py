@@ -19,6 +19,7 @@ or a value out of range fails with the file, the name and the allowed range.
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -138,6 +139,7 @@ def write_parameter_file(path: str | os.PathLike, params: ParameterSet, options:
         tmp.write_text(parameter_file_text(params, options, experiment), encoding="utf-8")
         os.replace(tmp, path)
     except OSError as e:
-        tmp.unlink(missing_ok=True)
+        with contextlib.suppress(OSError):
+            tmp.unlink()
         raise ParameterError(f"cannot write the parameter file {path}: {e.strerror or e}") from None
     return path

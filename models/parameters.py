@@ -23,6 +23,8 @@ import math
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, replace
 
+import numpy as np
+
 
 class ParameterError(ValueError):
     """A parameter name is unknown or its value lies outside the allowed range."""
@@ -73,20 +75,49 @@ class Parameter:
 
         Non-finite values (NaN, inf) are always refused: every range is finite or open at inf.
         """
-        where = f" of {owner}" if owner else ""
-        try:
+        return check_value(self.name, value, self.low, self.high, low_open=self.low_open,
+                           high_open=self.high_open, unit=self.unit, owner=owner)
+
+
+def check_value(name: str, value, low: float = -math.inf, high: float = math.inf, *,
+                low_open: bool = False, high_open: bool = False, unit: str = "", owner: str = ""):
+    """``value`` (a number, or an array of numbers) checked against [low, high] (an end open
+    with ``low_open``/``high_open``); NaN and inf are always refused. Returns a float, or a
+    float array for an array; raises :class:`ParameterError` naming ``name``, the (first) bad
+    value and the allowed range.
+
+    The one validation of the project: parameter sets and plain functions alike use it.
+
+    >>> check_value("m", [1.0, -1.0], 0.0, low_open=True, unit="kg")
+    Traceback (most recent call last):
+    ...
+    models.parameters.ParameterError: parameter 'm' = -1 kg is outside the allowed range (0, inf) kg
+    """
+    where = f" of {owner}" if owner else ""
+    rng = Parameter(name, 0.0, unit, "", low, high, low_open, high_open).range_text()
+    u = f" {unit}" if unit else ""
+    try:
+        if isinstance(value, (str, bytes)):
             v = float(value)
-        except (TypeError, ValueError, OverflowError):
-            raise ParameterError(
-                f"parameter '{self.name}'{where} must be a number in {self.range_text()} "
-                f"{self.unit}, got {value!r}") from None
-        too_low = v < self.low or (self.low_open and v == self.low)
-        too_high = v > self.high or (self.high_open and v == self.high)
-        if not math.isfinite(v) or too_low or too_high:
-            raise ParameterError(
-                f"parameter '{self.name}'{where} = {value!r} {self.unit} is outside the allowed "
-                f"range {self.range_text()} {self.unit}")
-        return v
+        else:
+            v = np.asarray(value, dtype=float)
+            if v.dtype == object:
+                raise TypeError
+    except (TypeError, ValueError, OverflowError):
+        raise ParameterError(f"parameter '{name}'{where} must be a number in {rng}{u}, "
+                             f"got {value!r}"[:300]) from None
+    arr = np.asarray(v)
+    bad = ~np.isfinite(arr) | (arr < low) | (arr > high)
+    if low_open:
+        bad |= arr == low
+    if high_open:
+        bad |= arr == high
+    if bad.any():
+        first = arr[bad].ravel()[0] if arr.ndim else value
+        shown = repr(first) if isinstance(first, str) else f"{float(first):g}"
+        raise ParameterError(f"parameter '{name}'{where} = {shown}{u} is outside the allowed "
+                             f"range {rng}{u}")
+    return float(arr) if arr.ndim == 0 else arr
 
 
 def _num(x: float) -> str:

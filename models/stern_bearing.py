@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from models.numerics import NUMPY
-from models.parameters import Parameter, ParameterError, ParameterSet
+from models.parameters import Parameter, ParameterError, ParameterSet, check_value
 
 _POSITIVE = dict(low=0.0, low_open=True)
 #: Real parts below this (1/s) count as zero when looking for the stability boundary.
@@ -65,6 +65,9 @@ def paper_parameters() -> ParameterSet:
             "\"2. The stern bearing\".")
 
 
+_RANGES = paper_parameters()
+
+
 @dataclass(frozen=True)
 class Stiffness:
     """Linear stiffness terms of the equations of motion (N/m), arrays allowed."""
@@ -81,27 +84,24 @@ def stiffness(k, k1, theta_deg) -> Stiffness:
     return Stiffness(k11=k1 + k * c * c, kc=k * s * c, ks=k * s * s)
 
 
-def check_physical(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu) -> None:
-    """Raise :class:`ParameterError` naming the first parameter outside its physical range.
+def check_physical(m=None, k=None, k1=None, k2=None, theta_deg=None, c1=None, c2=None, v_b=None, F=None,
+                   k_nl=None, mu=None) -> None:
+    """Raise :class:`ParameterError` naming the first model parameter given (numbers or
+    arrays; None: not checked) outside the range of :func:`paper_parameters`.
 
     Used by the plain-function interface (the ParameterSet checks the same ranges).
+
+    >>> check_physical(m=1.0, theta_deg=90.0)
+    Traceback (most recent call last):
+    ...
+    models.parameters.ParameterError: parameter 'theta_deg' = 90 deg is outside the allowed range (0, 90) deg
     """
-    ranges = {"m": (m, 0, True), "k": (k, 0, True), "k1": (k1, 0, True), "k2": (k2, 0, True),
-              "c1": (c1, 0, False), "c2": (c2, 0, False), "v_b": (v_b, 0, True),
-              "F": (F, 0, True), "mu": (mu, 0, False)}
-    for name, (val, low, open_) in ranges.items():
-        v = np.asarray(val, dtype=float)
-        bad = ~np.isfinite(v) | ((v <= low) if open_ else (v < low))
-        if np.any(bad):
-            rng = f"({low}, inf)" if open_ else f"[{low}, inf)"
-            raise ParameterError(f"parameter '{name}' = {v[bad].ravel()[0]:g} is outside the "
-                                 f"allowed range {rng}")
-    th = np.asarray(theta_deg, dtype=float)
-    if np.any(~((th > 0) & (th < 90))):
-        raise ParameterError(f"parameter 'theta_deg' = {th[~((th > 0) & (th < 90))].ravel()[0]:g} "
-                             "deg is outside the allowed range (0, 90) deg")
-    if np.any(~np.isfinite(np.asarray(k_nl, float))):
-        raise ParameterError("parameter 'k_nl' must be finite")
+    for name, value in dict(m=m, k=k, k1=k1, k2=k2, theta_deg=theta_deg, c1=c1, c2=c2, v_b=v_b, F=F,
+                            k_nl=k_nl, mu=mu).items():
+        if value is None:
+            continue
+        p = _RANGES.parameter(name)
+        check_value(name, value, p.low, p.high, low_open=p.low_open, high_open=p.high_open, unit=p.unit)
 
 
 def contact_force(y, k2, k_nl, xp=NUMPY):
@@ -196,6 +196,7 @@ def equilibrium(m, k, k1, k2, theta_deg, F, k_nl, mu, tol=1e-12, max_iter=60) ->
         Where no equilibrium with contact exists: the softening rubber cannot carry F, or the
         contact force at the equilibrium would be negative (contact lost).
     """
+    check_physical(m=m, k=k, k1=k1, k2=k2, theta_deg=theta_deg, F=F, k_nl=k_nl, mu=mu)
     st = stiffness(k, k1, theta_deg)
     shape = np.broadcast(st.k11, k2, F, k_nl, mu).shape
     k11, kc, ks = (np.broadcast_to(v, shape).astype(float) for v in (st.k11, st.kc, st.ks))
@@ -259,6 +260,7 @@ def state_matrix(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu):
     eq : Equilibrium
         The equilibrium it was taken at.
     """
+    check_physical(c1=c1, c2=c2)
     st = stiffness(k, k1, theta_deg)
     eq = equilibrium(m, k, k1, k2, theta_deg, F, k_nl, mu)
     K = stiffness_matrix(st.k11, st.kc, st.ks, eq.k_n, mu)
@@ -297,7 +299,7 @@ def critical_mu(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu_max=3.0, n_scan=301
     ndarray
         Critical mu (-); NaN where the equilibrium stays stable up to ``mu_max``.
     """
-    check_physical(m, k, k1, k2, theta_deg, c1, c2, 1.0, F, k_nl, 0.0)
+    check_physical(m=m, k=k, k1=k1, k2=k2, theta_deg=theta_deg, c1=c1, c2=c2, F=F, k_nl=k_nl)
     args = np.broadcast_arrays(*(np.asarray(a, float) for a in (m, k, k1, k2, theta_deg, c1, c2, F, k_nl)))
     mus = np.linspace(0.0, mu_max, n_scan)
     grid = max_real_part(*(a[..., None] for a in args), mu=mus)
@@ -327,6 +329,7 @@ def critical_mu_closed_form(m, k, k1, k2, theta_deg, c=0.0):
     with K11 = k1 + k cos^2 th, K22 = k2 + k sin^2 th, kc = k sin th cos th. The formula
     holds while c^2 < ... the damped pair is underdamped (always for the paper's values).
     """
+    check_physical(m=m, k=k, k1=k1, k2=k2, theta_deg=theta_deg, c1=c)
     st = stiffness(k, k1, theta_deg)
     K22 = k2 + st.ks
     return ((st.k11 - K22) ** 2 + 4 * st.kc ** 2 + 2 * c ** 2 * (st.k11 + K22) / m) / (4 * st.kc * k2)

@@ -231,7 +231,7 @@ def compare_folders(folders: Sequence[str | os.PathLike], out: str | os.PathLike
 
     comparison = compare([Path(f) for f in folders])
     if out is not None:
-        with staged_folder(out) as stage:
+        with staged_folder(out, ("run.rrd", "overlay.png", "summary.json")) as stage:
             comparison.save(stage)
         return Path(out), comparison
     with run_folder(parent, "-vs-".join(Path(f).resolve().parent.name for f in folders)[:60]) as folder:

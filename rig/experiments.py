@@ -18,7 +18,7 @@ from models.parameter_files import read_parameter_file
 from models.parameters import ParameterError, ParameterSet
 from rig.lab_stand.experiments import EXPERIMENTS as LAB_STAND
 from rig.lugre.experiments import EXPERIMENTS as LUGRE
-from rig.output import run_folder, run_folder_name, write_json
+from rig.output import check_target, run_folder, run_folder_name, write_json
 from rig.stern_bearing.experiments import EXPERIMENTS as STERN_BEARING
 from rig.study import Experiment, RunRequest, check_duration, progress_to_stderr, split_settings
 
@@ -109,7 +109,7 @@ def run_experiment(setup: Setup, out: str | Path = "runs", quick: bool = False,
     from rig import viewer as viewers
 
     exp, changes = setup.experiment, setup.changes()
-    parent = Path(out) / exp.name
+    parent = check_target(Path(out) / exp.name)  # before any work
     session = viewers.session(viewer)
     stream = session.stream(exp.group) if session else None
     req = RunRequest(setup.params, setup.options, setup.duration, quick, progress, parent / ".cache", stream)

@@ -11,6 +11,7 @@ what was changed (``runs/case4/20261215-091500-k1=400/``, ``...-quick/``), and
 from __future__ import annotations
 
 import contextlib
+import fcntl
 import json
 import math
 import os
@@ -18,32 +19,165 @@ import re
 import shutil
 import tempfile
 import time
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 import numpy as np
 
+from models.parameters import ParameterError
+
+
+class OutputError(ParameterError):
+    """An output path that cannot be used (a file, the input, too long, not writable, full
+    disk): nothing was written, nothing was replaced."""
+
+
+def check_target(target: str | os.PathLike, inputs: Iterable[str | os.PathLike] = ()) -> Path:
+    """Refuse, before any work, an output folder that could not be written or would destroy
+    something: a file on its way, one of ``inputs`` at or under it, a name too long, a parent
+    that is not writable. Creates nothing; returns ``target`` as a Path."""
+    target = Path(target)
+    for i in inputs:
+        i = Path(i).resolve()
+        if i == target.resolve() or target.resolve() in i.parents:
+            raise OutputError(f"output {target} would overwrite the input {i.name}: give another --out")
+    existing = target
+    while not existing.exists() and existing != existing.parent:
+        if len(os.fsencode(existing.name)) > _NAME_MAX:
+            raise OutputError(f"output {target}: the name {existing.name[:40]}... is longer than "
+                              f"{_NAME_MAX} bytes")
+        existing = existing.parent
+        if existing == Path(""):
+            existing = Path(".")
+    if existing.is_file() or (existing.exists() and not existing.is_dir()):
+        raise OutputError(f"output {target}: {existing} is a file, not a folder (nothing replaced; "
+                          "give another --out)")
+    for folder in {existing, existing.parent if existing == target else existing}:
+        if not os.access(folder, os.W_OK | os.X_OK):
+            raise OutputError(f"output {target}: {folder} is not writable")
+    return target
+
+
+def _name_max() -> int:
+    try:
+        return os.pathconf(".", "PC_NAME_MAX")
+    except (OSError, ValueError, AttributeError):
+        return 255
+
+
+_NAME_MAX = _name_max()
+
 
 @contextlib.contextmanager
-def staged_folder(target: str | os.PathLike):
-    """Yield a staging folder; rename it onto ``target`` when the block succeeds (an older
-    folder of that name is replaced)."""
-    target = Path(target)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(prefix=f".{target.name}.partial-", dir=target.parent))
+def _dir_lock(folder: Path):
+    """Hold an exclusive lock on ``folder`` itself (flock on the directory: no lock file to
+    leave behind), so that concurrent commits into it take turns."""
+    fd = os.open(folder, os.O_RDONLY)
     try:
-        yield stage
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(fd)
+
+
+def _new_stage(parent: Path, prefix: str) -> tuple[Path, int]:
+    """A private staging folder in ``parent``, locked (released when the process dies, so
+    :func:`clean_stale_stages` can tell a killed run's folder from a running one's)."""
+    made = Path(tempfile.mkdtemp(prefix=".made-", dir=parent))
+    fd = os.open(made, os.O_RDONLY)
+    fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    stage = parent / f"{prefix}{made.name[len('.made-'):]}"
+    os.rename(made, stage)  # only a locked folder carries the name the cleaner looks for
+    return stage, fd
+
+
+def clean_stale_stages(parent: str | os.PathLike) -> list[Path]:
+    """Remove the staging folders (``.NAME.partial-*``, ``.NAME.old-*``) that runs killed by
+    kill -9 or SIGTERM left in ``parent``; a running run's own stays (it holds its lock).
+    Returns what was removed."""
+    parent, removed = Path(parent), []
+    if not parent.is_dir():
+        return removed
+    for stage in parent.glob(".*.partial-*"):
+        try:
+            fd = os.open(stage, os.O_RDONLY)
+        except OSError:
+            continue
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:  # held: that run is alive
+            continue
+        finally:
+            os.close(fd)
+        shutil.rmtree(stage, ignore_errors=True)
+        removed.append(stage)
+    for old in parent.glob(".*.old-*"):  # a replace interrupted between its two renames
+        shutil.rmtree(old, ignore_errors=True)
+        removed.append(old)
+    return removed
+
+
+def _write_error(target: Path, e: OSError) -> OutputError:
+    return OutputError(f"cannot write {target}: {e.strerror or e}; nothing written")
+
+
+def check_replaceable(target: str | os.PathLike, replaces: Iterable[str] | None = None,
+                      inputs: Iterable[str | os.PathLike] = ()) -> Path:
+    """:func:`check_target`, and refuse an existing ``target`` that is not an earlier output
+    (a folder holding nothing but files named in ``replaces``); see :func:`staged_folder`."""
+    target = check_target(target, inputs)
+    _replaceable(target, set(replaces or ()))
+    return target
+
+
+def _replaceable(target: Path, replaces: set) -> None:
+    if not target.exists() and not target.is_symlink():
+        return
+    if not target.is_dir() or target.is_symlink():
+        raise OutputError(f"output {target} is a file, not a folder (nothing replaced; give another --out)")
+    other = sorted(p.name for p in target.iterdir() if p.name not in replaces)
+    if other:
+        raise OutputError(f"output {target} is a folder that holds other files ({', '.join(other[:3])}"
+                          f"{', ...' if len(other) > 3 else ''}); only an earlier output is replaced: "
+                          "give another --out")
+
+
+@contextlib.contextmanager
+def staged_folder(target: str | os.PathLike, replaces: Iterable[str] | None = None):
+    """Yield a staging folder; rename it onto ``target`` when the block succeeds.
+
+    An existing ``target`` is replaced only if it is an earlier output: a folder holding
+    nothing but files named in ``replaces`` (None: only an empty folder). A file there, or a
+    folder with anything else in it, is refused with :class:`OutputError` before the block
+    runs; so is a target that cannot be written. Concurrent commits of one target take turns."""
+    target = check_replaceable(target, replaces)
+    replaces = set(replaces or ())
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        clean_stale_stages(target.parent)
+        stage, fd = _new_stage(target.parent, f".{target.name}.partial-")
+    except OSError as e:
+        raise _write_error(target, e) from None
+    try:
+        try:
+            yield stage
+            os.chmod(stage, 0o755)  # mkdtemp makes it private
+            with _dir_lock(target.parent):
+                _replaceable(target, replaces)  # again, under the lock
+                old = None
+                if target.exists():
+                    old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-", dir=target.parent))
+                    os.replace(target, old / target.name)
+                os.replace(stage, target)
+            if old is not None:
+                shutil.rmtree(old, ignore_errors=True)
+        except OSError as e:
+            raise _write_error(target, e) from None
     except BaseException:
         shutil.rmtree(stage, ignore_errors=True)
         raise
-    old = None
-    if target.exists():
-        old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-", dir=target.parent))
-        os.replace(target, old / target.name)
-    os.chmod(stage, 0o755)  # mkdtemp makes it private
-    os.replace(stage, target)
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
+    finally:
+        os.close(fd)
 
 
 LATEST = "latest"
@@ -80,34 +214,53 @@ class RunFolder:
 def run_folder(parent: str | os.PathLike, name: str):
     """Yield a :class:`RunFolder`; when the block succeeds its staging folder becomes
     ``parent/name`` (``name-2``, ``name-3``, ... if that is taken) and ``parent/latest``
-    points to it. Nothing that exists is ever replaced; an error or Ctrl-C leaves nothing."""
-    parent = Path(parent)
+    points to it. Nothing that exists is ever replaced; an error or Ctrl-C leaves nothing;
+    the staging folders of killed runs are removed first; commits into ``parent`` take turns.
+    An unusable ``parent`` raises :class:`OutputError` before the block runs."""
+    parent = check_target(parent)
     # staged beside ``parent`` (same file system: the commit is a rename), so that a failed
     # run leaves not even an empty ``parent``
-    parent.parent.mkdir(parents=True, exist_ok=True)
-    rf = RunFolder(Path(tempfile.mkdtemp(prefix=f".{parent.name}.{name}.partial-", dir=parent.parent)))
     try:
-        yield rf
+        parent.parent.mkdir(parents=True, exist_ok=True)
+        clean_stale_stages(parent.parent)
+        stage, fd = _new_stage(parent.parent, f".{parent.name}.{name}.partial-")
+    except OSError as e:
+        raise _write_error(parent / name, e) from None
+    rf = RunFolder(stage)
+    try:
+        try:
+            yield rf
+            os.chmod(rf.stage, 0o755)  # mkdtemp makes it private
+            parent.mkdir(exist_ok=True)
+            with _dir_lock(parent):
+                rf.path = _commit(rf.stage, parent, name)
+        except OSError as e:
+            raise _write_error(parent / name, e) from None
     except BaseException:
         shutil.rmtree(rf.stage, ignore_errors=True)
         raise
-    os.chmod(rf.stage, 0o755)  # mkdtemp makes it private
-    parent.mkdir(exist_ok=True)
+    finally:
+        os.close(fd)
+
+
+def _commit(stage: Path, parent: Path, name: str) -> Path:
+    """Rename ``stage`` to the first free ``parent/name[-n]`` and point ``latest`` to it
+    (called under the lock of ``parent``)."""
     target, n = parent / name, 1
     while True:
         try:
-            os.mkdir(target)  # claims the name (atomic: a concurrent run gets the next one)
+            os.mkdir(target)  # claims the name
             break
         except FileExistsError:
             n += 1
             target = parent / f"{name}-{n}"
-    os.replace(rf.stage, target)  # onto the empty folder just claimed
-    rf.path = target
+    os.replace(stage, target)  # onto the empty folder just claimed
     link, tmp = parent / LATEST, parent / f".{LATEST}.{os.getpid()}"
     with contextlib.suppress(FileNotFoundError):
         tmp.unlink()
     os.symlink(target.name, tmp)
     os.replace(tmp, link)
+    return target
 
 
 def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:

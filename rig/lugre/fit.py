@@ -20,8 +20,10 @@ from models.friction_fit import FitError, FitResult, fit_stribeck
 from models.friction_materials import material_set
 from models.lugre import steady_friction
 from models.parameters import ParameterError
-from rig.output import atomic_write_bytes, save_figure, staged_folder, write_json
+from rig.output import atomic_write_bytes, check_replaceable, save_figure, staged_folder, write_json
 
+#: What a fit writes: an output folder holding only these is an earlier fit (replaced).
+FILES = ("fit.json", "fit.png", "residuals.csv")
 V_NAMES = ("v", "velocity", "v_m_s", "velocity_m_s", "speed", "sliding_velocity")
 F_NAMES = ("f", "friction", "force", "f_n", "friction_force", "mu", "friction_coefficient", "cof")
 
@@ -132,8 +134,11 @@ def fit_file(path: str | os.PathLike, out: str | os.PathLike,
              columns: tuple[str, str] | None = None) -> dict:
     """Fit eq. (5) to the points in ``path``; write fit.json, fit.png, residuals.csv in ``out``.
 
-    Returns the summary (also in fit.json). Bad files raise :class:`FitFileError`.
+    Returns the summary (also in fit.json). Bad files raise :class:`FitFileError`; an ``out``
+    that is a file, the input, or a folder holding anything but an earlier fit raises
+    :class:`rig.output.OutputError` before the fit.
     """
+    check_replaceable(out, FILES, inputs=[path])  # never over the input or another folder
     v, F, names = read_points(path, columns)
     try:
         robust = fit_stribeck(v, F, robust=True)
@@ -146,7 +151,7 @@ def fit_file(path: str | os.PathLike, out: str | os.PathLike,
                         "sigma2 = friction unit per velocity unit",
                "robust": robust.as_dict(), "plain_least_squares": plain.as_dict(),
                **_rig_settings(robust.params)}
-    with staged_folder(out) as folder:
+    with staged_folder(out, FILES) as folder:
         write_json(folder / "fit.json", summary)
         save_figure(_figure(v, F, robust, plain, names), folder / "fit.png")
         nz = v != 0
