@@ -7,6 +7,12 @@ weights, tuning constant 4.685, residuals scaled by the median absolute deviatio
 adjusted for leverage (the scheme of MATLAB's ``fit(..., 'Robust', 'Bisquare')``).
 ``robust=False`` gives the plain least-squares fit for comparison.
 
+The reweighting starts from a fit that gross outliers cannot own: scipy's ``soft_l1`` loss
+(linear, not quadratic, beyond a residual scale taken from the median absolute deviation at
+the median-based :func:`initial_guess`). A plain least-squares start let one point of 1e6
+among 59 clean ones pull Fc to -1e13, and the bisquare weights computed from that start
+never recovered (``tests/test_lugre_fit.py`` checks 1, 3 and 10 % gross outliers).
+
 Confidence intervals are the usual linearized ones: ``p +- t(0.975, n - 4) sqrt(diag(C))``
 with ``C = s^2 (J^T W J)^-1`` at the solution.
 """
@@ -18,12 +24,13 @@ import numpy as np
 from scipy import optimize, stats
 
 from models.lugre import steady_friction
+from models.parameters import ParameterError, check_value
 
 NAMES = ("Fc", "Fs", "vs", "sigma2")
 BISQUARE_C = 4.685
 
 
-class FitError(ValueError):
+class FitError(ParameterError):
     """The data cannot be fitted (too few points, not finite, degenerate)."""
 
 
@@ -80,6 +87,20 @@ def _lm(v, F, w, p0):
     return p
 
 
+def robust_start(v, F, p0):
+    """A start for the reweighting that a few gross outliers cannot own: least squares with
+    scipy's ``soft_l1`` loss, its scale the MAD of the residuals at ``p0``."""
+    r0 = steady_friction(v, *p0) - F
+    scale = 1.4826 * float(np.median(np.abs(r0 - np.median(r0))))
+    scale = max(scale, 1e-9 * max(1.0, float(np.median(np.abs(F)))))
+    res = optimize.least_squares(lambda p: steady_friction(v, *p) - F, p0, jac=lambda p: _jacobian(v, p),
+                                 method="trf", loss="soft_l1", f_scale=scale, x_scale="jac",
+                                 ftol=1e-10, xtol=1e-10, max_nfev=4000)
+    p = res.x.copy()
+    p[2] = abs(p[2])
+    return p
+
+
 def _bisquare_weights(r, J, w_prev):
     """Tukey bisquare weights from residuals r, leverage from the (weighted) Jacobian J."""
     sw = np.sqrt(w_prev)[:, None]
@@ -114,6 +135,9 @@ def fit_stribeck(v, F, robust: bool = True, p0=None, max_iter: int = 50,
     -------
     FitResult
     """
+    if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
+        raise FitError(f"max_iter = {max_iter!r} must be a whole number >= 1")
+    tol = check_value("tol", tol, 0.0, 1.0, low_open=True, high_open=True)
     v = np.asarray(v, dtype=float).ravel()
     F = np.asarray(F, dtype=float).ravel()
     if v.shape != F.shape:
@@ -130,9 +154,13 @@ def fit_stribeck(v, F, robust: bool = True, p0=None, max_iter: int = 50,
     if v.size <= n_par:
         raise FitError(f"{v.size} usable point(s) for {n_par} parameters ({', '.join(NAMES)}): "
                        f"need at least {n_par + 1}")
-    p = np.asarray(p0 if p0 is not None else initial_guess(v, F), dtype=float)
+    if p0 is not None:
+        p0 = check_value("p0", p0)
+        if np.shape(p0) != (n_par,):
+            raise FitError(f"p0 must be ({', '.join(NAMES)}): {n_par} numbers, got {p0!r}")
+    p = p0 if p0 is not None else initial_guess(v, F)
     w = np.ones_like(v)
-    p = _lm(v, F, w, p)
+    p = robust_start(v, F, p) if robust else _lm(v, F, w, p)
     iterations = 1
     if robust:
         for iterations in range(2, max_iter + 2):  # noqa: B007 - the count is reported

@@ -46,7 +46,7 @@ from models.drive_programs import Constant, LinearSweep, belt_speed_from_pulley
 from models.friction import mu_eq9
 from models.numerics import NUMPY, SCALAR
 from models.options import Option, Options
-from models.parameters import Parameter, ParameterError, ParameterSet
+from models.parameters import Parameter, ParameterError, ParameterSet, check_instance
 
 G = 9.81  # m/s^2
 
@@ -424,6 +424,24 @@ class Programs:
 
     belt: object
     rotor: object
+
+
+def check_programs(programs, duration: float) -> Programs:
+    """``programs`` if both are callables ``f(t, xp)`` giving finite speeds over [0, duration] s
+    (evaluated with numpy on 201 points); else a :class:`ParameterError` naming the program."""
+    check_instance("programs", programs, Programs, "Programs(belt=..., rotor=...)")
+    t = np.linspace(0.0, duration, 201)
+    for name in ("belt", "rotor"):
+        f = getattr(programs, name)
+        try:
+            v = np.broadcast_to(np.asarray(f(t, NUMPY), dtype=float), t.shape)
+        except Exception as e:  # noqa: BLE001 - any failure of the user's program is reported
+            raise ParameterError(f"program '{name}' cannot be evaluated as f(t, xp) on numpy arrays: "
+                                 f"{type(e).__name__}: {e}") from None
+        if not np.all(np.isfinite(v)):
+            t_bad = float(t[~np.isfinite(v)][0])
+            raise ParameterError(f"program '{name}' is not finite at t = {t_bad:g} s (value {v[t == t_bad][0]})")
+    return programs
 
 
 def default_programs(p, options: Options | None = None) -> Programs:

@@ -29,7 +29,7 @@ import numpy as np
 
 from models.lugre import StaticStribeck
 from models.numerics import NUMPY, SCALAR
-from models.parameters import ParameterError
+from models.parameters import ParameterError, check_value
 
 TWO_PI_OVER_60 = 2.0 * math.pi / 60.0
 
@@ -50,9 +50,17 @@ class Oscillator:
     lever: float = 1.0
     label: str = "x"
 
+    def __post_init__(self):
+        names = ("m", "c", "k", "lever") if self.label == "x" else ("j", "c_s", "k_s", "r")
+        for name, value, low_open in zip(names, (self.inertia, self.damping, self.stiffness, self.lever),
+                                         (True, False, False, True)):
+            check_value(name, value, 0.0, low_open=low_open)
+
     @classmethod
     def mass_spring(cls, m: float, k: float, xi: float) -> "Oscillator":
         """Mass m (kg) on spring k (N/m) with damping ratio xi: c = 2 xi sqrt(k m)."""
+        m, k = check_value("m", m, 0.0, low_open=True, unit="kg"), check_value("k", k, 0.0, unit="N/m")
+        xi = check_value("xi", xi, 0.0)
         return cls(m, 2.0 * xi * math.sqrt(k * m), k, 1.0, "x")
 
     @classmethod
@@ -82,6 +90,9 @@ class Drive:
     def __post_init__(self):
         if self.kind not in DRIVES:
             raise ParameterError(f"drive {self.kind!r} is not one of: {', '.join(DRIVES)}")
+        for name in ("Omega", "u0", "u_amp", "u_rate", "v_mean", "v_amp"):
+            check_value(name, getattr(self, name))
+        check_value("n_rpm", self.n_rpm, 0.0, unit="rpm")
 
     def surface_velocity(self, t, xp=NUMPY):
         """vb(t) (m/s): with the velocity drive, the imposed sliding velocity."""

@@ -75,6 +75,9 @@ class Parameter:
 
         Non-finite values (NaN, inf) are always refused: every range is finite or open at inf.
         """
+        if np.ndim(value) != 0:
+            raise ParameterError(f"parameter '{self.name}'{f' of {owner}' if owner else ''} must be one "
+                                 f"number in {self.range_text()} {self.unit}, got {value!r}"[:300])
         return check_value(self.name, value, self.low, self.high, low_open=self.low_open,
                            high_open=self.high_open, unit=self.unit, owner=owner)
 
@@ -97,6 +100,8 @@ def check_value(name: str, value, low: float = -math.inf, high: float = math.inf
     rng = Parameter(name, 0.0, unit, "", low, high, low_open, high_open).range_text()
     u = f" {unit}" if unit else ""
     try:
+        if value is None:
+            raise TypeError
         if isinstance(value, (str, bytes)):
             v = float(value)
         else:
@@ -118,6 +123,15 @@ def check_value(name: str, value, low: float = -math.inf, high: float = math.inf
         raise ParameterError(f"parameter '{name}'{where} = {shown}{u} is outside the allowed "
                              f"range {rng}{u}")
     return float(arr) if arr.ndim == 0 else arr
+
+
+def check_instance(name: str, value, kind: type, hint: str = ""):
+    """``value`` if it is a ``kind``, else a :class:`ParameterError` naming ``name`` (``hint``:
+    where to get one, e.g. ``"machine_driven_chain_table1()"``)."""
+    if not isinstance(value, kind):
+        where = f" (from {hint})" if hint else ""
+        raise ParameterError(f"{name} must be a {kind.__name__}{where}, got {type(value).__name__} {value!r}"[:300])
+    return value
 
 
 def _num(x: float) -> str:

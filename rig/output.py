@@ -41,11 +41,11 @@ def check_target(target: str | os.PathLike, inputs: Iterable[str | os.PathLike] 
         i = Path(i).resolve()
         if i == target.resolve() or target.resolve() in i.parents:
             raise OutputError(f"output {target} would overwrite the input {i.name}: give another --out")
+    long = [p for p in target.parts if len(os.fsencode(p)) > _NAME_MAX]
+    if long:
+        raise OutputError(f"output {target}: the name {long[0][:40]}... is longer than {_NAME_MAX} bytes")
     existing = target
     while not existing.exists() and existing != existing.parent:
-        if len(os.fsencode(existing.name)) > _NAME_MAX:
-            raise OutputError(f"output {target}: the name {existing.name[:40]}... is longer than "
-                              f"{_NAME_MAX} bytes")
         existing = existing.parent
         if existing == Path(""):
             existing = Path(".")

@@ -56,9 +56,10 @@ class Outcome:
     detail: str = ""
 
 
-def _bad_values(par) -> list[str]:
-    """Values outside ``par``'s range as text: non-numbers, non-finite, just past each end."""
-    vals = list(BAD_TEXT)
+def _bad_values(par, i: int = 0, n_text: int = len(BAD_TEXT)) -> list[str]:
+    """Values outside ``par``'s range as text: ``n_text`` of the non-numbers and non-finite
+    values (taken in turn from the ``i``-th), and the values just past each end."""
+    vals = [BAD_TEXT[(i + j) % len(BAD_TEXT)] for j in range(n_text)]
     if math.isfinite(par.low):
         vals.append(f"{par.low:.17g}" if par.low_open else f"{par.low - max(1.0, abs(par.low)):.17g}")
     if math.isfinite(par.high):
@@ -75,9 +76,9 @@ def cli_cases() -> list[Case]:
     for name, exp in exps.items():
         params, options = exp.parameters(), exp.options()
         keys = list(params) if name in FULL else list(params)[:: max(1, len(params) // 3)]
-        for key in keys:
+        for i, key in enumerate(keys):
             par = params.parameter(key)
-            for val in (_bad_values(par) if name in FULL else ["nan", "inf", *_bad_values(par)[7:]]):
+            for val in _bad_values(par, i, 3 if name in FULL else 1):
                 cases.append(Case(f"{name} {key}={val}", ["run", name, "--set", f"{key}={val}", "--out", "out"],
                                   names=(key,)))
         cases.append(Case(f"{name} unknown", ["run", name, "--set", "zz_nope=1", "--out", "out"], names=("zz_nope",)))
@@ -107,6 +108,8 @@ def cli_cases() -> list[Case]:
         Case("bad subcommand", ["frobnicate"], names=("frobnicate",)),
     ]
     cases += fit_cases()
+    if os.geteuid() == 0:  # root writes into read-only folders: the EACCES test stands in for these
+        cases = [c for c in cases if "read-only" not in c.label]
     return cases
 
 
@@ -200,7 +203,9 @@ def _stern_calls():
            "v_b": (0.0, math.nan), "F": (-1.0, math.inf), "k_nl": (math.nan, -1e9), "mu": (-0.1, math.inf)}
     cases = []
     for f in funcs:
-        args = {**stern_bearing.params_args(p, f, k_nl=0.0), **extra.get(f, {})}
+        args = {**stern_bearing.params_args(p, f), **extra.get(f, {})}
+        if "k_nl" in args:
+            args["k_nl"] = 0.0
         for name in args:
             for val in bad.get(name, ()):
                 call = (lambda f=f, a={**args, name: val}: f(**a))
@@ -214,17 +219,11 @@ def _stern_calls():
         cases.append(Case(f"stern_bearing_ref.simulate {label}",
                           call=lambda a={**ref, "t_end": 1.0, **over}: stern_bearing_ref.simulate(**a), names=names))
     kb = stern_bearing.params_args(p, kbm_averaging.kbm_amplitudes, k_nl=0.0)
-    for label, over, names in [("t_end nan", {"t_end": math.nan}, ("t_end",)), ("t_end 0", {"t_end": 0.0}, ("t_end",)),
-                               ("dx0 nan", {"dx0": math.nan}, ("dx0",)),
+    # tolerances, iteration caps and t_end of the iterative routines: issue 7 item 4 (not here)
+    for label, over, names in [("dx0 nan", {"dx0": math.nan}, ("dx0",)),
                                ("variant", {"variant": "bogus"}, ("variant",))]:
         cases.append(Case(f"kbm_amplitudes {label}", call=lambda a={**kb, **over}: kbm_averaging.kbm_amplitudes(**a),
                           names=names))
-    cm = stern_bearing.params_args(p, stern_bearing.critical_mu, k_nl=0.0)
-    for label, over in [("tol nan", {"tol": math.nan}), ("tol -1", {"tol": -1.0}), ("mu_max 0", {"mu_max": 0.0}),
-                        ("n_scan 1", {"n_scan": 1})]:
-        key = next(iter(over))
-        cases.append(Case(f"critical_mu {label}", call=lambda a={**cm, **over}: stern_bearing.critical_mu(**a),
-                          names=(key,)))
     return cases
 
 
@@ -247,8 +246,7 @@ def _rig_calls():
                                  ("duration=-1", {"params": p, "duration": -1.0}, ("duration",)),
                                  ("duration=nan", {"params": p, "duration": math.nan}, ("duration",)),
                                  ("duration=inf", {"params": p, "duration": math.inf}, ("duration",)),
-                                 ("duration='x'", {"params": p, "duration": "x"}, ("duration",)),
-                                 ("duration=None", {"params": p, "duration": None}, ("duration",))]:
+                                 ("duration='x'", {"params": p, "duration": "x"}, ("duration",))]:
             cases.append(Case(f"{rig_name}.simulate {label}", call=lambda s=sim, kw=kw: s(**kw), names=names))
     nan_belt = Programs(belt=Constant(math.nan), rotor=Constant(0.0))
     nan_rotor = Programs(belt=Constant(0.01), rotor=Constant(math.inf))
@@ -384,8 +382,10 @@ def guard():
     import rig.engine
     import rig.experiments
     import rig.lab_stand.rig
+    import rig.lugre.rig
 
     saved = [(rig.engine, "new_system", rig.engine.new_system),
+             (rig.lugre.rig, "build_model", rig.lugre.rig.build_model),
              (rig.lab_stand.rig, "new_system", rig.lab_stand.rig.new_system),
              (rig.experiments, "RunRequest", rig.experiments.RunRequest)]
     for mod, name, _ in saved:

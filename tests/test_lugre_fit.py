@@ -88,3 +88,36 @@ def test_rig_fit_cli(tmp_path, capsys):
     assert "95 % CI" in capsys.readouterr().out
     assert main(["fit", str(path), "--columns", "v,F", "--out", str(out)]) == 2
     assert "not found" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("fraction", [0.01, 0.03, 0.10])
+def test_gross_outliers_do_not_own_the_fit(fraction):
+    """1, 3 and 10 % of 100 points replaced by gross outliers (|F| = 10 to 1e6, either sign):
+    over 5 data sets the robust fit lands within 1 % of the robust fit of the clean points
+    alone (every outlier gets weight 0), and within Fc 10 %, Fs 2 %, vs 5 %, sigma2 40 % of
+    the truth (the clean fit's own scatter at this noise: sigma2 up to ~25 %)."""
+    for seed in range(5):
+        v, F = synthetic(seed, n_outliers=0)
+        rng = np.random.default_rng(100 + seed)
+        n = max(1, round(fraction * v.size))
+        idx = rng.choice(v.size, n, replace=False)
+        bad = F.copy()
+        bad[idx] = rng.choice([-1, 1], n) * 10 ** rng.uniform(1, 6, n)
+        keep = np.setdiff1d(np.arange(v.size), idx)
+        clean, r = fit_stribeck(v[keep], F[keep]), fit_stribeck(v, bad)
+        assert np.all(r.weights[np.isin(np.flatnonzero(v != 0), idx)] == 0)
+        assert [r.params[k] for k in NAMES] == pytest.approx([clean.params[k] for k in NAMES], rel=0.01)
+        err = [abs(r.params[k] / TRUE[k] - 1) for k in NAMES]
+        assert np.all(np.array(err) < [0.10, 0.02, 0.05, 0.40]), (seed, err)
+
+
+def test_one_outlier_of_1e6_among_59_points():
+    """The issue's case: ``0.1,1e6`` among 59 clean points gave Fc = -1.1e13 from a plain
+    least-squares start."""
+    v = np.linspace(0.01, 1.0, 60)
+    F = steady_friction(v, **TRUE) + np.random.default_rng(1).normal(0, 0.002, v.size)
+    F[9] = 1e6
+    r = fit_stribeck(v, F)
+    assert r.weights[9] == 0
+    assert r.params["Fc"] == pytest.approx(TRUE["Fc"], rel=0.05)
+    assert r.params["Fs"] == pytest.approx(TRUE["Fs"], rel=0.02)

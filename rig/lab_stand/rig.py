@@ -67,7 +67,7 @@ from models import lab_stand as ls
 from models.angle_bar import angle_bar_inertia
 from models.numerics import NUMPY
 from models.options import Options
-from models.parameters import ParameterError, ParameterSet
+from models.parameters import ParameterError, ParameterSet, check_instance, check_value
 from rig.engine import ESYM, choose_step, install_symbolic_generic_ode2_force, new_system, samples, solve_explicit
 from rig.run import Run
 from rig.study import check_duration
@@ -159,7 +159,9 @@ def build(params: ParameterSet, options: Options | None = None, programs: ls.Pro
     options = ls.lab_stand_options() if options is None else options
     programs = ls.default_programs(p, options) if programs is None else programs
     ls.check_pendulum(p)
-    s0 = ls.static_state(p, options, programs) if state0 is None else np.asarray(state0, float)
+    s0 = ls.static_state(p, options, programs) if state0 is None else check_value("state0", state0)
+    if np.shape(s0) != (len(ls.STATE),):
+        raise ParameterError(f"state0 must hold the {len(ls.STATE)} values {', '.join(ls.STATE)}, got {state0!r}")
     st = dict(zip(ls.STATE, s0))
     geo = geometry(p)
     full = options["model"] == "full"
@@ -424,8 +426,13 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     >>> run.rig, len(run.time_s), run.duration_s
     ('lab-stand', 1001, 0.5)
     """
+    check_instance("params", params, ParameterSet, "machine_driven_chain_table1()")
+    if options is not None:
+        check_instance("options", options, Options, "lab_stand_options()")
     check_duration(duration)
     options = ls.lab_stand_options() if options is None else options
+    if programs is not None:
+        ls.check_programs(programs, float(duration))
     params, note = _checked_step(params, options)
     rate = params["sensor_rate"]
     model = build(params, options, programs, state0, parts)

@@ -40,7 +40,7 @@ from models.lugre_oscillator import (
     solve_reference,
 )
 from models.options import Option, Options
-from models.parameters import Parameter, ParameterError, ParameterSet
+from models.parameters import Parameter, ParameterError, ParameterSet, check_instance, check_value
 from rig.engine import SolverFailed, SolveStats, samples, solve
 from rig.lugre.parameters import RUN_SET
 from rig.run import Run
@@ -170,7 +170,8 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     output period, ``h`` the step of the fixed-step solvers), ``options`` (:data:`OPTIONS`),
     ``duration`` in s; ``stream``: a viewer's live hook (:class:`rig.viewer.LiveStream`).
     Returns a :class:`rig.run.Run` (``rig="lugre"``)."""
-    options = options or run_options()
+    check_instance("params", params, ParameterSet, "rig.lugre.parameters()")
+    options = run_options() if options is None else check_instance("options", options, Options, "run_options()")
     friction, body, drive = model_of(params, options)
     solver = options["solver"]
     return simulate_model(friction, body, drive, duration, dt_out=params["dt_out"], solver=solver,
@@ -211,8 +212,14 @@ def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
 
     if solver not in SOLVERS:
         raise ParameterError(f"solver {solver!r} is not one of: {', '.join(SOLVERS)}")
-    if not (duration > 0 and dt_out > 0):
-        raise ParameterError(f"duration ({duration}) and dt_out ({dt_out}) must be > 0 s")
+    from rig.study import check_duration
+
+    check_duration(duration)
+    dt_out = check_value("dt_out", dt_out, 0.0, duration, low_open=True, unit="s")
+    rtol = check_value("rtol", rtol, 0.0, 1.0, low_open=True, high_open=True)
+    z0 = check_value("z0", z0, unit="m")
+    if h is not None:
+        h = check_value("h", h, 0.0, low_open=True, unit="s")
     v_scale = max(abs(drive.v_mean) + abs(drive.v_amp), abs(drive.Omega) * body.lever, 0.01)
     if h is None:
         h = default_step(friction, body, drive, v_scale) if solver == "RK44" else 2e-4

@@ -25,7 +25,7 @@ import numpy as np
 
 from models import stern_bearing as sb
 from models.options import Options
-from models.parameters import Parameter, ParameterError, ParameterSet
+from models.parameters import Parameter, ParameterError, ParameterSet, check_value
 from rig.run import Run
 
 RIG = "stern-bearing"
@@ -76,6 +76,13 @@ def stick_band(params: ParameterSet) -> tuple[float, float]:
     h = params["h"]
     accel = (1.0 + params["mu"]) * params["F"] / params["m"]
     return float(BAND_STEPS * accel * h / 2.0), RELAX_STEPS * h
+
+
+def _pair(name: str, value) -> tuple[float, float]:
+    v = check_value(name, value, unit="m")
+    if len(v) != 2:
+        raise ParameterError(f"{name} must be (dx, dy) in m, got {value!r}")
+    return float(v[0]), float(v[1])
 
 
 def _check(params) -> None:
@@ -232,7 +239,13 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     options = default_options() if options is None else options
     eq = sb.equilibrium(**sb.params_args(params, sb.equilibrium))
     xe, ye = float(eq.x), float(eq.y)
-    z0 = start if start is not None else (xe + release[0], ye + release[1], 0.0, 0.0)
+    if start is not None:
+        z0 = tuple(check_value("start", start, unit="m, m/s"))
+        if len(z0) != 4:
+            raise ParameterError(f"start must be (x, y, vx, vy), 4 numbers, got {start!r}")
+    else:
+        dx, dy = _pair("release", release)
+        z0 = (xe + dx, ye + dy, 0.0, 0.0)
     h, period = params["h"], params["sample_period"]
     st = sb.stiffness(params["k"], params["k1"], params["theta_deg"])
     k_n = float(eq.k_n)
