@@ -111,9 +111,10 @@ def clean_stale_stages(parent: str | os.PathLike) -> list[Path]:
             os.close(fd)
         shutil.rmtree(stage, ignore_errors=True)
         removed.append(stage)
-    for old in parent.glob(".*.old-*"):  # a replace interrupted between its two renames
-        shutil.rmtree(old, ignore_errors=True)
-        removed.append(old)
+    with _dir_lock(parent):  # a replace in progress holds it between its two renames
+        for old in parent.glob(".*.old-*"):
+            shutil.rmtree(old, ignore_errors=True)
+            removed.append(old)
     return removed
 
 
@@ -254,7 +255,11 @@ def _commit(stage: Path, parent: Path, name: str) -> Path:
         except FileExistsError:
             n += 1
             target = parent / f"{name}-{n}"
-    os.replace(stage, target)  # onto the empty folder just claimed
+    try:
+        os.replace(stage, target)  # onto the empty folder just claimed
+    except OSError:
+        os.rmdir(target)
+        raise
     link, tmp = parent / LATEST, parent / f".{LATEST}.{os.getpid()}"
     with contextlib.suppress(FileNotFoundError):
         tmp.unlink()
