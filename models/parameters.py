@@ -102,16 +102,10 @@ def check_value(name: str, value, low: float = -math.inf, high: float = math.inf
     try:
         if value is None:
             raise TypeError
-        if isinstance(value, (str, bytes)):
-            v = float(value)
-        else:
-            v = np.asarray(value, dtype=float)
-            if v.dtype == object:
-                raise TypeError
+        arr = np.asarray(float(value) if isinstance(value, (str, bytes)) else value, dtype=float)
     except (TypeError, ValueError, OverflowError):
         raise ParameterError(f"parameter '{name}'{where} must be a number in {rng}{u}, "
                              f"got {value!r}"[:300]) from None
-    arr = np.asarray(v)
     bad = ~np.isfinite(arr) | (arr < low) | (arr > high)
     if low_open:
         bad |= arr == low

@@ -95,7 +95,8 @@ def clean_stale_stages(parent: str | os.PathLike) -> list[Path]:
     """Remove the staging folders (``.NAME.partial-*``, ``.NAME.old-*``) that runs killed by
     kill -9 or SIGTERM left in ``parent``; a running run's own stays (it holds its lock).
     Returns what was removed."""
-    parent, removed = Path(parent), []
+    parent = Path(parent)
+    removed: list[Path] = []
     if not parent.is_dir():
         return removed
     for stage in parent.glob(".*.partial-*"):
