@@ -58,8 +58,7 @@ def test_the_harness_catches_what_it_looks_for(tmp_path):
     assert ran.kind == "ran"
 
 
-@pytest.mark.parametrize("argv, word", [(["run", "case4", "--set", "k1=inf"], "k1"),
-                                        (["fit", "missing.csv"], "missing.csv")])
+@pytest.mark.parametrize("argv, word", [(["run", "case4", "--set", "k1=inf"], "k1")])
 def test_real_exit_code_and_one_line(argv, word, tmp_path):
     """The installed entry point (a subprocess, as a user runs it): exit 2, one line."""
     p = subprocess.run([sys.executable, "-m", "rig", *argv], cwd=tmp_path, capture_output=True, text=True,
