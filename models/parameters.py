@@ -48,6 +48,8 @@ class Parameter:
         Allowed interval; ``low_open``/``high_open`` make an end exclusive.
     description : str
         What the parameter is.
+    whole : bool
+        Only whole numbers (a count).
     """
 
     name: str
@@ -59,6 +61,7 @@ class Parameter:
     low_open: bool = False
     high_open: bool = False
     description: str = ""
+    whole: bool = False
 
     def range_text(self) -> str:
         """The allowed interval in interval notation, e.g. ``(0, inf)``."""
@@ -79,15 +82,16 @@ class Parameter:
             raise ParameterError(f"parameter '{self.name}'{f' of {owner}' if owner else ''} must be one "
                                  f"number in {self.range_text()} {self.unit}, got {value!r}"[:300])
         return check_value(self.name, value, self.low, self.high, low_open=self.low_open,
-                           high_open=self.high_open, unit=self.unit, owner=owner)
+                           high_open=self.high_open, unit=self.unit, owner=owner, whole=self.whole)
 
 
 def check_value(name: str, value, low: float = -math.inf, high: float = math.inf, *,
-                low_open: bool = False, high_open: bool = False, unit: str = "", owner: str = ""):
+                low_open: bool = False, high_open: bool = False, unit: str = "", owner: str = "",
+                whole: bool = False):
     """``value`` (a number, or an array of numbers) checked against [low, high] (an end open
     with ``low_open``/``high_open``); NaN and inf are always refused. Returns a float, or a
     float array for an array; raises :class:`ParameterError` naming ``name``, the (first) bad
-    value and the allowed range.
+    value and the allowed range. ``whole``: whole numbers only (counts).
 
     The one validation of the project: parameter sets and plain functions alike use it.
 
@@ -116,6 +120,8 @@ def check_value(name: str, value, low: float = -math.inf, high: float = math.inf
         shown = repr(first) if isinstance(first, str) else f"{float(first):g}"
         raise ParameterError(f"parameter '{name}'{where} = {shown}{u} is outside the allowed "
                              f"range {rng}{u}")
+    if whole and np.any(arr != np.round(arr)):
+        raise ParameterError(f"parameter '{name}'{where} must be a whole number in {rng}, got {value!r}")
     return float(arr) if arr.ndim == 0 else arr
 
 

@@ -154,6 +154,7 @@ def staged_folder(target: str | os.PathLike, replaces: Iterable[str] | None = No
     runs; so is a target that cannot be written. Concurrent commits of one target take turns."""
     target = check_replaceable(target, replaces)
     replaces = set(replaces or ())
+    made = _missing_folders(target.parent)
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
         clean_stale_stages(target.parent)
@@ -177,6 +178,7 @@ def staged_folder(target: str | os.PathLike, replaces: Iterable[str] | None = No
             raise _write_error(target, e) from None
     except BaseException:
         shutil.rmtree(stage, ignore_errors=True)
+        _remove_empty(made)
         raise
     finally:
         os.close(fd)
@@ -222,6 +224,7 @@ def run_folder(parent: str | os.PathLike, name: str):
     parent = check_target(parent)
     # staged beside ``parent`` (same file system: the commit is a rename), so that a failed
     # run leaves not even an empty ``parent``
+    made = _missing_folders(parent.parent)
     try:
         parent.parent.mkdir(parents=True, exist_ok=True)
         clean_stale_stages(parent.parent)
@@ -240,9 +243,28 @@ def run_folder(parent: str | os.PathLike, name: str):
             raise _write_error(parent / name, e) from None
     except BaseException:
         shutil.rmtree(rf.stage, ignore_errors=True)
+        _remove_empty(made)
         raise
     finally:
         os.close(fd)
+
+
+def _missing_folders(folder: Path) -> list[Path]:
+    """``folder`` and its ancestors that do not exist yet, deepest first."""
+    missing = []
+    while not folder.exists() and folder != folder.parent:
+        missing.append(folder)
+        folder = folder.parent
+    return missing
+
+
+def _remove_empty(folders: list[Path]) -> None:
+    """Remove the folders a failed run made (deepest first), where still empty."""
+    for folder in folders:
+        try:
+            folder.rmdir()
+        except OSError:
+            return
 
 
 def _commit(stage: Path, parent: Path, name: str) -> Path:

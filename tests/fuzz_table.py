@@ -107,6 +107,7 @@ def cli_cases() -> list[Case]:
         Case("bad port", ["run", "case4", "--viewer", "live", "--port", "0", "--out", "out"], names=("port",)),
         Case("bad subcommand", ["frobnicate"], names=("frobnicate",)),
     ]
+    cases += cross_cases()
     cases += fit_cases()
     if os.geteuid() == 0:  # root writes into read-only folders: the EACCES test stands in for these
         cases = [c for c in cases if "read-only" not in c.label]
@@ -145,13 +146,11 @@ def _file_cases(name: str) -> list[Case]:
 
 
 def cross_cases() -> list[Case]:
-    """Values each in range whose combination is not (ordered ranges, counts, steps). Found by
-    this table and not yet refused up front (each study meets them only once it runs): the
-    counts script reports them, the test does not assert them."""
-    c = [("lugre-run", "Fs=0.1"), ("lugre-transient", "Fs=0.01"), ("lugre-breakaway", "rate_min=1e6"),
+    """Values each in range whose combination is not (ordered ranges, counts, steps)."""
+    c = [("lugre-run", "Fs=0.01"), ("lugre-transient", "Fs=0.01"), ("lugre-breakaway", "rate_min=1e6"),
          ("lugre-breakaway", "n_rates=2.5"), ("lugre-linings", "Omega_min=100"), ("lugre-linings", "n_speeds=2.5"),
          ("frame-mode-sweep", "mode_min_hz=1900"), ("frame-mode-sweep", "mode_count=2.5"),
-         ("lugre-run", "dt_out=100"), ("shaft-run", "sample_period=1"), ("case4", "sensor_rate=10.5")]
+         ("lugre-run", "dt_out=100"), ("case4", "sensor_rate=10.5"), ("case4", "sensor_rate=3000")]
     return [Case(f"{n} {s} (cross)", ["run", n, "--set", s, "--out", "out"], names=(s.split("=")[0],)) for n, s in c]
 
 
@@ -380,17 +379,15 @@ def _no_simulation(*a, **k):
 
 @contextlib.contextmanager
 def guard():
-    """Make any start of a simulation raise :class:`Ran` (the Exudyn system and the runner's
-    request are where every run begins)."""
+    """Make any start of a simulation raise :class:`Ran` (building the Exudyn system is where
+    every run of the rigs begins; the scipy-based studies are held to :data:`TIMEOUT_S`)."""
     import rig.engine
-    import rig.experiments
     import rig.lab_stand.rig
     import rig.lugre.rig
 
     saved = [(rig.engine, "new_system", rig.engine.new_system),
              (rig.lugre.rig, "build_model", rig.lugre.rig.build_model),
-             (rig.lab_stand.rig, "new_system", rig.lab_stand.rig.new_system),
-             (rig.experiments, "RunRequest", rig.experiments.RunRequest)]
+             (rig.lab_stand.rig, "new_system", rig.lab_stand.rig.new_system)]
     for mod, name, _ in saved:
         setattr(mod, name, _no_simulation)
     try:

@@ -67,7 +67,7 @@ def fig4_parameters() -> ParameterSet:
                   math.inf, description="first k1 of the sweep"),
         Parameter("k1_max", 88.0, "N/m", "sec. 3", 0.0, math.inf, description="last k1 of the sweep"),
         Parameter("k1_count", 201.0, "-", "chosen: runs in minutes on 2 cores; the paper: 5001 (step 0.001)",
-                  1.0, 100001.0, description="k1 values per model (integer)"),
+                  1.0, 100001.0, description="k1 values per model (integer)", whole=True),
         Parameter("t_transient", 15.0, "s", "sec. 3: registration from 15 s", 0.0, 3600.0,
                   description="time dropped before the Poincaré points are taken"),
         Parameter("v_slip", 0.02, "m/s", "chosen: slip onset when V_rel falls below -20 mm/s (slips reach "

@@ -74,7 +74,7 @@ def sweep_parameters() -> ParameterSet:
                   description="lowest mount mode sqrt(k_f / m_f) / 2 pi of the sweep"),
         Parameter("mode_max_hz", 400.0, "Hz", "chosen: an octave above it", 10.0, 2000.0,
                   description="highest mount mode of the sweep"),
-        Parameter("mode_count", 13.0, "-", "chosen: 25 Hz steps", 1.0, 1000.0,
+        Parameter("mode_count", 13.0, "-", "chosen: 25 Hz steps", 1.0, 1000.0, whole=True,
                   description="mount modes swept (integer), each with the exciter on (case 2) and off (case 1)"),
         Parameter("mode_damping_ratio", ls.FRAME_DAMPING_RATIO, "-", "the default frame's (k_fx's source)",
                   0.0, 1.0, description="damping ratio of the mount at every mode"),

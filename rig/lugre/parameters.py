@@ -18,9 +18,9 @@ SPEEDS = (0.1, 0.2, 0.3)            # sliding speeds of sec. 5.2, 5.4, 5.5, m/s
 ALPHAS = (0.1, 0.5, 0.9)            # load ratios F_u / Fs of sec. 5.3
 
 
-def _P(name, value, unit, source, description, low=0.0, low_open=True, high=math.inf):
+def _P(name, value, unit, source, description, low=0.0, low_open=True, high=math.inf, whole=False):
     return Parameter(name, value, unit, source, low=low, low_open=low_open, high=high,
-                     description=description)
+                     description=description, whole=whole)
 
 
 def friction_entries() -> list[Parameter]:
@@ -75,7 +75,8 @@ HYSTERESIS_SET = study_set("sec. 5.4", [
 BREAKAWAY_SET = study_set("sec. 5.5", MASS + [
     _P("rate_min", 0.1, "N/s", "chosen", "lowest force rate"),
     _P("rate_max", 1000.0, "N/s", "chosen (paper: pure sliding near 100 N/s)", "highest force rate"),
-    _P("n_rates", 9.0, "-", "chosen", "number of rates (log-spaced)", low=2.0, low_open=False),
+    _P("n_rates", 9.0, "-", "chosen", "number of rates (log-spaced)", low=2.0, low_open=False,
+       whole=True),
     _P("xi", 0.01, "-", "chosen: a lightly damped pulling spring (paper gives none)",
        "damping ratio of the pulling spring, c = 2 xi sqrt(k m)", low_open=False)])
 
@@ -109,7 +110,7 @@ LININGS_SET = ParameterSet(f"{PAPER} linings on the shaft", [
     _P("Omega_max", 10.0, "rad/s", "chosen: journal speed 1 m/s, beyond all Stribeck drops",
        "highest drive speed"),
     _P("n_speeds", 8.0, "-", "chosen", "number of drive speeds (log-spaced)", low=2.0,
-       low_open=False)],
+       low_open=False, whole=True)],
     "Table 1's four linings with the same sigma0, sigma1 and load. " + UNITS_NOTE)
 
 

@@ -12,7 +12,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from fuzz_table import api_cases, cli_cases, cross_cases, guard, try_case  # noqa: E402
+from fuzz_table import api_cases, cli_cases, guard, try_case  # noqa: E402
 
 
 def main(argv):
@@ -20,13 +20,13 @@ def main(argv):
     t0 = time.perf_counter()
     counts = collections.Counter()
     with tempfile.TemporaryDirectory() as tmp, guard():
-        for kind, cases in (("cli", cli_cases()), ("api", api_cases()), ("cross", cross_cases())):
+        for kind, cases in (("cli", cli_cases()), ("api", api_cases())):
             for i, case in enumerate(cases):
                 outcome = try_case(case, Path(tmp) / f"{kind}{i}")
                 counts[(kind, outcome.kind)] += 1
                 if show in (outcome.kind, "all") and outcome.kind != "ok":
                     print(f"{outcome.kind:10} {case.label}: {outcome.detail}")
-    for kind in ("cli", "api", "cross"):
+    for kind in ("cli", "api"):
         total = sum(v for (k, _), v in counts.items() if k == kind)
         print(f"{kind}: {total} cases: " + ", ".join(f"{o} {v}" for (k, o), v in sorted(counts.items()) if k == kind))
     print(f"wall {time.perf_counter() - t0:.1f} s")
