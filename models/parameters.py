@@ -23,6 +23,8 @@ import math
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, replace
 
+import numpy as np
+
 
 class ParameterError(ValueError):
     """A parameter name is unknown or its value lies outside the allowed range."""
@@ -46,6 +48,8 @@ class Parameter:
         Allowed interval; ``low_open``/``high_open`` make an end exclusive.
     description : str
         What the parameter is.
+    whole : bool
+        Only whole numbers (a count).
     """
 
     name: str
@@ -57,6 +61,7 @@ class Parameter:
     low_open: bool = False
     high_open: bool = False
     description: str = ""
+    whole: bool = False
 
     def range_text(self) -> str:
         """The allowed interval in interval notation, e.g. ``(0, inf)``."""
@@ -73,20 +78,60 @@ class Parameter:
 
         Non-finite values (NaN, inf) are always refused: every range is finite or open at inf.
         """
-        where = f" of {owner}" if owner else ""
-        try:
-            v = float(value)
-        except (TypeError, ValueError, OverflowError):
-            raise ParameterError(
-                f"parameter '{self.name}'{where} must be a number in {self.range_text()} "
-                f"{self.unit}, got {value!r}") from None
-        too_low = v < self.low or (self.low_open and v == self.low)
-        too_high = v > self.high or (self.high_open and v == self.high)
-        if not math.isfinite(v) or too_low or too_high:
-            raise ParameterError(
-                f"parameter '{self.name}'{where} = {value!r} {self.unit} is outside the allowed "
-                f"range {self.range_text()} {self.unit}")
-        return v
+        if np.ndim(value) != 0:
+            raise ParameterError(f"parameter '{self.name}'{f' of {owner}' if owner else ''} must be one "
+                                 f"number in {self.range_text()} {self.unit}, got {value!r}"[:300])
+        return check_value(self.name, value, self.low, self.high, low_open=self.low_open,
+                           high_open=self.high_open, unit=self.unit, owner=owner, whole=self.whole)
+
+
+def check_value(name: str, value, low: float = -math.inf, high: float = math.inf, *,
+                low_open: bool = False, high_open: bool = False, unit: str = "", owner: str = "",
+                whole: bool = False):
+    """``value`` (a number, or an array of numbers) checked against [low, high] (an end open
+    with ``low_open``/``high_open``); NaN and inf are always refused. Returns a float, or a
+    float array for an array; raises :class:`ParameterError` naming ``name``, the (first) bad
+    value and the allowed range. ``whole``: whole numbers only (counts).
+
+    The one validation of the project: parameter sets and plain functions alike use it.
+
+    >>> check_value("m", [1.0, -1.0], 0.0, low_open=True, unit="kg")
+    Traceback (most recent call last):
+    ...
+    models.parameters.ParameterError: parameter 'm' = -1 kg is outside the allowed range (0, inf) kg
+    """
+    where = f" of {owner}" if owner else ""
+    rng = Parameter(name, 0.0, unit, "", low, high, low_open, high_open).range_text()
+    u = f" {unit}" if unit else ""
+    try:
+        if value is None:
+            raise TypeError
+        arr = np.asarray(float(value) if isinstance(value, (str, bytes)) else value, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise ParameterError(f"parameter '{name}'{where} must be a number in {rng}{u}, "
+                             f"got {value!r}"[:300]) from None
+    bad = ~np.isfinite(arr) | (arr < low) | (arr > high)
+    if low_open:
+        bad |= arr == low
+    if high_open:
+        bad |= arr == high
+    if bad.any():
+        first = arr[bad].ravel()[0] if arr.ndim else value
+        shown = repr(first) if isinstance(first, str) else f"{float(first):g}"
+        raise ParameterError(f"parameter '{name}'{where} = {shown}{u} is outside the allowed "
+                             f"range {rng}{u}")
+    if whole and np.any(arr != np.round(arr)):
+        raise ParameterError(f"parameter '{name}'{where} must be a whole number in {rng}, got {value!r}")
+    return float(arr) if arr.ndim == 0 else arr
+
+
+def check_instance(name: str, value, kind: type, hint: str = ""):
+    """``value`` if it is a ``kind``, else a :class:`ParameterError` naming ``name`` (``hint``:
+    where to get one, e.g. ``"machine_driven_chain_table1()"``)."""
+    if not isinstance(value, kind):
+        where = f" (from {hint})" if hint else ""
+        raise ParameterError(f"{name} must be a {kind.__name__}{where}, got {type(value).__name__} {value!r}"[:300])
+    return value
 
 
 def _num(x: float) -> str:
