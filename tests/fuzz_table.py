@@ -109,6 +109,7 @@ def cli_cases() -> list[Case]:
     ]
     cases += cross_cases()
     cases += fit_cases()
+    cases += new_command_cases()
     if os.geteuid() == 0:  # root writes into read-only folders: the EACCES test stands in for these
         cases = [c for c in cases if "read-only" not in c.label]
     return cases
@@ -152,6 +153,38 @@ def cross_cases() -> list[Case]:
          ("frame-mode-sweep", "mode_min_hz=1900"), ("frame-mode-sweep", "mode_count=2.5"),
          ("lugre-run", "dt_out=100"), ("case4", "sensor_rate=10.5"), ("case4", "sensor_rate=3000")]
     return [Case(f"{n} {s} (cross)", ["run", n, "--set", s, "--out", "out"], names=(s.split("=")[0],)) for n, s in c]
+
+
+def new_command_cases() -> list[Case]:
+    """``rig sweep``, ``rig calibrate``, ``rig report`` and ``--scheduler``: bad ranges, names,
+    bounds, targets, addresses."""
+    sweep = ["sweep", "case4", "--duration", "1", "--out", "out"]
+    cal = ["calibrate", "case3", "--duration", "2", "--out", "out"]
+    c = [
+        ("sweep step 0", [*sweep, "--param", "k1=83:88:0"], ("k1",)),
+        ("sweep inverted", [*sweep, "--param", "k1=88:83:1"], ("k1",)),
+        ("sweep nan", [*sweep, "--param", "k1=nan,1"], ("k1",)),
+        ("sweep unknown", [*sweep, "--param", "zz_nope=1,2"], ("zz_nope",)),
+        ("sweep other rig", [*sweep, "--param", "sigma0=1,2"], ("sigma0",)),
+        ("sweep out of range", [*sweep, "--param", "m=-1,1"], ("m",)),
+        ("sweep too many", [*sweep, "--param", "k1=83:88:0.0001"], ("points",)),
+        ("sweep no =", [*sweep, "--param", "k1"], ("k1",)),
+        ("sweep workers 0", [*sweep, "--param", "k1=83,84", "--workers", "0"], ("workers",)),
+        ("sweep zip lengths", [*sweep, "--param", "k1=83,84", "--param", "c1=0.1,0.2,0.3", "--zip"], ("zip",)),
+        ("sweep bad scheduler", [*sweep, "--param", "k1=83,84", "--scheduler", "localhost"], ("localhost",)),
+        ("sweep unknown experiment", ["sweep", "case44", "--param", "k1=1,2", "--out", "out"], ("case44",)),
+        ("run bad scheduler", ["run", "case4", "--scheduler", "tcp://h", "--out", "out"], ("tcp://h",)),
+        ("calibrate no target", [*cal, "--free", "m_s"], ("target",)),
+        ("calibrate unknown target", [*cal, "--target", "zz_hz=4", "--free", "m_s"], ("zz_hz",)),
+        ("calibrate bad target value", [*cal, "--target", "block_dominant_hz=abc", "--free", "m_s"],
+         ("block_dominant_hz",)),
+        ("calibrate unknown free", [*cal, "--target", "block_dominant_hz=4", "--free", "zz_nope"], ("zz_nope",)),
+        ("calibrate bound outside range", [*cal, "--target", "block_dominant_hz=4", "--free", "m_s=-1:1"], ("m_s",)),
+        ("calibrate reversed bound", [*cal, "--target", "block_dominant_hz=4", "--free", "m_s=0.3:0.1"], ("m_s",)),
+        ("calibrate missing recording", [*cal, "--recording", "nope.csv", "--free", "m_s"], ("nope.csv",)),
+        ("report unknown page", ["report", "--check", "--only", "zz_page"], ("zz_page",)),
+    ]
+    return [Case(label, argv, names=names) for label, argv, names in c]
 
 
 def _csv(rows) -> str:
