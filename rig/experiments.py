@@ -69,7 +69,7 @@ def prepare(exp: Experiment, settings: Mapping[str, object] | None = None,
     duration : float, optional
         Simulated seconds; refused for an experiment that is not a time simulation.
     """
-    check_duration(duration)
+    check_duration(duration, "--duration", minimum=exp.min_duration, why=exp.min_duration_why)
     if duration is not None and exp.default_duration is None:
         raise ParameterError(f"{exp.name} is not a time simulation: --duration does not apply "
                              "(its resolution is set by its parameters, see `rig show "

@@ -120,6 +120,9 @@ class Experiment:
         The default options.
     default_duration : float or None
         Simulated seconds when the user gives none (None: ``--duration`` is refused).
+    min_duration : float
+        The shortest ``--duration`` (s) its measures can be taken on; a shorter one is
+        refused before anything runs, with ``min_duration_why``.
     wall_s : float
         Typical wall time of a full (not ``--quick``) run on 2 cores, s: ``rig list`` marks
         experiments of more than :data:`LONG_S` as long.
@@ -133,6 +136,8 @@ class Experiment:
     options: Callable[[], Options] = no_options
     default_duration: float | None = None
     wall_s: float = 1.0
+    min_duration: float = 0.0
+    min_duration_why: str = ""
 
     @property
     def long(self) -> bool:
@@ -144,8 +149,10 @@ class Experiment:
 LONG_S = 120.0
 
 
-def check_duration(duration: float | None, name: str = "duration", high: float = 3600.0) -> None:
-    """Raise a clear error unless ``duration`` is None or in (0, high] s."""
+def check_duration(duration: float | None, name: str = "duration", high: float = 3600.0,
+                   minimum: float = 0.0, why: str = "") -> None:
+    """Raise a clear error unless ``duration`` is None or in (0, high] s and at least
+    ``minimum`` s (``why``: what needs that long, for the message)."""
     if duration is None:
         return
     try:
@@ -154,6 +161,9 @@ def check_duration(duration: float | None, name: str = "duration", high: float =
         raise ParameterError(f"{name} must be a number of seconds in (0, {high:g}], got {duration!r}") from None
     if not (0.0 < d <= high):
         raise ParameterError(f"{name} = {duration!r} s is outside the allowed range (0, {high:g}] s")
+    if d < minimum:
+        raise ParameterError(f"{name} = {d:g} s is too short: at least {minimum:g} s"
+                             + (f" ({why})" if why else ""))
 
 
 @dataclass

@@ -424,7 +424,7 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     >>> run.rig, len(run.time_s), run.duration_s
     ('lab-stand', 1001, 0.5)
     """
-    check_duration(duration)
+    check_duration(duration, minimum=1.0 / params["sensor_rate"], why="one sensor period, 1/sensor_rate")
     options = ls.lab_stand_options() if options is None else options
     params, note = _checked_step(params, options)
     rate = params["sensor_rate"]

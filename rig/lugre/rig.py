@@ -41,9 +41,10 @@ from models.lugre_oscillator import (
 )
 from models.options import Option, Options
 from models.parameters import Parameter, ParameterError, ParameterSet
-from rig.engine import SolverFailed, SolveStats, samples, solve
+from rig.engine import SolverFailed, SolveStats, choose_step, samples, solve
 from rig.lugre.parameters import RUN_SET
 from rig.run import Run
+from rig.study import check_duration
 
 SOLVERS = ("GeneralizedAlpha", "DOPRI5", "RK44")
 
@@ -152,16 +153,59 @@ def _settings(solver: str, duration: float, h: float, dt_out: float, rtol: float
     return ss
 
 
-def default_step(friction, body: Oscillator, drive: Drive, v_scale: float) -> float:
-    """A fixed step for RK44 inside its stability region: 1/4 of 2.8/(largest rate), s."""
+def stiff_rates(friction, body: Oscillator, drive: Drive, v_scale: float) -> dict[str, float]:
+    """The fastest rate (1/s) of each stiff part, keyed by the parameter that sets it, for the
+    RK44 step check (:func:`rig.engine.choose_step`): the static law's regularized sign
+    (slope Fs / v_eps); the bristles' relaxation |v| / g(v) at the sliding speed ``v_scale``
+    (m/s) and, unless the velocity is imposed, their oscillation sqrt((sigma0 r^2 + k) / I)
+    and damping (sigma1 + sigma2) r^2 / I on the body's inertia I; the body's own damping."""
+    I, r2 = body.inertia, body.lever ** 2
     if isinstance(friction, StaticStribeck):
-        return 0.7 * friction.v_eps * body.inertia / (friction.Fs * body.lever ** 2)
-    rate = friction.relaxation_rate(max(v_scale, 1e-6))
+        return {"v_eps": friction.Fs * r2 / (friction.v_eps * I), "c": body.damping / I}
+    rates = {"sigma0": friction.relaxation_rate(max(v_scale, 1e-6))}
     if drive.kind != "velocity":
-        stiff = friction.sigma0 * body.lever ** 2 / body.inertia
-        rate = max(rate, math.sqrt(stiff + body.stiffness / body.inertia),
-                   (friction.sigma1 + friction.sigma2) * body.lever ** 2 / body.inertia)
-    return 0.7 / rate
+        rates["sigma0"] = max(rates["sigma0"], math.sqrt((friction.sigma0 * r2 + body.stiffness) / I))
+        rates["sigma1"] = (friction.sigma1 + friction.sigma2) * r2 / I
+        rates["c"] = body.damping / I
+    return rates
+
+
+#: What sets each rate of :func:`stiff_rates`, for the step check's message.
+_PARTS = {"v_eps": "static law's sign regularization (Fs / v_eps on the inertia m or j)",
+          "sigma0": "bristles (sigma0 on the inertia m or j, relaxing at |v| / g(v))",
+          "sigma1": "bristle damping (sigma1 + sigma2 on the inertia m or j)",
+          "c": "body's damping (xi or c_s on the inertia m or j)"}
+
+#: The smallest RK44 step (s) the rig takes: a part that needs less is far from physics.
+H_MIN = 1e-8
+
+
+def bristle_bound(friction, z0: float = 0.0) -> float | None:
+    """Largest |z| (m) a sound run can reach: the LuGre z equation keeps |z| within
+    max(|z0|, Fs / sigma0); beyond 10 times that the integration has gone wrong (None for the
+    static law, which has no z)."""
+    if isinstance(friction, StaticStribeck):
+        return None
+    return 10.0 * max(abs(z0), friction.z_bound())
+
+
+def _bristle_check(system: System, friction, z0: float, h: float, solver: str):
+    """The health check of a run: the bristle deflection within :func:`bristle_bound`."""
+    import exudyn as exu
+
+    bound = bristle_bound(friction, z0)
+    if bound is None:
+        return None
+
+    def check(t):
+        z = float(np.atleast_1d(system.mbs.GetNodeOutput(0, exu.OutputVariableType.Coordinates))[-1])
+        if abs(z) > bound:
+            return (f"the bristle deflection z = {z:.4g} m is beyond {bound:.3g} m (10 Fs / sigma0): the "
+                    f"{solver} step h = {h:g} s is too coarse for the bristles (parameter 'sigma0', and "
+                    "the inertia m or j), or a parameter is far outside its physical range")
+        return None
+
+    return check
 
 
 def simulate(params: ParameterSet, options: Options | None = None, duration: float = 20.0,
@@ -173,9 +217,11 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     options = options or run_options()
     friction, body, drive = model_of(params, options)
     solver = options["solver"]
+    # RK44 at the default h (set for the implicit solver) takes the step its stiff parts need
+    h_default = params.parameter("h").source == RUN_SET.parameter("h").source
+    h = None if solver == "DOPRI5" or (solver == "RK44" and h_default) else params["h"]
     return simulate_model(friction, body, drive, duration, dt_out=params["dt_out"], solver=solver,
-                          h=None if solver == "DOPRI5" else params["h"], params=params,
-                          options=options, stream=stream)
+                          h=h, params=params, options=options, stream=stream)
 
 
 def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
@@ -196,8 +242,12 @@ def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
         Implicit GeneralizedAlpha (trapezoidal rule on ODE1 coordinates; default: measured
         fastest at the accuracy needed, see docs/findings_lugre.md) with step ``h``
         (default ``min(dt_out, 2e-4 s)``); adaptive DOPRI5 (steps at most ``dt_out``); or
-        RK44 with fixed step ``h`` (default from :func:`default_step`, inside its stability
-        region -- the LuGre z equation relaxes at |v|/g(v), up to 1e5 1/s).
+        RK44 with fixed step ``h`` (default: the largest that divides ``dt_out`` and keeps every
+        stiff part of :func:`stiff_rates` inside RK4's stability region, ``rig.engine.choose_step``
+        -- the LuGre z equation relaxes at |v|/g(v), up to 1e5 1/s); an RK44 step ``h`` given too
+        coarse is refused with the step needed.
+        A fixed-step run whose bristle deflection leaves :func:`bristle_bound` stops with
+        :class:`rig.engine.RunDiverged`.
     rtol : float
         Relative tolerance of DOPRI5 (absolute: rtol * 1e-3).
     z0 : float, m
@@ -211,18 +261,27 @@ def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
 
     if solver not in SOLVERS:
         raise ParameterError(f"solver {solver!r} is not one of: {', '.join(SOLVERS)}")
-    if not (duration > 0 and dt_out > 0):
-        raise ParameterError(f"duration ({duration}) and dt_out ({dt_out}) must be > 0 s")
+    if not (dt_out > 0 and math.isfinite(dt_out)):
+        raise ParameterError(f"dt_out = {dt_out!r} s must be a finite period > 0 s")
+    check_duration(duration, minimum=dt_out, why="one output period, dt_out")
     v_scale = max(abs(drive.v_mean) + abs(drive.v_amp), abs(drive.Omega) * body.lever, 0.01)
-    if h is None:
-        h = default_step(friction, body, drive, v_scale) if solver == "RK44" else 2e-4
+    h_given = h is not None
+    if h is None:   # RK44: the step check below picks the largest step that passes
+        h = dt_out if solver == "RK44" else 2e-4
+    if not (h > 0 and math.isfinite(h)):
+        raise ParameterError(f"h = {h!r} s must be a finite step > 0 s")
     h = min(h, dt_out)
     # the sensor grid is exact only if the step divides the output period
     h = dt_out / math.ceil(dt_out / h - 1e-9)
+    note = ""
+    if solver == "RK44":
+        h, note = choose_step(stiff_rates(friction, body, drive, v_scale), h, dt_out, not h_given, _PARTS,
+                           h_min=H_MIN)
     system = build_model(friction, body, drive, z0)
     ss = _settings(solver, duration, h, dt_out, rtol)
     fixed = solver != "DOPRI5"
     stats = solve(system.mbs, ss, solver, sample_period=dt_out if fixed else None,
+                  check=_bristle_check(system, friction, z0, h, solver),
                   on_chunk=stream(system.mbs, {"state": system.sensor}) if stream else None)
     if fixed:  # on the exact output grid, checked
         t, values = samples(system.mbs, system.sensor, dt_out, duration, h)
@@ -234,8 +293,9 @@ def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
         y = np.vstack([np.interp(t, data[:, 0], data[:, i + 1]) for i in range(data.shape[1] - 1)])
     info = {"solver": solver, "step_s": h if fixed else None, "rtol": None if fixed else rtol}
     options = options or _model_options(friction, body, drive, OPTIONS[2], solver)
-    return _run(t, y, friction, body, drive, stats,
-                f"Exudyn {solver}", info, params, options)
+    run = _run(t, y, friction, body, drive, stats, f"Exudyn {solver}", info, params, options)
+    run.notes = [note] if note else []
+    return run
 
 
 def _check_solution(data, solver: str, duration: float) -> None:

@@ -480,7 +480,7 @@ def lugre_run(req: RunRequest) -> Run:
     _friction(ps, measured, notes)
     friction, _, _ = model_of(ps, req.options)
     run = simulate(ps, req.options, req.duration_or(20.0), stream=req.stream)
-    run.notes = notes
+    run.notes = notes + run.notes   # the step check says which step it chose
     run.title = TITLES["lugre-run"]
     v_ref = max(abs(ps["Omega"]) * (ps["r"] if req.options["body"] == "shaft" else 1.0),
                 abs(ps["v_mean"]), 1e-3)

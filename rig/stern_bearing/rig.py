@@ -227,8 +227,8 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     if options is not None and not isinstance(options, Options):
         raise ParameterError(f"options must be an Options (or None), got {options!r}; "
                              "give the duration as duration=")
-    check_duration(duration)
     _check(params)
+    check_duration(duration, minimum=params["sample_period"], why="one sensor period, sample_period")
     options = default_options() if options is None else options
     eq = sb.equilibrium(**sb.params_args(params, sb.equilibrium))
     xe, ye = float(eq.x), float(eq.y)
