@@ -327,8 +327,11 @@ def stiff_rates(p, options: Options | None = None) -> dict[str, float]:
              "d_un": p["d_un"] / p["J_u"]}
     if compliant:
         rates["k_fx"] = math.sqrt(p["k_fx"] / p["m_f"])
-        rates["k_fy"] = math.sqrt(_largest_eigenvalue([[p["k_by"] / M, -p["k_by"] / M],
-                                                       [-p["k_by"] / p["m_f"], (p["k_by"] + p["k_fy"]) / p["m_f"]]]))
+        vertical = math.sqrt(_largest_eigenvalue([[p["k_by"] / M, -p["k_by"] / M],
+                                                  [-p["k_by"] / p["m_f"], (p["k_by"] + p["k_fy"]) / p["m_f"]]]))
+        # the block on the base on the mount: named by the stiffer of the two springs
+        stiffer = "k_by" if p["k_by"] >= p["k_fy"] else "k_fy"
+        rates[stiffer] = max(rates.get(stiffer, 0.0), vertical)
         rates["c_fx"], rates["c_fy"] = p["c_fx"] / p["m_f"], (p["c_fy"] + p["c_by"]) / p["m_f"]
     if p["m_a"] > 0.0:
         bar = angle_bar_inertia(p["a"], p["b"], p["m_a"])

@@ -299,7 +299,7 @@ def samples(mbs, sensor, sample_period: float, t_end: float, h: float | None = N
     sample raises :class:`SolverFailed` (never a silently shifted series).
     """
     data = np.asarray(mbs.GetSensorStoredData(sensor))
-    n = int(round(t_end / sample_period)) + 1
+    n = int(math.floor(t_end / sample_period + 1e-9)) + 1   # the samples up to t_end
     tol = 0.5 * (h if h else sample_period * 1e-3)
     k = np.rint(data[:, 0] / sample_period)
     on_grid = np.abs(data[:, 0] - k * sample_period) <= tol

@@ -25,6 +25,10 @@ from rig.study import Experiment, RunRequest
 EXCITER_ON = 1256.6      # rad/s: the MT68 near 12,000 rpm, a 200 Hz line (docs/physics_reference.md)
 PAPER_EIGENFREQUENCIES_HZ = (9.87007, 14.1971)
 QUICK_DURATION = 3.0     # s, for --quick smoke runs (about ten stick-slip cycles)
+#: The shortest run a case is measured on (s): the lines at 100 and 200 Hz are read on the
+#: analysed last 80 % in at least four spectrum segments of 0.05 s (rig.lab_stand.report).
+MIN_DURATION = 0.25
+MIN_DURATION_WHY = "the 100/200 Hz line levels need four 0.05 s spectrum segments in the analysed last 80 %"
 
 
 @dataclass(frozen=True)
@@ -101,7 +105,9 @@ CASES = {n: Table2Case(n, n + 6, obs, forcing, sweep)
 def experiment(case: Table2Case) -> Experiment:
     """The runnable experiment of ``case`` (``rig run case4``)."""
     return Experiment(case.name, case.title, "lab-stand", case.run, case.parameters, case.options,
-                      case.default_duration, wall_s=2.0 * case.default_duration / 10.0)
+                      case.default_duration, wall_s=2.0 * case.default_duration / 10.0,
+                      min_duration=MIN_DURATION, min_duration_why=MIN_DURATION_WHY)
+
 
 
 def report_line(summary: dict) -> str:

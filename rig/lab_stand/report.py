@@ -44,16 +44,25 @@ def stick_threshold(p) -> float:
 CLEAN = {"laser_block_m": "block_x_m", "laser_arm_m": "arm_x_m"}
 
 
+#: Spectrum segments for the line levels are whole multiples of this (s): their bins (20/k Hz)
+#: then fall on 100 and 200 Hz for a record of any length from 4 segments (0.2 s) on.
+LINE_SEGMENT_S = 0.05
+
+
 def _lines(t, y, reading: str, f_rot: float) -> dict:
     """Levels above the local floor (dB) of the lines at 100 and 200 Hz (where a 200 Hz
     exciter puts them; measured with the exciter off too, as the control) and at the rotor's
-    own frequency, in a 1 s-segment averaged magnitude spectrum of ``y``."""
-    spec = an.magnitude_spectrum_db(t, y, segment_s=min(1.0, (t[-1] - t[0]) / 4))
+    own frequency (where the bins resolve it: segments of 1/6 s or more), in a segment-averaged
+    magnitude spectrum of ``y`` (1 s segments, a quarter of the record when shorter, in
+    multiples of :data:`LINE_SEGMENT_S`)."""
+    quarter = min(1.0, (t[-1] - t[0]) / 4)
+    segment = max(LINE_SEGMENT_S, math.floor(quarter / LINE_SEGMENT_S + 1e-9) * LINE_SEGMENT_S)
+    spec = an.magnitude_spectrum_db(t, y, segment_s=segment)
     out = {}
     for f in (100.0, 200.0):
         out[f"{reading}_line_{int(f)}hz_above_floor_db"] = an.line_level_db(
             spec, f, half_width_hz=3.0, floor_band_hz=40.0).above_floor_db
-    if 5.0 < f_rot < spec.freqs_hz[-1] - 60.0:
+    if 5.0 < f_rot < spec.freqs_hz[-1] - 60.0 and 1.0 / segment <= 6.0:   # a bin within 3 Hz of any f_rot
         line = an.line_level_db(spec, f_rot, half_width_hz=3.0, floor_band_hz=40.0)
         out[f"{reading}_imbalance_line_hz"] = line.f_peak
     return out

@@ -9,12 +9,14 @@ from rig.study import Experiment
 GROUP = "stern-bearing"
 
 
-def _exp(name, run, parameters, default_duration, wall_s) -> Experiment:
-    return Experiment(name, s.TITLES[name], GROUP, run, parameters, default_options, default_duration, wall_s)
+def _exp(name, run, parameters, default_duration, wall_s, min_duration=0.0, why="") -> Experiment:
+    return Experiment(name, s.TITLES[name], GROUP, run, parameters, default_options, default_duration, wall_s,
+                      min_duration, why)
 
 
 EXPERIMENTS = [
-    _exp("shaft-run", s.shaft_run, s.run_parameters, 300.0, 3.0),
+    _exp("shaft-run", s.shaft_run, s.run_parameters, 300.0, 3.0, 1.0,
+         "the dominant frequency (0.05-5 Hz) is read on the last 20 %, which needs 5 Hz bins"),
     _exp("shaft-stability-map", s.stability_map, s.stability_parameters, None, 2.0),
     _exp("shaft-critical-curves", s.critical_curves_study, s.stability_parameters, None, 4.0),
     _exp("shaft-kbm-amplitudes", s.kbm_study, s.run_parameters, 305.0, 8.0),

@@ -235,10 +235,14 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     z0 = start if start is not None else (xe + release[0], ye + release[1], 0.0, 0.0)
     h, period = params["h"], params["sample_period"]
     st = sb.stiffness(params["k"], params["k1"], params["theta_deg"])
-    k_n = float(eq.k_n)
-    rates = {"k2": float(np.sqrt((st.k11 + st.ks + k_n) / params["m"])),
+    springs = {"k": float(st.k11 - params["k1"] + st.ks), "k1": params["k1"], "k2": float(eq.k_n)}
+    stiffest = max(springs, key=springs.get)      # the message names the spring that dominates
+    rates = {stiffest: float(np.sqrt(sum(springs.values()) / params["m"])),
              "c1": (params["c1"] + params["c2"]) / params["m"]}
-    choose_step(rates, h, period, False, {"k2": "springs and rubber contact", "c1": "dampers"})
+    choose_step(rates, h, period, False, {"k": "springs and rubber contact (the oblique spring k dominates)",
+                                          "k1": "springs and rubber contact (the horizontal spring k1 dominates)",
+                                          "k2": "springs and rubber contact (the rubber k2, k_nl dominates)",
+                                          "c1": "dampers (c1 + c2 on m)"}, h_min=params.parameter("h").low)
     model = build(params, options, z0)
 
     def check(t):
