@@ -25,11 +25,13 @@ from pathlib import Path
 
 from models.parameter_files import write_parameter_file
 from models.parameters import ParameterError, parse_assignments, plain_table
-from rig import __version__, experiments
+from rig import __version__
 from rig.study import LONG_S
 
 
 def _cmd_list(args) -> int:
+    from rig import experiments
+
     for group, items in experiments.GROUPS.items():
         print(f"{group}:")
         for e in items:
@@ -42,6 +44,8 @@ def _cmd_list(args) -> int:
 
 
 def _cmd_show(args) -> int:
+    from rig import experiments
+
     exp = experiments.get(args.name)
     setup = experiments.prepare(exp, parse_assignments(args.set or []), args.params)
     print(f"{exp.name}: {exp.title}\n")
@@ -63,6 +67,8 @@ def _cmd_show(args) -> int:
 
 
 def _chosen(args) -> list:
+    from rig import experiments
+
     if args.all:
         if args.names:
             raise ParameterError("give experiment names or --all, not both")
@@ -84,6 +90,8 @@ def _chosen(args) -> list:
 
 
 def _cmd_run(args) -> int:
+    from rig import experiments
+
     settings = parse_assignments(args.set or [])
     chosen = _chosen(args)
     # every set-up is validated before the first run starts
@@ -107,7 +115,8 @@ def _cmd_run(args) -> int:
         if session:
             session.wait()
     except KeyboardInterrupt:
-        print(f"\ninterrupted; finished and kept: {', '.join(done) or 'none'}", file=sys.stderr)
+        kept = f"finished and kept: {', '.join(done)}" if done else "nothing written"
+        print(f"\ninterrupted; {kept}", file=sys.stderr)
         return 130
     finally:
         if session:
@@ -235,14 +244,18 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     """Entry point of the ``rig`` command: 0 done, 2 bad input (nothing ran), 3 a run that
     started but failed (diverged, solver stopped; the message says when and why), 130 Ctrl-C."""
-    from rig.engine import RunFailed
+    try:   # Ctrl-C while the libraries load or a run is set up, too
+        from rig.engine import RunFailed
 
-    args = build_parser().parse_args(argv)
-    try:
-        return args.func(args)
-    except ParameterError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
-    except RunFailed as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 3
+        args = build_parser().parse_args(argv)
+        try:
+            return args.func(args)
+        except ParameterError as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 2
+        except RunFailed as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 3
+    except KeyboardInterrupt:
+        print("\ninterrupted; nothing written", file=sys.stderr)
+        return 130

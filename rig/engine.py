@@ -232,7 +232,7 @@ def solve(mbs, ss, solver="RK44", *, sample_period: float | None = None, check=N
     s.InitializeSolver(mbs, ss)
     for t_stop in _chunk_ends(t_end, n_steps, sample_period, chunks):
         s.it.endTime = t_stop
-        ok = s.SolveSteps(mbs, ss)
+        ok = _solve_steps(s, mbs, ss)
         t = float(s.it.currentTime)
         if not ok:
             raise SolverFailed(f"Exudyn's {name} solver stopped at t = {t:.6g} s: "
@@ -245,6 +245,17 @@ def solve(mbs, ss, solver="RK44", *, sample_period: float | None = None, check=N
             on_chunk(t)
     s.FinalizeSolver(mbs, ss)
     return SolveStats(time.perf_counter() - t0, n_steps, t_end)
+
+
+def _solve_steps(solver, mbs, ss) -> bool:
+    """``solver.SolveSteps``; a Ctrl-C that lands inside Exudyn (it surfaces as a
+    ``SystemError`` set by the KeyboardInterrupt of a user function) is a KeyboardInterrupt."""
+    try:
+        return solver.SolveSteps(mbs, ss)
+    except SystemError as e:
+        if isinstance(e.__cause__, KeyboardInterrupt) or isinstance(e.__context__, KeyboardInterrupt):
+            raise KeyboardInterrupt from None
+        raise
 
 
 def _chunk_ends(t_end: float, n_steps: int, sample_period, chunks: int) -> list[float]:
