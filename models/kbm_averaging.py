@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from models.parameters import ParameterError
 from models.stern_bearing import contact_force, eigenvalues, equilibrium, stiffness
 
 VARIANTS = ("slip", "stick-slip")
@@ -245,5 +246,8 @@ def kbm_amplitudes(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, variant="s
     Returns the whole slow-flow history; ``result.amp_x`` etc. give the steady amplitudes.
     If the equilibrium is stable the amplitudes decay towards 0.
     """
+    for name, value in (("t_end", t_end), ("dx0", dx0)):
+        if not (isinstance(value, (int, float, np.floating, np.integer)) and np.isfinite(value) and value > 0):
+            raise ParameterError(f"kbm_amplitudes: {name} = {value!r} is outside the allowed range (0, inf)")
     flow = SlowFlow(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, variant, second_harmonic)
     return flow.integrate(start_from_displacement(dx0), t_end)

@@ -22,6 +22,7 @@ symbolically. :func:`params_args` feeds any of the plain functions from a Parame
 from __future__ import annotations
 
 import inspect
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -286,11 +287,17 @@ def max_real_part(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu):
     return eigenvalues(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu)[..., 0].real
 
 
+#: Bisection steps of :func:`critical_mu` at most: 80 halvings take a scan interval below
+#: the spacing of doubles, so more can never help.
+MAX_BISECTIONS = 80
+
+
 def critical_mu(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu_max=3.0, n_scan=301, tol=1e-10):
     """Critical friction coefficient: the smallest mu at which the largest real part crosses 0.
 
     Vectorized over the other arguments (e.g. an array of F gives a critical curve). A scan
-    of ``n_scan`` values on [0, mu_max] brackets the first crossing, bisection refines it.
+    of ``n_scan`` values on [0, mu_max] brackets the first crossing, bisection refines it to
+    ``tol`` (> 0; at most :data:`MAX_BISECTIONS` halvings, which reach float resolution).
 
     Returns
     -------
@@ -298,15 +305,22 @@ def critical_mu(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu_max=3.0, n_scan=301
         Critical mu (-); NaN where the equilibrium stays stable up to ``mu_max``.
     """
     check_physical(m, k, k1, k2, theta_deg, c1, c2, 1.0, F, k_nl, 0.0)
+    for name, value, ok in (("mu_max", mu_max, 0.0 < mu_max < math.inf), ("tol", tol, 0.0 < tol < math.inf),
+                            ("n_scan", n_scan, float(n_scan).is_integer() and 2 <= n_scan <= 100_000)):
+        if not ok:
+            raise ParameterError(f"critical_mu: {name} = {value!r} is outside the allowed range "
+                                 + ("[2, 100000] (whole)" if name == "n_scan" else "(0, inf)"))
     args = np.broadcast_arrays(*(np.asarray(a, float) for a in (m, k, k1, k2, theta_deg, c1, c2, F, k_nl)))
-    mus = np.linspace(0.0, mu_max, n_scan)
+    mus = np.linspace(0.0, mu_max, int(n_scan))
     grid = max_real_part(*(a[..., None] for a in args), mu=mus)
     unstable = grid > _REAL_TOL  # an undamped system has Re = 0 up to round-off
     first = np.argmax(unstable, axis=-1)
     found = unstable.any(axis=-1) & (first > 0)
     lo = mus[np.maximum(first - 1, 0)]
     hi = mus[first]
-    while np.max(hi - lo) > tol:
+    for _ in range(MAX_BISECTIONS):   # a tol below float resolution ends here, not never
+        if not np.max(hi - lo) > tol:
+            break
         mid = 0.5 * (lo + hi)
         up = max_real_part(*args, mu=mid) > _REAL_TOL
         hi = np.where(up, mid, hi)
