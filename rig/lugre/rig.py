@@ -209,10 +209,11 @@ def _bristle_check(system: System, friction, z0: float, h: float, solver: str):
 
 
 def simulate(params: ParameterSet, options: Options | None = None, duration: float = 20.0,
-             stream=None) -> Run:
+             stream=None, progress=None) -> Run:
     """One run of the rig: ``params`` (:data:`rig.lugre.parameters.RUN_SET`; ``dt_out`` the
     output period, ``h`` the step of the fixed-step solvers), ``options`` (:data:`OPTIONS`),
-    ``duration`` in s; ``stream``: a viewer's live hook (:class:`rig.viewer.LiveStream`).
+    ``duration`` in s; ``stream``: a viewer's live hook (:class:`rig.viewer.LiveStream`);
+    ``progress(fraction)`` is called as the solve advances (not inside an implicit solve).
     Returns a :class:`rig.run.Run` (``rig="lugre"``)."""
     options = options or run_options()
     friction, body, drive = model_of(params, options)
@@ -221,13 +222,13 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     h_default = params.parameter("h").source == RUN_SET.parameter("h").source
     h = None if solver == "DOPRI5" or (solver == "RK44" and h_default) else params["h"]
     return simulate_model(friction, body, drive, duration, dt_out=params["dt_out"], solver=solver,
-                          h=h, params=params, options=options, stream=stream)
+                          h=h, params=params, options=options, stream=stream, progress=progress)
 
 
 def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
                    dt_out: float = 1e-3, solver: str = "GeneralizedAlpha", h: float | None = None,
                    rtol: float = 1e-7, z0: float = 0.0, params: ParameterSet | None = None,
-                   options: Options | None = None, stream=None) -> Run:
+                   options: Options | None = None, stream=None, progress=None) -> Run:
     """Run the Exudyn rig on the models themselves; histories on ``0, dt_out, ..., duration``.
 
     Parameters
@@ -257,6 +258,8 @@ def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
     stream : callable, optional
         A viewer's live hook (:class:`rig.viewer.LiveStream`); the implicit solver runs in one
         chunk, so it sends at the end only.
+    progress : callable(fraction), optional
+        Called after every chunk of the solve (the implicit solver: at its end only).
     """
 
     if solver not in SOLVERS:
@@ -280,9 +283,10 @@ def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
     system = build_model(friction, body, drive, z0)
     ss = _settings(solver, duration, h, dt_out, rtol)
     fixed = solver != "DOPRI5"
+    on_chunk = (lambda t: progress(t / duration)) if progress else None
+    on_chunk = stream(system.mbs, {"state": system.sensor}, on_chunk) if stream else on_chunk
     stats = solve(system.mbs, ss, solver, sample_period=dt_out if fixed else None,
-                  check=_bristle_check(system, friction, z0, h, solver),
-                  on_chunk=stream(system.mbs, {"state": system.sensor}) if stream else None)
+                  check=_bristle_check(system, friction, z0, h, solver), on_chunk=on_chunk)
     if fixed:  # on the exact output grid, checked
         t, values = samples(system.mbs, system.sensor, dt_out, duration, h)
         y = values.T

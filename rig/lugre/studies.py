@@ -479,7 +479,9 @@ def lugre_run(req: RunRequest) -> Run:
         ps = ps.updated(dt_out=5 * ps["dt_out"], source="--quick: 5 x the output period")
     _friction(ps, measured, notes)
     friction, _, _ = model_of(ps, req.options)
-    run = simulate(ps, req.options, req.duration_or(20.0), stream=req.stream)
+    duration = req.duration_or(20.0)
+    run = simulate(ps, req.options, duration, stream=req.stream, progress=lambda f: req.progress(
+        0.9 * f, f"lugre-run: {f * duration:.3g} of {duration:g} s simulated"))
     run.notes = notes + run.notes   # the step check says which step it chose
     run.title = TITLES["lugre-run"]
     v_ref = max(abs(ps["Omega"]) * (ps["r"] if req.options["body"] == "shaft" else 1.0),
