@@ -324,9 +324,19 @@ def samples(mbs, sensor, sample_period: float, t_end: float, h: float | None = N
     return k * sample_period, rows
 
 
+def whole_steps(t_end: float, h: float) -> tuple[float, int]:
+    """``(t, n)``: the end time of a fixed-step solve of step ``h`` (s) up to ``t_end`` (s) and
+    its number of steps. A ``t_end`` that is not a whole number of steps ends at the last
+    whole step before it (Exudyn divides ``t_end`` evenly: a step other than h would move the
+    sensor samples off their grid); the samples up to ``t_end`` all lie within."""
+    n = max(1, int(math.floor(t_end / h + 1e-9)))
+    return (t_end if abs(n * h - t_end) <= 1e-9 * t_end else n * h), n
+
+
 def solve_explicit(mbs, t_end: float, h: float, write_period: float,
                    solver=exu.DynamicSolverType.RK44, check=None, on_chunk=None) -> SolveStats:
     """Integrate ``mbs`` with a fixed-step explicit solver, writing sensors every
-    ``write_period`` (a multiple of h), in health-checked chunks (:func:`solve`)."""
-    ss = quiet_settings(t_end, int(round(t_end / h)), write_period)
+    ``write_period`` (a multiple of h), in health-checked chunks (:func:`solve`), up to the
+    last whole step h at or before ``t_end`` (:func:`whole_steps`)."""
+    ss = quiet_settings(*whole_steps(t_end, h), write_period)
     return solve(mbs, ss, solver, sample_period=write_period, check=check, on_chunk=on_chunk)

@@ -100,8 +100,9 @@ def test_durations_too_short_are_refused_with_the_minimum(capsys):
 
 
 def test_a_duration_between_sample_times_ends_on_the_last_sample():
-    run = lugre.simulate_model(NBR, MASS, PULL, 0.0035, dt_out=1e-3, h=1e-4)   # 3.5 periods
-    assert np.array_equal(run.time_s, np.arange(4) * 1e-3)
+    for duration in (0.0035, 0.00355):     # 3.5 periods; and not a whole number of steps either
+        run = lugre.simulate_model(NBR, MASS, PULL, duration, dt_out=1e-3, h=1e-4)
+        assert np.array_equal(run.time_s, np.arange(4) * 1e-3)
 
 
 def test_iterative_routines_end():

@@ -9,9 +9,10 @@ from rig.lugre.rig import run_options
 from rig.study import Experiment, no_options
 
 
-def _experiment(name, run, params, default_duration=None, wall_s=1.0, options=no_options):
+def _experiment(name, run, params, default_duration=None, wall_s=1.0, options=no_options, min_duration=0.0,
+                why=""):
     return Experiment(name, studies.TITLES[name], "lugre", run, lambda: params, options,
-                      default_duration, wall_s)
+                      default_duration, wall_s, min_duration, why)
 
 
 EXPERIMENTS = [
@@ -21,7 +22,8 @@ EXPERIMENTS = [
     _experiment("lugre-hysteresis", studies.hysteresis, p.HYSTERESIS_SET, 1.2, wall_s=1.7),
     _experiment("lugre-breakaway", studies.breakaway, p.BREAKAWAY_SET, wall_s=15.0),
     _experiment("lugre-dynamic-response", studies.dynamic_response, p.DYNAMIC_SET, 40.0, wall_s=9.0),
-    _experiment("lugre-vs-stribeck", studies.lugre_vs_stribeck, p.COMPARE_SET, 60.0, wall_s=6.0),
+    _experiment("lugre-vs-stribeck", studies.lugre_vs_stribeck, p.COMPARE_SET, 60.0, wall_s=6.0, min_duration=0.2,
+                why="the dominant frequency (0.02-10 Hz) is read on the last half, which needs 10 Hz bins"),
     _experiment("lugre-linings", studies.linings, p.LININGS_SET, 40.0, wall_s=25.0),
     _experiment("lugre-run", studies.lugre_run, p.RUN_SET, 20.0, wall_s=1.0, options=run_options),
 ]

@@ -136,12 +136,15 @@ def build_model(friction, body: Oscillator, drive: Drive, z0: float = 0.0) -> Sy
 
 
 def _settings(solver: str, duration: float, h: float, dt_out: float, rtol: float):
-    from rig.engine import quiet_settings
+    from rig.engine import quiet_settings, whole_steps
 
     # adaptive: numberOfSteps sets the largest step; keep it at the output period so the
     # sensors sample every period
-    n_steps = max(1, int(round(duration / (dt_out if solver == "DOPRI5" else h))))
-    ss = quiet_settings(duration, n_steps, dt_out)
+    if solver == "DOPRI5":
+        t_end, n_steps = duration, max(1, int(round(duration / dt_out)))
+    else:   # fixed step: exactly h (the sensor grid stays exact)
+        t_end, n_steps = whole_steps(duration, h)
+    ss = quiet_settings(t_end, n_steps, dt_out)
     ti = ss.timeIntegration
     ti.relativeTolerance = rtol
     ti.absoluteTolerance = rtol * 1e-3
