@@ -75,7 +75,7 @@ def test_lugre_rk44_step_checked_against_the_bristles():
     run = lugre.simulate_model(NBR, MASS, PULL, 0.01, solver="RK44")      # default: chosen, said
     rates = lugre.stiff_rates(NBR, MASS, PULL, 0.1)
     assert run.notes and max(rates.values()) * run.context["solver_info"]["step_s"] <= RK4_RATE_STEP
-    with pytest.raises(ParameterError, match=r"no step down to 1e-08 s resolves the bristles"):
+    with pytest.raises(ParameterError, match=r"no step down to 1e-07 s resolves the bristles"):
         lugre.simulate_model(LuGre(1e10, 0.02, 0.0203, 0.061, 0.1799, 0.3316), MASS, PULL, 0.01, solver="RK44")
 
 

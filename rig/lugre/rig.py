@@ -179,8 +179,9 @@ _PARTS = {"v_eps": "static law's sign regularization (Fs / v_eps on the inertia 
           "sigma1": "bristle damping (sigma1 + sigma2 on the inertia m or j)",
           "c": "body's damping (xi or c_s on the inertia m or j)"}
 
-#: The smallest RK44 step (s) the rig takes: a part that needs less is far from physics.
-H_MIN = 1e-8
+#: The smallest RK44 step (s) the rig takes: a part that needs less is far from physics (and
+#: a 20 s run would take more than 2e8 steps).
+H_MIN = 1e-7
 
 
 def bristle_bound(friction, z0: float = 0.0) -> float | None:
