@@ -128,12 +128,14 @@ def test_a_lab_stand_case_runs_past_the_sample_drift():
 
 
 def test_ctrl_c_during_a_solve_exits_130_and_writes_nothing(tmp_path):
+    # a pytest-xdist worker ignores SIGINT, and its children would inherit that: restore it
     proc = subprocess.Popen([sys.executable, "-m", "rig", "run", "case4", "--set", "frame=rigid", "--duration",
-                             "600", "--out", str(tmp_path)], stderr=subprocess.PIPE, text=True)
+                             "120", "--out", str(tmp_path)], stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     seen = []
     for line in proc.stderr:              # the solve has started: its progress line is out
         seen.append(line)
-        if "simulating 600 s" in line:
+        if "simulating 120 s" in line:
             time.sleep(2.0)
             proc.send_signal(signal.SIGINT)
             break
