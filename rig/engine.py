@@ -232,7 +232,7 @@ def solve(mbs, ss, solver="RK44", *, sample_period: float | None = None, check=N
     s.InitializeSolver(mbs, ss)
     for t_stop in _chunk_ends(t_end, n_steps, sample_period, chunks):
         s.it.endTime = t_stop
-        ok = s.SolveSteps(mbs, ss)
+        ok = _solve_steps(s, mbs, ss)
         t = float(s.it.currentTime)
         if not ok:
             raise SolverFailed(f"Exudyn's {name} solver stopped at t = {t:.6g} s: "
@@ -245,6 +245,17 @@ def solve(mbs, ss, solver="RK44", *, sample_period: float | None = None, check=N
             on_chunk(t)
     s.FinalizeSolver(mbs, ss)
     return SolveStats(time.perf_counter() - t0, n_steps, t_end)
+
+
+def _solve_steps(solver, mbs, ss) -> bool:
+    """``solver.SolveSteps``; a Ctrl-C that lands inside Exudyn (it surfaces as a
+    ``SystemError`` set by the KeyboardInterrupt of a user function) is a KeyboardInterrupt."""
+    try:
+        return solver.SolveSteps(mbs, ss)
+    except SystemError as e:
+        if isinstance(e.__cause__, KeyboardInterrupt) or isinstance(e.__context__, KeyboardInterrupt):
+            raise KeyboardInterrupt from None
+        raise
 
 
 def _chunk_ends(t_end: float, n_steps: int, sample_period, chunks: int) -> list[float]:
@@ -299,7 +310,7 @@ def samples(mbs, sensor, sample_period: float, t_end: float, h: float | None = N
     sample raises :class:`SolverFailed` (never a silently shifted series).
     """
     data = np.asarray(mbs.GetSensorStoredData(sensor))
-    n = int(round(t_end / sample_period)) + 1
+    n = int(math.floor(t_end / sample_period + 1e-9)) + 1   # the samples up to t_end
     tol = 0.5 * (h if h else sample_period * 1e-3)
     k = np.rint(data[:, 0] / sample_period)
     on_grid = np.abs(data[:, 0] - k * sample_period) <= tol
@@ -313,9 +324,19 @@ def samples(mbs, sensor, sample_period: float, t_end: float, h: float | None = N
     return k * sample_period, rows
 
 
+def whole_steps(t_end: float, h: float) -> tuple[float, int]:
+    """``(t, n)``: the end time of a fixed-step solve of step ``h`` (s) up to ``t_end`` (s) and
+    its number of steps. A ``t_end`` that is not a whole number of steps ends at the last
+    whole step before it (Exudyn divides ``t_end`` evenly: a step other than h would move the
+    sensor samples off their grid); the samples up to ``t_end`` all lie within."""
+    n = max(1, int(math.floor(t_end / h + 1e-9)))
+    return (t_end if abs(n * h - t_end) <= 1e-9 * t_end else n * h), n
+
+
 def solve_explicit(mbs, t_end: float, h: float, write_period: float,
                    solver=exu.DynamicSolverType.RK44, check=None, on_chunk=None) -> SolveStats:
     """Integrate ``mbs`` with a fixed-step explicit solver, writing sensors every
-    ``write_period`` (a multiple of h), in health-checked chunks (:func:`solve`)."""
-    ss = quiet_settings(t_end, int(round(t_end / h)), write_period)
+    ``write_period`` (a multiple of h), in health-checked chunks (:func:`solve`), up to the
+    last whole step h at or before ``t_end`` (:func:`whole_steps`)."""
+    ss = quiet_settings(*whole_steps(t_end, h), write_period)
     return solve(mbs, ss, solver, sample_period=write_period, check=check, on_chunk=on_chunk)

@@ -429,7 +429,7 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     check_instance("params", params, ParameterSet, "machine_driven_chain_table1()")
     if options is not None:
         check_instance("options", options, Options, "lab_stand_options()")
-    check_duration(duration)
+    check_duration(duration, minimum=1.0 / params["sensor_rate"], why="one sensor period, 1/sensor_rate")
     options = ls.lab_stand_options() if options is None else options
     if programs is not None:
         ls.check_programs(programs, float(duration))

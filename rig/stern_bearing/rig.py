@@ -234,8 +234,8 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     if options is not None and not isinstance(options, Options):
         raise ParameterError(f"options must be an Options (or None), got {options!r}; "
                              "give the duration as duration=")
-    check_duration(duration)
     _check(params)
+    check_duration(duration, minimum=params["sample_period"], why="one sensor period, sample_period")
     options = default_options() if options is None else options
     eq = sb.equilibrium(**sb.params_args(params, sb.equilibrium))
     xe, ye = float(eq.x), float(eq.y)
@@ -248,10 +248,14 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
         z0 = (xe + dx, ye + dy, 0.0, 0.0)
     h, period = params["h"], params["sample_period"]
     st = sb.stiffness(params["k"], params["k1"], params["theta_deg"])
-    k_n = float(eq.k_n)
-    rates = {"k2": float(np.sqrt((st.k11 + st.ks + k_n) / params["m"])),
+    springs = {"k": float(st.k11 - params["k1"] + st.ks), "k1": params["k1"], "k2": float(eq.k_n)}
+    stiffest = max(springs, key=springs.get)      # the message names the spring that dominates
+    rates = {stiffest: float(np.sqrt(sum(springs.values()) / params["m"])),
              "c1": (params["c1"] + params["c2"]) / params["m"]}
-    choose_step(rates, h, period, False, {"k2": "springs and rubber contact", "c1": "dampers"})
+    choose_step(rates, h, period, False, {"k": "springs and rubber contact (the oblique spring k dominates)",
+                                          "k1": "springs and rubber contact (the horizontal spring k1 dominates)",
+                                          "k2": "springs and rubber contact (the rubber k2, k_nl dominates)",
+                                          "c1": "dampers (c1 + c2 on m)"}, h_min=params.parameter("h").low)
     model = build(params, options, z0)
 
     def check(t):
