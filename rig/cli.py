@@ -191,7 +191,7 @@ def _cmd_fit(args) -> int:
 
 
 def _cmd_report(args) -> int:
-    from rig import findings
+    from rig import experiments, findings
 
     try:
         return findings.main(args.only, args.quick, args.check, args.out, progress=experiments.progress_to_stderr)

@@ -269,8 +269,6 @@ def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
 
     if solver not in SOLVERS:
         raise ParameterError(f"solver {solver!r} is not one of: {', '.join(SOLVERS)}")
-    from rig.study import check_duration
-
     check_duration(duration)
     dt_out = check_value("dt_out", dt_out, 0.0, duration, low_open=True, unit="s")
     check_duration(duration, minimum=dt_out, why="one output period, dt_out")
