@@ -5,7 +5,8 @@ Run: ``python scenarios/fig4_bifurcation.py [--out DIR] [--quick] [--set NAME=VA
 bifurcation.png, bifurcation.parquet, sweep.parquet, run.rrd and summary.json into a new folder
 DIR/fig4-bifurcation/<time>[-quick][-changes]/ (default DIR: runs). Ctrl-C keeps the points
 done (in DIR/fig4-bifurcation/.cache); the same command resumes. ``--quick``: 11 values of 10 s,
-5 s dropped. The paper's resolution: ``--set k1_count=5001`` (hours on 2 cores). The settled
+5 s dropped. The paper's resolution: ``--set k1_count=5001 --set engine=batched`` (12 min on 2 cores;
+the Exudyn rig would take hours). The settled
 variant of docs/findings_bifurcation.md (the rig's orbit has not settled after the paper's 15 s):
 ``rig run fig4-bifurcation --duration 120 --set t_transient=80 --set k1_count=101``.
 """

@@ -111,3 +111,25 @@ def test_quick_run_writes_the_diagram(tmp_path):
     assert again.folder != outcome.folder
     assert again.summary["measured"]["cost"]["computed"] == 0 and again.summary["measured"]["cost"]["resumed"] == 22
     assert again.summary["measured"]["models"] == m["models"]
+
+
+def test_the_regimes_table_counts_periods_and_finds_the_edges_of_chaos():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "scenarios" / "fig4_regimes.py"
+    spec = importlib.util.spec_from_file_location("fig4_regimes", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    lags = [1, 1, 0, 0, 2, 1]           # period 1, chaos from 83.2, period 2 at 83.4, period 1 again
+    k1 = [83.0, 83.1, 83.2, 83.3, 83.4, 83.5]
+    changes = [{"k1_to": k1[i + 1], "period_from": lags[i], "period_to": lags[i + 1]}
+               for i in range(len(k1) - 1) if lags[i] != lags[i + 1]]
+    slip = {"repeat_lag": lags, "k1_n_m": k1, "regime_changes": changes, "irregular_fraction": 2 / 6,
+            "longest_irregular_run_n_m": [83.2, 83.3]}
+    summary = {"wall_time_s": 12.0, "measured": {
+        "setup": {"duration_s": 40.0}, "engine": "batched",
+        "cost": {"points": 6, "sweep_wall_s": 10.0, "points_per_s": 0.6},
+        "models": {"full": {"slip": slip, "paper_chaos_end_n_m": 84.55}}}}
+    row = mod.table(summary).splitlines()[2]
+    assert row.startswith("| full | 6 | 3 / 1 / 0 / 0 / 0 / 2 | 33.3 % | 83.200-83.300 | 83.200 | none |")

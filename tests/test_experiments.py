@@ -77,7 +77,8 @@ def test_every_scenario_script_runs_a_registered_experiment():
     scripts = {p.stem for p in SCENARIOS.glob("*.py") if not p.name.startswith("_")}
     tied = {p.stem for p in SCRIPT.values()}
     assert set(SCRIPT) <= set(EXPERIMENTS)
-    assert scripts - tied == {"lugre_fit"}       # the one script that is not an experiment (test below)
+    # not experiments: the fit (test below) and two tables for the docs (tested with their pages)
+    assert scripts - tied == {"lugre_fit", "calibration_tables", "fig4_regimes"}
 
 
 def test_fit_scenario_runs(tmp_path, monkeypatch, capsys):
