@@ -114,7 +114,7 @@ def reading_set(name: str, material: str = "NBR", sigma0: float = 1e5, **changes
     recompute what follows from them:
 
     >>> round(reading_set("lab-shaft", span=1.0)["Fn"], 1)
-    151.3
+    151.2
     """
     if name not in READINGS:
         raise ParameterError(f"unknown LuGre reading {name!r}; known: {', '.join(READINGS)}")

@@ -86,8 +86,9 @@ def test_bad_input_exits_2_naming_it(tmp_path, capsys, argv, named):
 
 def test_every_scalar_figure_of_a_case_can_be_a_target():
     exp = experiments.get("case4")   # exciter on, compliant frame: every measure present
-    setup = experiments.prepare(exp, {}, None, 0.5)
-    run = exp.run(RunRequest(setup.params, setup.options, 0.5, progress=lambda f, m: None))
+    # 1 s: a record whose line spectrum resolves the rotor's own line (segments of 1/6 s or more)
+    setup = experiments.prepare(exp, {}, None, 1.0)
+    run = exp.run(RunRequest(setup.params, setup.options, 1.0, progress=lambda f, m: None))
     scalars = {k for k, v in run.measured.items() if isinstance(v, (int, float)) and not isinstance(v, bool)}
     assert scalars == set(lab_cal.MEASURED)
     figures = lab_cal.figures_of(run, lab_cal.CASES[4])

@@ -270,7 +270,7 @@ def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
     if solver not in SOLVERS:
         raise ParameterError(f"solver {solver!r} is not one of: {', '.join(SOLVERS)}")
     check_duration(duration)
-    dt_out = check_value("dt_out", dt_out, 0.0, duration, low_open=True, unit="s")
+    dt_out = check_value("dt_out", dt_out, 0.0, low_open=True, unit="s")
     check_duration(duration, minimum=dt_out, why="one output period, dt_out")
     rtol = check_value("rtol", rtol, 0.0, 1.0, low_open=True, high_open=True)
     z0 = check_value("z0", z0, unit="m")
