@@ -6,10 +6,12 @@ import json
 import math
 import re
 import runpy
+import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+from test_stern_bearing_rig import QUICK_CHECKS as stern_checks
 
 from models.parameters import ParameterError
 from rig import cli, experiments
@@ -24,8 +26,10 @@ SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 # the script that runs each experiment (``main("NAME", ...)``); the others run it directly
 SCRIPT = {m.group(1): p for p in sorted(SCENARIOS.glob("*.py"))
           for m in [re.search(r'main\("([\w-]+)"', p.read_text())] if m}
-# sweeps whose worker processes import the script: run as a subprocess by their rig's tests
+# sweeps whose worker processes import the script: run as a subprocess, as a user runs it
 SUBPROCESS = {"shaft-linear-vs-numerical"}
+# a rig's own checks of an experiment's quick run (the run is made once, here)
+QUICK_CHECKS = {**stern_checks}
 
 
 def _leaves(x, path=""):
@@ -53,10 +57,18 @@ def _run_script(script: Path, settings: dict, out: Path, monkeypatch, capsys):
 @pytest.mark.parametrize("name", EXPERIMENTS)
 def test_quick_run_writes_a_complete_folder(name, tmp_path, monkeypatch, capsys):
     settings = SETTINGS.get(name, {})
-    if name in SCRIPT and name not in SUBPROCESS:
-        _run_script(SCRIPT[name], settings, tmp_path, monkeypatch, capsys)
+    if name in SUBPROCESS:
+        sets = [a for k, v in settings.items() for a in ("--set", f"{k}={v}")]
+        done = subprocess.run([sys.executable, str(SCRIPT[name]), "--quick", "--out", str(tmp_path), *sets],
+                              capture_output=True, text=True, timeout=600, check=False)
+        assert done.returncode == 0, done.stderr[-2000:]
+        printed = done.stdout.splitlines()
+        out = experiments.Outcome((tmp_path / name / "latest").resolve(), {}, None)
+    elif name in SCRIPT:
+        printed = _run_script(SCRIPT[name], settings, tmp_path, monkeypatch, capsys)
         out = experiments.Outcome((tmp_path / name / "latest").resolve(), {}, None)
     else:
+        printed = []
         out = experiments.run(name, settings, out=tmp_path, quick=True, progress=None)
     files = {str(p.relative_to(out.folder)) for p in out.folder.rglob("*") if p.is_file()}
     assert "summary.json" in files and any(f.endswith(".rrd") for f in files) and any(f.endswith(".png") for f in files)
@@ -71,6 +83,8 @@ def test_quick_run_writes_a_complete_folder(name, tmp_path, monkeypatch, capsys)
     assert set(SETTINGS.get(name, {})) <= set(s["changed"])
     # only what the run changed is marked as set by the user (options are not parameters)
     assert {k for k, v in sources.items() if v == "set by user"} == set(s["changed"]) & set(sources)
+    if name in QUICK_CHECKS:
+        QUICK_CHECKS[name](out.folder, s, printed)
 
 
 def test_every_scenario_script_runs_a_registered_experiment():

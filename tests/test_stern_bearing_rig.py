@@ -231,45 +231,44 @@ def test_shaft_run_and_its_recording(tmp_path):
     assert len(Run.load(outcome.folder).time_s) == len(run.time_s)
 
 
-def test_kbm_study_keeps_its_runs(tmp_path):
-    outcome = run_experiment(get("shaft-kbm-amplitudes"), {}, out=tmp_path, quick=True, **QUIET)
-    cases = outcome.summary["measured"]["cases"]
+# The quick runs of these three studies are made once, by
+# tests/test_experiments.py::test_quick_run_writes_a_complete_folder, which hands each one's
+# folder, summary and printed report to its check here (QUICK_CHECKS).
+
+def check_kbm_quick(folder, summary, printed):
+    cases = summary["measured"]["cases"]
     assert cases["mu=0.31"]["regime"] == "pure slip" and cases["mu=0.43"]["regime"] == "stick-slip"
     # pure slip: the two KBM variants are the same; stick-slip: sgn = 1 overshoots
     assert cases["mu=0.31"]["kbm_slip"]["x"]["kbm"] == cases["mu=0.31"]["kbm_stick-slip"]["x"]["kbm"]
     assert cases["mu=0.43"]["kbm_slip"]["x"]["relative_error"] > 5.0
     for key, mu in (("mu0.31", 0.31), ("mu0.43", 0.43)):
-        run = Run.load(outcome.folder / key)
+        run = Run.load(folder / key)
         assert run.params["mu"] == mu and run.measured["regime"] == cases[f"mu={mu:g}"]["regime"]
-        assert (outcome.folder / key / "run.rrd").stat().st_size > 0
-        assert (outcome.folder / f"kbm_vs_numerical_mu{mu:g}.png").stat().st_size > 0
+        assert (folder / key / "run.rrd").stat().st_size > 0
+        assert (folder / f"kbm_vs_numerical_mu{mu:g}.png").stat().st_size > 0
 
 
-def test_amplitude_sweep_quick(tmp_path):
+def check_amplitudes_quick(folder, summary, printed):
     import pyarrow.parquet as pq
-    outcome = run_experiment(get("shaft-amplitudes"), {}, out=tmp_path, quick=True, **QUIET)
-    sweeps = outcome.summary["measured"]["sweeps"]
+    sweeps = summary["measured"]["sweeps"]
     assert [r["regime"] for r in sweeps["mu"]] == ["pure slip", "stick-slip"]
     slip = sweeps["mu"][0]
     assert slip["kbm_slip"]["x"] == pytest.approx(slip["numerical"]["x"], rel=0.05)  # 30 s: both still small
-    table = pq.read_table(outcome.folder / "sweep.parquet").to_pylist()
+    table = pq.read_table(folder / "sweep.parquet").to_pylist()
     assert len(table) == 8 and all(np.isfinite(r["x"]) and r["kbm_slip_x"] > 0 for r in table)
-    assert not (tmp_path / "shaft-amplitudes" / ".cache").exists()  # checkpoint removed when done
+    assert not (folder.parent / ".cache").exists()  # checkpoint removed when done
 
 
-def test_fig12_scenario_runs_with_its_worker_processes(tmp_path):
-    """The scenario as a user runs it: its sweep starts spawned workers that import the script."""
-    import subprocess
-    import sys
-    from pathlib import Path
-    script = Path(__file__).resolve().parents[1] / "scenarios" / "shaft_linear_vs_numerical.py"
-    done = subprocess.run([sys.executable, str(script), "--quick", "--out", str(tmp_path)],
-                          capture_output=True, text=True, timeout=600, check=False)
-    assert done.returncode == 0, done.stderr[-2000:]
-    assert "0 conflicting grid points; red dot: linear critical mu 0.794, numerical stick-slip" in done.stdout
-    summary = json.loads((tmp_path / "shaft-linear-vs-numerical" / "latest" / "summary.json").read_text())
+def check_fig12_quick(folder, summary, printed):
+    """The scenario as a user runs it (a subprocess: its sweep's workers import the script)."""
+    assert any("0 conflicting grid points; red dot: linear critical mu 0.794, numerical stick-slip" in line
+               for line in printed)
     brackets = summary["measured"]["refined_boundary"]
     # the coarse 4 x 4 grid, bisected once: the linear critical mu lies in every bracket
     assert len(brackets) == 4
     assert all(b["numerical_mu_bracket"][0] <= b["linear_mu"] <= b["numerical_mu_bracket"][1]
                for b in brackets.values())
+
+
+QUICK_CHECKS = {"shaft-kbm-amplitudes": check_kbm_quick, "shaft-amplitudes": check_amplitudes_quick,
+                "shaft-linear-vs-numerical": check_fig12_quick}

@@ -186,7 +186,10 @@ def _sweep_process(store, n, workers):
             "from test_sweep import slow_square\nfrom rig.sweep import grid, run_sweep\n"
             "if __name__ == '__main__':\n"
             f"    run_sweep(slow_square, grid(a=range({n})), {str(store)!r}, workers={workers}, progress=None)\n")
-    return subprocess.Popen([sys.executable, "-c", code], start_new_session=True, stderr=subprocess.PIPE, text=True)
+    # a process that ignores SIGINT (a pytest-xdist worker can) passes that on to its children:
+    # restore the terminal's default, so that Python turns Ctrl-C into KeyboardInterrupt
+    return subprocess.Popen([sys.executable, "-c", code], start_new_session=True, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
 
 
 def _wait_for_points(proc, store, count, timeout_s=180.0):  # a loaded machine starts slowly
