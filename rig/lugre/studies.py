@@ -431,7 +431,7 @@ def linings(req: RunRequest) -> StudyResult:
     c_s = 2 * ps["xi_s"] * math.sqrt(ps["k_s"] * ps["j"])
     body = Oscillator.shaft(ps["j"], c_s, ps["k_s"], ps["r"])
     speeds = np.geomspace(ps["Omega_min"], ps["Omega_max"], 4 if req.quick else int(ps["n_speeds"]))
-    duration = req.duration_or(40.0)
+    duration = req.duration_or(40.0, 10.0)   # quick: 10 s, still 5 s of settled stick-slip to measure
     dt = 2e-3 if req.quick else 1e-3
     rows, all_runs = {}, {}
     total = len(TABLE1) * len(speeds)
