@@ -154,13 +154,7 @@ def staged_folder(target: str | os.PathLike, replaces: Iterable[str] | None = No
     runs; so is a target that cannot be written. Concurrent commits of one target take turns."""
     target = check_replaceable(target, replaces)
     replaces = set(replaces or ())
-    made = _missing_folders(target.parent)
-    try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        clean_stale_stages(target.parent)
-        stage, fd = _new_stage(target.parent, f".{target.name}.partial-")
-    except OSError as e:
-        raise _write_error(target, e) from None
+    made, stage, fd = _open_stage(target.parent, f".{target.name}.partial-", target)
     try:
         try:
             yield stage
@@ -224,13 +218,7 @@ def run_folder(parent: str | os.PathLike, name: str):
     parent = check_target(parent)
     # staged beside ``parent`` (same file system: the commit is a rename), so that a failed
     # run leaves not even an empty ``parent``
-    made = _missing_folders(parent.parent)
-    try:
-        parent.parent.mkdir(parents=True, exist_ok=True)
-        clean_stale_stages(parent.parent)
-        stage, fd = _new_stage(parent.parent, f".{parent.name}.{name}.partial-")
-    except OSError as e:
-        raise _write_error(parent / name, e) from None
+    made, stage, fd = _open_stage(parent.parent, f".{parent.name}.{name}.partial-", parent / name)
     rf = RunFolder(stage)
     try:
         try:
@@ -247,6 +235,20 @@ def run_folder(parent: str | os.PathLike, name: str):
         raise
     finally:
         os.close(fd)
+
+
+def _open_stage(where: Path, prefix: str, target: Path):
+    """Make ``where`` (noting the folders that were missing), remove the staging folders of
+    killed runs there, and open a new stage named ``prefix...``: (made, stage, lock fd).
+    An OSError becomes the one-line error naming ``target``."""
+    made = _missing_folders(where)
+    try:
+        where.mkdir(parents=True, exist_ok=True)
+        clean_stale_stages(where)
+        stage, fd = _new_stage(where, prefix)
+    except OSError as e:
+        raise _write_error(target, e) from None
+    return made, stage, fd
 
 
 def _missing_folders(folder: Path) -> list[Path]:
