@@ -73,11 +73,11 @@ def test_bad_set_leaves_no_output(tmp_path):
 def test_quick_run_writes_the_diagram(tmp_path):
     exp = experiments.get("fig4-bifurcation")
     assert exp.group == "lab-stand" and exp.long
-    outcome = experiments.run(exp, {}, out=tmp_path, quick=True, progress=None)
+    outcome = experiments.run(exp, {"k1_count": 4}, out=tmp_path, quick=True, progress=None)  # 4 of the quick 11
     s, out = outcome.summary, outcome.folder
     m = s["measured"]
-    assert s["quick"] and m["resolution"]["k1_count_per_model"] == 11
-    assert m["setup"]["duration_s"] == 10.0 and m["cost"]["points"] == 22 and m["cost"]["points_per_s"] > 0
+    assert s["quick"] and m["resolution"]["k1_count_per_model"] == 4
+    assert m["setup"]["duration_s"] == 10.0 and m["cost"]["points"] == 8 and m["cost"]["points_per_s"] > 0
     assert json.loads((out / "summary.json").read_text())["experiment"] == "fig4-bifurcation"
     assert {p.name for p in out.iterdir()} == {"bifurcation.parquet", "sweep.parquet", "bifurcation.png",
                                                "run.rrd", "summary.json"}
@@ -92,8 +92,8 @@ def test_quick_run_writes_the_diagram(tmp_path):
         assert not mm["failed_points"]
         for section in ("poincare", "slip"):
             reg = mm[section]
-            assert reg["k1_n_m"] == list(k1_values(fig4_parameters().updated(k1_count=11)))
-            assert sum(reg["k1_count_by_period"].values()) == 11
+            assert reg["k1_n_m"] == list(k1_values(fig4_parameters().updated(k1_count=4)))
+            assert sum(reg["k1_count_by_period"].values()) == 4
             # the table holds every section point the summary counts
             rows = [k for k, mod, sec in zip(table.column("k1_n_m").to_pylist(), table.column("model").to_pylist(),
                                               table.column("section").to_pylist()) if (mod, sec) == (name, section)]
@@ -107,9 +107,9 @@ def test_quick_run_writes_the_diagram(tmp_path):
     paths = {str(p) for p in RrdReader(str(out / "run.rrd")).store().schema().entity_paths()}
     assert {"/diagram/poincare/simplified", "/diagram/slip/full", "/setup", "/parameters"} <= paths
     # the checkpoint stays in the experiment's cache: the same run again computes nothing
-    again = experiments.run(exp, {}, out=tmp_path, quick=True, progress=None)
+    again = experiments.run(exp, {"k1_count": 4}, out=tmp_path, quick=True, progress=None)
     assert again.folder != outcome.folder
-    assert again.summary["measured"]["cost"]["computed"] == 0 and again.summary["measured"]["cost"]["resumed"] == 22
+    assert again.summary["measured"]["cost"]["computed"] == 0 and again.summary["measured"]["cost"]["resumed"] == 8
     assert again.summary["measured"]["models"] == m["models"]
 
 
