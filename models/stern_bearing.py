@@ -22,7 +22,6 @@ symbolically. :func:`params_args` feeds any of the plain functions from a Parame
 from __future__ import annotations
 
 import inspect
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -307,11 +306,9 @@ def critical_mu(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu_max=3.0, n_scan=301
         Critical mu (-); NaN where the equilibrium stays stable up to ``mu_max``.
     """
     check_physical(m=m, k=k, k1=k1, k2=k2, theta_deg=theta_deg, c1=c1, c2=c2, F=F, k_nl=k_nl)
-    for name, value, ok in (("mu_max", mu_max, 0.0 < mu_max < math.inf), ("tol", tol, 0.0 < tol < math.inf),
-                            ("n_scan", n_scan, float(n_scan).is_integer() and 2 <= n_scan <= 100_000)):
-        if not ok:
-            raise ParameterError(f"critical_mu: {name} = {value!r} is outside the allowed range "
-                                 + ("[2, 100000] (whole)" if name == "n_scan" else "(0, inf)"))
+    check_value("mu_max", mu_max, 0.0, low_open=True, owner="critical_mu")
+    check_value("tol", tol, 0.0, low_open=True, owner="critical_mu")
+    check_value("n_scan", n_scan, 2, 100_000, whole=True, owner="critical_mu")
     args = np.broadcast_arrays(*(np.asarray(a, float) for a in (m, k, k1, k2, theta_deg, c1, c2, F, k_nl)))
     mus = np.linspace(0.0, mu_max, int(n_scan))
     grid = max_real_part(*(a[..., None] for a in args), mu=mus)

@@ -111,7 +111,7 @@ def test_iterative_routines_end():
     assert sb.critical_mu(**args, tol=1e-300) == pytest.approx(1.0202, abs=1e-4)   # below float resolution
     assert time.process_time() - t0 < 5.0
     for bad in ({"tol": 0.0}, {"tol": math.nan}, {"mu_max": math.inf}, {"n_scan": 1}):
-        with pytest.raises(ParameterError, match=f"critical_mu: {next(iter(bad))} = "):
+        with pytest.raises(ParameterError, match=f"parameter .{next(iter(bad))}. of critical_mu .*allowed range"):
             sb.critical_mu(**args, **bad)
     kbm = sb.params_args(sb.paper_parameters(), kbm_amplitudes)
     for bad in ({"t_end": math.nan}, {"t_end": -1.0}, {"dx0": math.inf}):
