@@ -280,8 +280,6 @@ def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
     h_given = h is not None
     if h is None:   # RK44: the step check below picks the largest step that passes
         h = dt_out if solver == "RK44" else 2e-4
-    if not (h > 0 and math.isfinite(h)):
-        raise ParameterError(f"h = {h!r} s must be a finite step > 0 s")
     h = min(h, dt_out)
     # the sensor grid is exact only if the step divides the output period
     h = dt_out / math.ceil(dt_out / h - 1e-9)
