@@ -185,7 +185,7 @@ def test_failed_and_diverged_points_fail_and_are_retried(tmp_path):
     req = studies.RunRequest(SWEEP_BASE, rig_sb.default_options(), cache=tmp_path, **QUIET)
     points = [{"mu": 0.2}, TOO_COARSE]
     with pytest.raises(studies.SweepFailed, match="1 of 2 points failed.*too coarse"), \
-            studies._checkpoint(req, "test", {"n": 1}) as path:
+            studies.study_store(req, "test", {"n": 1}) as path:
         studies._sweep(points, SWEEP_BASE, 20.0, path, req, "test sweep")
     records = read_store(path)
     assert sorted(r["error"] is None for r in records.values()) == [False, True]

@@ -208,7 +208,7 @@ def onset_types(p: ParameterSet, F_values, k_nl: float) -> dict:
 
 def basin_study(req: RunRequest) -> StudyResult:
     """The basin search (see module docstring): 150 s runs (30 s quick), :data:`ROUNDS` bisection rounds."""
-    from rig.stern_bearing.studies import _checkpoint
+    from rig.stern_bearing.studies import study_store
     p = req.params
     t_end = req.duration_or(150.0, 30.0)
     cfg = QUICK if req.quick else {"F": FIG12_F, "releases": RELEASES, "map_releases": MAP_RELEASES,
@@ -219,7 +219,7 @@ def basin_study(req: RunRequest) -> StudyResult:
     keys |= {(F0, k0, d) for d in cfg["map_releases"]} | {(F0, k, d) for k, ds in cfg["knl"] for d in ds}
     lines = [Line(F, k, d, _mu_c(p, F, k), []) for F, k, d in sorted(keys)]
     context = {"params": p.as_dict(), "duration": t_end, "rounds": rounds, "fractions": cfg["fractions"]}
-    with _checkpoint(req, NAME, context) as checkpoint:
+    with study_store(req, NAME, context) as checkpoint:
         sweep = _Sweeper(req, p, t_end, checkpoint)
         search(lines, cfg["fractions"], rounds, sweep)
         dot = dict(zip(cfg["releases"], sweep([{"F": F0, "k_nl": k0, "dx0": d, "mu": p["mu"]}

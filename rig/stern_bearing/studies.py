@@ -143,7 +143,7 @@ def sweep_point_for(base: ParameterSet, duration: float, kbm_duration: float | N
 
 
 @contextmanager
-def _checkpoint(req: RunRequest, name: str, context: dict):
+def study_store(req: RunRequest, name: str, context: dict):
     """The sweep store of a study's sweeps, in ``req.cache`` (one per set-up); removed when
     the study has finished, kept when it stopped (Ctrl-C, a failed point) for the next run."""
     if req.cache is None:
@@ -359,7 +359,7 @@ def linear_vs_numerical(req: RunRequest) -> StudyResult:
     nF, nmu = (4, 4) if req.quick else (12, 12)
     F, mu = np.linspace(4.0, 48.0, nF), np.linspace(0.2, 1.3, nmu)
     context = {"params": p.as_dict(), "duration": t_end}
-    with _checkpoint(req, "shaft-linear-vs-numerical", context) as checkpoint:
+    with study_store(req, "shaft-linear-vs-numerical", context) as checkpoint:
         grid = _sweep([{"F": f, "mu": m} for f in F for m in mu], p, t_end, checkpoint, req,
                       "numerical stability grid")
         unstable = np.array(grid.column("unstable"), bool).reshape(nF, nmu)
@@ -478,7 +478,7 @@ def amplitudes_study(req: RunRequest) -> StudyResult:
     sweeps = amplitude_sweeps(req.quick)
     points = [{name: v} for name, values in sweeps.items() for v in values]
     context = {"params": p.as_dict(), "duration": t_end, "kbm_duration": kbm_t}
-    with _checkpoint(req, "shaft-amplitudes", context) as checkpoint:
+    with study_store(req, "shaft-amplitudes", context) as checkpoint:
         res = _sweep(points, p, t_end, checkpoint, req, "amplitude sweeps", kbm_duration=kbm_t)
     table, rows = {name: [] for name in sweeps}, []
     for point, r in zip(points, res.results):
