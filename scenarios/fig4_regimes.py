@@ -8,34 +8,16 @@ shows for the paper-resolution run.
 """
 import argparse
 import json
-from collections import Counter
 from pathlib import Path
 
-
-def edges(changes: list, into: int) -> list:
-    """k1 (N/m) where the slip section changes from period 1 into ``into`` (0: irregular)."""
-    return [c["k1_to"] for c in changes if c["period_from"] == 1 and c["period_to"] == into]
+from rig.findings.bifurcation import regimes_table
 
 
 def table(summary: dict) -> str:
-    """Markdown rows per model from a fig4-bifurcation summary.json."""
+    """Markdown rows per model from a fig4-bifurcation summary.json, and a line on cost and check."""
     m = summary["measured"]
-    rows = ["| model | k1 values | period 1 / 2 / 3 / 4 / longer / irregular | irregular | longest irregular run (N/m) "
-            "| period 1 -> irregular at (N/m) | irregular -> period 1 at (N/m) | paper: chaos ends |",
-            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for name, mm in m["models"].items():
-        slip = mm["slip"]
-        count = Counter(slip["repeat_lag"])
-        longer = sum(v for k, v in count.items() if k > 4)
-        classes = " / ".join(str(count.get(k, 0)) for k in (1, 2, 3, 4)) + f" / {longer} / {count.get(0, 0)}"
-        back = [c["k1_to"] for c in slip["regime_changes"] if c["period_from"] == 0 and c["period_to"] == 1]
-        run = slip["longest_irregular_run_n_m"]
-        into = ", ".join(f"{k:.3f}" for k in edges(slip["regime_changes"], 0)) or "none"
-        out = ", ".join(f"{k:.3f}" for k in back) or "none"
-        rows.append(f"| {name} | {len(slip['k1_n_m'])} | {classes} | {100 * slip['irregular_fraction']:.1f} % "
-                    f"| {run[0]:.3f}-{run[1]:.3f} | {into} | {out} | {mm['paper_chaos_end_n_m']} N/m |")
+    rows = [regimes_table(m)]
     cost, check = m["cost"], m.get("engine_check", {})
-    rows.append("")
     note = (f"{cost['points']} simulations of {m['setup']['duration_s']:g} s on the {m.get('engine', 'exudyn')} "
                 f"engine: sweep {cost['sweep_wall_s']:.0f} s wall ({cost['points_per_s']:.1f} points/s), run "
                 f"{summary['wall_time_s']:.0f} s wall with its rig check")
@@ -46,7 +28,7 @@ def table(summary: dict) -> str:
                     f"ranges at most {100 * check['max_section_range_rel']:.1f} % (tolerance "
                     f"{100 * tol['pointwise_rel']:g} % / {100 * tol['section_range_rel']:g} %: "
                     f"{'within' if check['all_within_tolerance'] else 'NOT within'})")
-    return "\n".join(rows + [note + "."])
+    return "\n".join(rows + ["", note + "."])
 
 
 if __name__ == "__main__":

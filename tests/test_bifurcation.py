@@ -132,4 +132,4 @@ def test_the_regimes_table_counts_periods_and_finds_the_edges_of_chaos():
         "cost": {"points": 6, "sweep_wall_s": 10.0, "points_per_s": 0.6},
         "models": {"full": {"slip": slip, "paper_chaos_end_n_m": 84.55}}}}
     row = mod.table(summary).splitlines()[2]
-    assert row.startswith("| full | 6 | 3 / 1 / 0 / 0 / 0 / 2 | 33.3 % | 83.200-83.300 | 83.200 | none |")
+    assert row.startswith("| full | 6 | 3 / 1 / 0 / 0 / 2 | 33.3 % | 83.200-83.300 | 83.200 | none |")

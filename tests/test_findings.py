@@ -87,3 +87,23 @@ def test_an_unknown_page_is_refused(capsys):
     assert "lab_stand" in capsys.readouterr().err
     with pytest.raises(ParameterError, match="unknown findings page"):
         findings.select(["nope"])
+
+
+@pytest.mark.parametrize("name", list(findings.PAGES))
+def test_every_region_names_only_studies_and_functions_the_page_has(name):
+    # the pages checked at full resolution only (their studies take ~30 min) are checked here
+    # for what CI can see without running them: each table placed, each expression parsable and
+    # naming a study, a function of the page or an allowed builtin
+    page = findings.PAGES[name]
+    text = (core.ROOT / page.path).read_text()
+    assert core.regions(text), f"{page.path} has no generated region"
+    assert core.unplaced_tables(text, page) == []
+    assert core.unknown_names(text, page) == []
+
+
+def test_an_unknown_name_in_a_region_is_found():
+    page = core.Page("p", "docs/p.md", (core.Study("s", "case3"),), {}, {"twice": lambda v: v})
+    text = ("<!-- report: twice(s.a) + ss.b :.1f -->1<!-- /report --> <!-- report: [p.x for p in s.l] -->"
+            "<!-- /report --> <!-- report: s.a + -->2<!-- /report -->")
+    found = core.unknown_names(text, page)
+    assert found[0] == "twice(s.a) + ss.b :.1f: ss" and len(found) == 2 and found[1].startswith("s.a +")

@@ -82,6 +82,8 @@ def report(pages: list[Page], quick: bool = False, check: bool = False, out: str
             target.parent.mkdir(parents=True, exist_ok=True)
             target.write_text(new)
             written.append(str(target.relative_to(root)))
+        if not quick and not check:
+            written += core.copy_figures(page, Path(out), root)
     return problems if check else written
 
 

@@ -16,6 +16,7 @@ source and the versions of the numerical libraries) made it before.
 """
 from __future__ import annotations
 
+import ast
 import hashlib
 import json
 import math
@@ -32,6 +33,8 @@ ROOT = Path(__file__).resolve().parents[2]
 MARKER = re.compile(r"<!-- report: (?P<spec>.+?) -->(?P<body>.*?)<!-- /report -->", re.DOTALL)
 EXPONENT = re.compile(r"e([-+])0*(\d)")
 NUMBER = re.compile(r"[-+−]?\d+(?:[.,]\d+)*(?:[eE][-+]?\d+)?")
+#: The builtins an expression may use.
+SAFE_BUILTINS: dict[str, Callable] = {f.__name__: f for f in (abs, min, max, len, round, sorted, set, str, sum, list)}
 #: The region that says which command and commit made a page's numbers (not compared by --check).
 STAMP = "stamp"
 
@@ -60,6 +63,9 @@ class Page:
     tables: Mapping[str, Callable[[Results], str]]
     functions: Mapping[str, Callable] = field(default_factory=dict)
     quick: bool = True
+    #: Figures the page shows, copied from its full runs by ``rig report``: the file (relative to
+    #: the repository) -> (study key, file name in that run's folder).
+    figures: Mapping[str, tuple[str, str]] = field(default_factory=dict)
 
     @property
     def quick_path(self) -> str:
@@ -130,11 +136,31 @@ def run_study(study: Study, quick: bool, out: Path, fingerprint: str, progress=N
         req = RunRequest(setup.params, setup.options, setup.duration, True, progress or _silent)
         return json.loads(json.dumps(setup.experiment.run(req).summary(), default=_plain))
     parent = out / run_key(study, quick, fingerprint)
-    done = parent / study.experiment / "latest" / "summary.json"
+    done = run_folder(study, out, fingerprint) / "summary.json"
     if done.is_file():
         return json.loads(done.read_text())
     return experiments.run(study.experiment, dict(study.settings), duration=duration, out=parent,
                            progress=progress).summary
+
+
+def run_folder(study: Study, out: Path, fingerprint: str) -> Path:
+    """The folder of ``study``'s full run (its figures, signals and recording)."""
+    return out / run_key(study, False, fingerprint) / study.experiment / "latest"
+
+
+def copy_figures(page: Page, out: Path, root: Path) -> list[str]:
+    """Copy the page's figures from its full runs where they differ; returns the files written."""
+    fingerprint, studies, written = code_fingerprint(), {s.key: s for s in page.studies}, []
+    for rel, (key, name) in page.figures.items():
+        src, dst = run_folder(studies[key], out, fingerprint) / name, root / rel
+        if not src.is_file():
+            raise FileNotFoundError(f"{page.path}: figure {rel}: the run of {key!r} has no {name}")
+        data = src.read_bytes()
+        if not dst.is_file() or dst.read_bytes() != data:
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            dst.write_bytes(data)
+            written.append(rel)
+    return written
 
 
 def _silent(fraction, message=""):
@@ -161,7 +187,7 @@ def render(spec: str, page: Page, results: Results, stamp: str) -> str:
         return "\n" + page.tables[spec](results).strip("\n") + "\n"
     expr, _, fmt = spec.partition(" :")
     try:
-        names = {"__builtins__": {}, "abs": abs, "min": min, "max": max, "len": len, **page.functions}
+        names: dict[str, object] = {"__builtins__": {}, **SAFE_BUILTINS, **page.functions}
         value = eval(expr, names, {k: Figures(v) for k, v in results.items()})  # noqa: S307 -- the expressions are the repository's own docs
     except (AttributeError, NameError, KeyError, TypeError, SyntaxError, ZeroDivisionError) as e:
         raise ValueError(f"{page.path}: region {spec!r}: {e}") from None
@@ -179,6 +205,26 @@ def unplaced_tables(text: str, page: Page) -> list[str]:
     """Registered tables that the page does not show (a table nobody reads goes stale)."""
     placed = {spec for spec, _ in regions(text)}
     return [name for name in page.tables if name not in placed]
+
+
+def unknown_names(text: str, page: Page) -> list[str]:
+    """Names in the page's expressions that are neither a study, a function of the page nor an
+    allowed builtin (a typo, or a study or function since removed), as ``spec: name``."""
+    known = {s.key for s in page.studies} | set(page.functions) | set(SAFE_BUILTINS)
+    out = []
+    for spec, _ in regions(text):
+        if spec == STAMP or spec in page.tables:
+            continue
+        try:
+            tree = ast.parse(spec.partition(" :")[0], mode="eval")
+        except SyntaxError as e:
+            out.append(f"{spec}: {e.msg}")
+            continue
+        bound = {n.id for c in ast.walk(tree) if isinstance(c, ast.comprehension)
+                 for n in ast.walk(c.target) if isinstance(n, ast.Name)}
+        out += [f"{spec}: {n.id}" for n in ast.walk(tree)
+                if isinstance(n, ast.Name) and n.id not in known | bound]
+    return out
 
 
 def quick_text(page: Page, text: str) -> str:
