@@ -107,3 +107,19 @@ def test_an_unknown_name_in_a_region_is_found():
             "<!-- /report --> <!-- report: s.a + -->2<!-- /report -->")
     found = core.unknown_names(text, page)
     assert found[0] == "twice(s.a) + ss.b :.1f: ss" and len(found) == 2 and found[1].startswith("s.a +")
+
+
+def test_the_bifurcation_page_reads_windows_and_ends_of_chaos_from_a_section():
+    from rig.findings import bifurcation as b
+    k1 = [84.3, 84.4, 84.5, 84.6, 84.7, 84.8, 84.9]
+    lag = [0, 0, 1, 1, 2, 0, 0]          # chaos, period 1 at 84.5-84.6, period 2, chaos again
+    sec = {"k1_n_m": k1, "repeat_lag": lag, "n_points": [9, 9, 9, 9, 9, 0, 9],
+           "longest_irregular_run_n_m": [84.3, 84.4]}
+    study = {"models": {"full": {"slip": sec}}}
+    assert b.runs_of(sec, 0) == [(84.3, 84.4), (84.8, 84.9)] and b.runs_of(sec, 1) == [(84.5, 84.6)]
+    assert b.windows(study, "full", 1, 1) == "84.5-84.6" and b.windows(study, "full", 2, 1) == "84.7"
+    assert b.chaos_end_below(study, "full", 84.55, 2) == "84.40 N/m, then period 1 from 84.50 to 84.60 N/m"
+    assert b.chaos_end_k1(study, "full", 84.35) != b.chaos_end_k1(study, "full", 84.35)   # none below: NaN
+    assert b.around_longest(study, "full", 1) == "the grid's start, period 1 from 84.5"
+    # a k1 without a slip onset is named, not counted as irregular
+    assert b.classes(sec) == "2 / 1 / 0 / 0 / 3 (and 1 without a slip onset)"

@@ -1,7 +1,7 @@
 """docs/findings_bifurcation.md: Fig. 4 (``fig4-bifurcation``) at every resolution the page shows.
 
-Study keys: ``e21`` the Exudyn rig at 21 k1 per model, ``b201`` the batched engine at its default
-201 k1, ``settled`` / ``zoom`` 120 s runs with 80 s dropped (101 k1 over 83-88, 51 k1 over
+Study keys: ``e201`` the Exudyn rig and ``b201`` the batched engine, both at the default 201 k1
+per model, ``settled`` / ``zoom`` 120 s runs with 80 s dropped (101 k1 over 83-88, 51 k1 over
 84.5-85 N/m), ``b5001`` the paper's resolution, and ``v10`` ... ``long17`` the exploration of the
 set-up (belt speed, exciter, constant torque Q) on the batched engine. Periods are those of the
 slip-onset section, by ``repeat_lag`` (section points per period; 0 = irregular).
@@ -24,7 +24,7 @@ EXPLORATION_3K1: tuple[tuple[str, dict], ...] = (("exc200", {"omega_un": 1256.6}
                    ("exc32", {"omega_un": 200.0}), ("q03", {"Q": 0.03}), ("q09", {"Q": 0.09}))
 THREE_K1 = {"k1_min": 84.0, "k1_max": 86.0, "k1_count": 3}
 
-STUDIES = (Study("e21", "fig4-bifurcation", {"k1_count": 21}),
+STUDIES = (Study("e201", "fig4-bifurcation"),
            Study("b201", "fig4-bifurcation", BATCHED),
            Study("settled", "fig4-bifurcation", {**SETTLED, "k1_count": 101}, duration=120.0),
            Study("zoom", "fig4-bifurcation", {**SETTLED, "k1_min": 84.5, "k1_max": 85.0, "k1_count": 51},
@@ -45,11 +45,25 @@ def section(study, model: str, name: str = "slip") -> dict:
 
 
 def classes(sec: dict, periods=(1, 2, 3, 4)) -> str:
-    """``a / b / c / d / irregular`` counts of k1 by period; longer periods are named when present."""
-    count = Counter(sec["repeat_lag"])
+    """``a / b / c / d / irregular`` counts of k1 by period; longer periods, and k1 without a single
+    section point (no slip onset: the repeat test has nothing to repeat), are named when present."""
+    empty = [n == 0 for n in sec.get("n_points", [1] * len(sec["repeat_lag"]))]
+    count = Counter(lag for lag, e in zip(sec["repeat_lag"], empty) if not e)
     longer = sum(v for k, v in count.items() if k not in periods and k != 0)
     text = " / ".join(str(count.get(p, 0)) for p in periods)
-    return text + (f" / {longer} longer" if longer else "") + f" / {count.get(0, 0)}"
+    return (text + (f" / {longer} longer" if longer else "") + f" / {count.get(0, 0)}"
+            + (f" (and {sum(empty)} without a slip onset)" if any(empty) else ""))
+
+
+def slips_per_s(study, model: str) -> float:
+    """Slip onsets per second of the registered window (median over k1): ~0.6 /s is the stick-slip
+    cycle; several per second, a fast oscillation crossing the -v_slip threshold."""
+    return median(study, model, "n_points") / (study["setup"]["duration_s"] - study["setup"]["t_transient_s"])
+
+
+def no_slip_count(study, model: str) -> int:
+    """k1 without a single slip onset."""
+    return sum(n == 0 for n in section(study, model)["n_points"])
 
 
 def runs_of(sec: dict, period: int) -> list[tuple[float, float]]:
@@ -86,6 +100,56 @@ def longest(study, model: str, digits: int = 3) -> str:
     return f"{run[0]:.{digits}f}-{run[1]:.{digits}f}" if run else "none"
 
 
+def around_longest(study, model: str, digits: int = 3) -> str:
+    """What borders the longest irregular run: ``period 1 up to 84.625, period 2 from 85.425``."""
+    sec = section(study, model)
+    run = sec["longest_irregular_run_n_m"]
+    if not run:
+        return "no irregular run"
+    k1, lag = sec["k1_n_m"], sec["repeat_lag"]
+    i, j = k1.index(run[0]), k1.index(run[1])
+
+    def name(p):
+        return f"period {p}" if p else "irregular"
+    left = f"{name(lag[i - 1])} up to {k1[i - 1]:.{digits}f}" if i > 0 else "the grid's start"
+    right = f"{name(lag[j + 1])} from {k1[j + 1]:.{digits}f}" if j + 1 < len(k1) else "the grid's end"
+    return f"{left}, {right}"
+
+
+def _chaos_end(study, model: str, k1: float):
+    """Index of the last irregular k1 below ``k1`` that a periodic k1 follows (None: none)."""
+    sec = section(study, model)
+    ks, lag = sec["k1_n_m"], sec["repeat_lag"]
+    ends = [i for i in range(len(ks) - 1) if ks[i] < k1 and lag[i] == 0 and lag[i + 1] != 0]
+    return (sec, ends[-1]) if ends else (sec, None)
+
+
+def chaos_end_k1(study, model: str, k1: float) -> float:
+    """The last irregular k1 (N/m) below ``k1`` that a periodic k1 follows (NaN: none)."""
+    sec, i = _chaos_end(study, model, k1)
+    return float("nan") if i is None else sec["k1_n_m"][i]
+
+
+def chaos_end_below(study, model: str, k1: float, digits: int = 3) -> str:
+    """:func:`chaos_end_k1` and the periodic window after it: ``84.450 N/m, then period 1 from
+    84.475 to 85.000 N/m``."""
+    sec, i = _chaos_end(study, model, k1)
+    if i is None:
+        return "none"
+    ks, lag = sec["k1_n_m"], sec["repeat_lag"]
+    window = next((a, b) for a, b in runs_of(sec, lag[i + 1]) if a == ks[i + 1])
+    return (f"{ks[i]:.{digits}f} N/m, then period {lag[i + 1]} from {window[0]:.{digits}f} "
+            f"to {window[1]:.{digits}f} N/m")
+
+
+def regime_at(study, model: str, k1: float) -> str:
+    """The class of the k1 nearest ``k1`` (N/m): ``period 1`` or ``irregular``."""
+    sec = section(study, model)
+    i = min(range(len(sec["k1_n_m"])), key=lambda n: abs(sec["k1_n_m"][n] - k1))
+    lag = sec["repeat_lag"][i]
+    return f"period {lag}" if lag else "irregular"
+
+
 def median(study, model: str, field: str, name: str = "slip") -> float:
     """The median over k1 of a per-k1 list of a section (``n_points``, ``n_distinct``)."""
     return statistics.median(section(study, model, name)[field])
@@ -104,6 +168,17 @@ def same_class(a, b, model: str) -> str:
     return f"{sum(x == y for x, y in common)} of {len(common)}"
 
 
+def mismatch_kinds(a, b, model: str) -> str:
+    """Where two studies disagree on a shared k1's class: ``x periodic in one and irregular in the
+    other, y of different periods``."""
+    sa, sb = section(a, model), section(b, model)
+    lag_b = {round(k, 6): lag for k, lag in zip(sb["k1_n_m"], sb["repeat_lag"])}
+    pairs = [(x, lag_b[round(k, 6)]) for k, x in zip(sa["k1_n_m"], sa["repeat_lag"]) if round(k, 6) in lag_b]
+    one = sum((x == 0) != (y == 0) for x, y in pairs)
+    both = sum(x != y and x and y for x, y in pairs)
+    return f"{one} periodic in one engine and irregular in the other, {both} of different periods"
+
+
 def doublings(study) -> int:
     """Period doublings along k1 found in both models (``period_doublings_along_k1``)."""
     return sum(len(section(study, m)["period_doublings_along_k1"]) for m in MODELS)
@@ -117,18 +192,14 @@ def edges(study, model: str, into: int, back: bool = False) -> str:
     return ", ".join(f"{k:.3f}" for k in pick) or "none"
 
 
-def check_point(study, model: str, k1: float) -> dict:
-    """The engine check's row of (model, k1)."""
-    return next(p for p in study.engine_check.points if p["model"] == model and abs(p["k1"] - k1) < 1e-9)
-
-
 def belt_mm_s(study) -> float:
     """The study's belt speed (mm/s)."""
     return 1e3 * study["setup"]["belt_speed_m_s"]
 
 
-FUNCTIONS = {f.__name__: f for f in (classes, windows, longest, median, irregular_pct, same_class, doublings,
-                                     edges, check_point, belt_mm_s)}
+FUNCTIONS = {f.__name__: f for f in (
+    classes, slips_per_s, no_slip_count, windows, longest, around_longest, chaos_end_k1, chaos_end_below, regime_at,
+    median, irregular_pct, same_class, mismatch_kinds, doublings, edges, belt_mm_s)}
 
 
 # --- the tables ------------------------------------------------------------------------------------
@@ -138,9 +209,9 @@ def _row(label: str, cells) -> str:
 
 
 def main_drive_table(r: Results) -> str:
-    """Exudyn rig (21 k1) and batched engine (201 k1) side by side, per model."""
-    cols = [(r["e21"], "simplified"), (r["b201"], "simplified"), (r["e21"], "full"), (r["b201"], "full")]
-    head = ("| | simplified, Exudyn (21) | simplified, batched (201) | full, Exudyn (21) | full, batched (201) |\n"
+    """Exudyn rig and batched engine side by side at the same k1, per model."""
+    cols = [(r["e201"], "simplified"), (r["b201"], "simplified"), (r["e201"], "full"), (r["b201"], "full")]
+    head = ("| | simplified, Exudyn rig | simplified, batched | full, Exudyn rig | full, batched |\n"
             "| --- | --- | --- | --- | --- |")
     rows = [_row("slips per k1 (median)", [f"{median(s, m, 'n_points'):g}" for s, m in cols]),
             _row("distinct values (median)", [f"{median(s, m, 'n_distinct'):g}" for s, m in cols]),
@@ -204,18 +275,20 @@ def engine_check_table(r: Results) -> str:
 
 
 def exploration_table(r: Results) -> str:
-    """The set-up exploration: per study its belt, exciter, Q, k1 and each model's slip section."""
-    head = ("| belt speed (mm/s) | exciter (rad/s) | Q (N m) | duration (s) | k1 (N/m) "
-            "| slips per k1, simplified / full (median) | period 1 / 2 / 3 / 4 / irregular, simplified "
-            "| the same, full |\n"
-            "| --- | --- | --- | --- | --- | --- | --- | --- |")
+    """The set-up exploration: per study its belt, exciter, Q, k1 and each model's sections."""
+    head = ("| belt (mm/s) | exciter (rad/s) | Q (N m) | duration (s) | k1 (N/m) "
+            "| paper's section: points per k1, simplified / full | slip onsets per s, simplified / full "
+            "| period 1 / 2 / 3 / 4 / irregular, simplified | the same, full |\n"
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     rows = []
     for key, _ in (*EXPLORATION, *EXPLORATION_3K1, ("long17", None)):
         s = r[key]
         k1 = section(s, "full")["k1_n_m"]
         rows.append(f"| {belt_mm_s(s):.1f} | {s['setup']['exciter_rad_s']:g} | {s['parameters']['Q']:g} | "
                     f"{s['setup']['duration_s']:g} | {k1[0]:g}-{k1[-1]:g} ({len(k1)}) | "
-                    f"{median(s, 'simplified', 'n_points'):g} / {median(s, 'full', 'n_points'):g} | "
+                    f"{median(s, 'simplified', 'n_points', 'poincare'):g} / "
+                    f"{median(s, 'full', 'n_points', 'poincare'):g} | "
+                    f"{slips_per_s(s, 'simplified'):.2g} / {slips_per_s(s, 'full'):.2g} | "
                     f"{classes(section(s, 'simplified'))} | {classes(section(s, 'full'))} |")
     return head + "\n" + "\n".join(rows)
 
@@ -223,6 +296,6 @@ def exploration_table(r: Results) -> str:
 TABLES = {"main_drive": main_drive_table, "settled": settled_table, "paper_resolution": paper_resolution_table,
           "engine_check": engine_check_table, "exploration": exploration_table}
 FIGURES = {f"docs/findings_bifurcation_{name}.png": (key, "bifurcation.png")
-           for name, key in (("exudyn21", "e21"), ("batched", "b201"), ("batched_settled", "settled"),
+           for name, key in (("exudyn", "e201"), ("batched", "b201"), ("batched_settled", "settled"),
                              ("batched_zoom", "zoom"), ("5001", "b5001"))}
 PAGE = Page("bifurcation", "docs/findings_bifurcation.md", STUDIES, TABLES, FUNCTIONS, quick=False, figures=FIGURES)

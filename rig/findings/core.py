@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 from importlib import metadata
 from pathlib import Path
 
+from models.parameters import ParameterError
 from rig.study import RunRequest
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -37,6 +38,11 @@ NUMBER = re.compile(r"[-+−]?\d+(?:[.,]\d+)*(?:[eE][-+]?\d+)?")
 SAFE_BUILTINS: dict[str, Callable] = {f.__name__: f for f in (abs, min, max, len, round, sorted, set, str, sum, list)}
 #: The region that says which command and commit made a page's numbers (not compared by --check).
 STAMP = "stamp"
+
+
+class PageError(ParameterError):
+    """A findings page asks for what its studies do not give (a region's name, a figure): the
+    command stops with the page, the region and the reason (exit 2), never a traceback."""
 
 
 @dataclass(frozen=True)
@@ -154,7 +160,7 @@ def copy_figures(page: Page, out: Path, root: Path) -> list[str]:
     for rel, (key, name) in page.figures.items():
         src, dst = run_folder(studies[key], out, fingerprint) / name, root / rel
         if not src.is_file():
-            raise FileNotFoundError(f"{page.path}: figure {rel}: the run of {key!r} has no {name}")
+            raise PageError(f"{page.path}: figure {rel}: the run of {key!r} has no {name}")
         data = src.read_bytes()
         if not dst.is_file() or dst.read_bytes() != data:
             dst.parent.mkdir(parents=True, exist_ok=True)
@@ -189,8 +195,9 @@ def render(spec: str, page: Page, results: Results, stamp: str) -> str:
     try:
         names: dict[str, object] = {"__builtins__": {}, **SAFE_BUILTINS, **page.functions}
         value = eval(expr, names, {k: Figures(v) for k, v in results.items()})  # noqa: S307 -- the expressions are the repository's own docs
-    except (AttributeError, NameError, KeyError, TypeError, SyntaxError, ZeroDivisionError) as e:
-        raise ValueError(f"{page.path}: region {spec!r}: {e}") from None
+    except (AttributeError, NameError, KeyError, TypeError, SyntaxError, ZeroDivisionError, ValueError,
+            IndexError, StopIteration) as e:
+        raise PageError(f"{page.path}: region {spec!r}: {type(e).__name__}: {e}") from None
     text = format(value, fmt.strip()) if fmt else str(value)
     return EXPONENT.sub(lambda m: f"e{m[1].replace('+', '')}{m[2]}", text)   # 7e-06 -> 7e-6, 1e+06 -> 1e6
 

@@ -168,13 +168,6 @@ def peak(study, name: str, field: str = "y") -> dict:
     return max(sweep(study, name), key=lambda e: e["numerical"][field])
 
 
-def at(study, name: str, value: float) -> dict:
-    """The run of a sweep at ``value``."""
-    return next(e for e in sweep(study, name) if abs(e["value"] - value) < 1e-9)
-
-
-# --- Fig. 12: the grid and the basin -------------------------------------------------------------
-
 def grid_bracket_span(study) -> str:
     """The bisected numerical boundary against the linear one: smallest and largest ratio of the
     bracket's ends to the linear mu_c over the grid's F, ``a–b``."""
@@ -237,7 +230,7 @@ def disagreeing_F(study) -> str:
 FUNCTIONS = {f.__name__: f for f in (
     span, map_curve, map_min, min_mu_span, at_c1_span, F_span_unstable, kbm_err, undamped_mu_c, facts,
     knl_for_minimum_at, c1_step, mu_c_span_over_c1, error_range, hb, hb_last, kbm_low_span, hb_converged_from,
-    regimes, change_pct, peak, at, grid_bracket_span, bracket, lowest_fraction, mu_c_at, release_map,
+    regimes, change_pct, peak, grid_bracket_span, bracket, lowest_fraction, mu_c_at, release_map,
     supercritical, onset_agreement, disagreeing_F)}
 
 
