@@ -160,20 +160,23 @@ def irregular_pct(study, model: str) -> float:
     return 100.0 * section(study, model)["irregular_fraction"]
 
 
-def same_class(a, b, model: str) -> str:
-    """At the k1 both studies share: how many have the same class (period, or irregular), ``n of m``."""
+def _common_lags(a, b, model: str) -> list[tuple[int, int]]:
+    """(period in ``a``, period in ``b``) at every k1 the two studies share."""
     sa, sb = section(a, model), section(b, model)
     lag_b = {round(k, 6): lag for k, lag in zip(sb["k1_n_m"], sb["repeat_lag"])}
-    common = [(lag, lag_b[round(k, 6)]) for k, lag in zip(sa["k1_n_m"], sa["repeat_lag"]) if round(k, 6) in lag_b]
-    return f"{sum(x == y for x, y in common)} of {len(common)}"
+    return [(x, lag_b[round(k, 6)]) for k, x in zip(sa["k1_n_m"], sa["repeat_lag"]) if round(k, 6) in lag_b]
+
+
+def same_class(a, b, model: str) -> str:
+    """At the k1 both studies share: how many have the same class (period, or irregular), ``n of m``."""
+    pairs = _common_lags(a, b, model)
+    return f"{sum(x == y for x, y in pairs)} of {len(pairs)}"
 
 
 def mismatch_kinds(a, b, model: str) -> str:
     """Where two studies disagree on a shared k1's class: ``x periodic in one and irregular in the
     other, y of different periods``."""
-    sa, sb = section(a, model), section(b, model)
-    lag_b = {round(k, 6): lag for k, lag in zip(sb["k1_n_m"], sb["repeat_lag"])}
-    pairs = [(x, lag_b[round(k, 6)]) for k, x in zip(sa["k1_n_m"], sa["repeat_lag"]) if round(k, 6) in lag_b]
+    pairs = _common_lags(a, b, model)
     one = sum((x == 0) != (y == 0) for x, y in pairs)
     both = sum(x != y and x and y for x, y in pairs)
     return f"{one} periodic in one engine and irregular in the other, {both} of different periods"

@@ -178,6 +178,13 @@ def _plain(x):
     return x.tolist() if hasattr(x, "tolist") else float(x)
 
 
+def span(values, fmt: str = ".3g", sep: str = "–") -> str:
+    """The smallest and largest of ``values`` as ``a–b`` in ``fmt`` (one value when both read the
+    same): the pages' way of writing a range."""
+    lo, hi = format(min(values), fmt), format(max(values), fmt)
+    return lo if lo == hi else f"{lo}{sep}{hi}"
+
+
 # --- the regions -------------------------------------------------------------------------------
 
 def regions(text: str) -> list[tuple[str, str]]:

@@ -8,8 +8,10 @@ Full resolution only: the quick studies cost about 30 s of CPU.
 """
 from __future__ import annotations
 
+from functools import partial
+
 from models.lugre_readings import presliding_ratio_bound
-from rig.findings.core import Page, Results, Study
+from rig.findings.core import Page, Results, Study, span
 from rig.lugre.readings import table_markdown
 
 CANUDAS_1995 = {"sigma1": 316.2, "sigma2": 0.4, "Fc": 1.0, "Fs": 1.5, "vs": 0.001}
@@ -34,12 +36,6 @@ def nice(x: float) -> str:
 def names(values) -> str:
     """``NU, NBR``."""
     return ", ".join(values)
-
-
-def span(values, fmt: str = ".3g", sep: str = "-") -> str:
-    """The smallest and largest of ``values`` as ``a-b`` (one value when they are equal)."""
-    lo, hi = format(min(values), fmt), format(max(values), fmt)
-    return lo if lo == hi else f"{lo}{sep}{hi}"
 
 
 def run_values(study, field: str, scale: float = 1.0) -> list:
@@ -87,8 +83,8 @@ def reading(study, statement: str, name: str):
 
 
 def readings_span(study, statement: str, names_: str, fmt: str = ".3g", scale: float = 1.0) -> str:
-    """``span`` of a statement's values under the comma-separated readings ``names_``."""
-    return span([scale * reading(study, statement, n) for n in names_.split(",")], fmt)
+    """The range of a statement's values under the comma-separated readings ``names_``, ``a-b``."""
+    return span([scale * reading(study, statement, n) for n in names_.split(",")], fmt, "-")
 
 
 def first_rate(breakaway, name: str) -> float:
@@ -96,9 +92,9 @@ def first_rate(breakaway, name: str) -> float:
     return min(breakaway.readings.breakaway_rates[name].rates_run_N_per_s)
 
 
-FUNCTIONS = {f.__name__: f for f in (nice, names, span, run_values, drift_pct, largest_drift, ratio_01_09,
+FUNCTIONS = {f.__name__: f for f in (nice, names, run_values, drift_pct, largest_drift, ratio_01_09,
                                      quasi_static_ratio, ramp_at, pull_first_peaks, reading, readings_span,
-                                     first_rate)}
+                                     first_rate)} | {"span": partial(span, sep="-")}   # this page writes a-b
 
 
 # --- the tables ----------------------------------------------------------------------------------

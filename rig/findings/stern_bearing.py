@@ -12,18 +12,12 @@ import math
 import numpy as np
 
 from models import stern_bearing as sb
-from rig.findings.core import Page, Results, Study
+from rig.findings.core import Page, Results, Study, span
 
 STUDIES = (Study("run", "shaft-run"), Study("map", "shaft-stability-map"), Study("curves", "shaft-critical-curves"),
            Study("kbm", "shaft-kbm-amplitudes"), Study("grid", "shaft-linear-vs-numerical"),
            Study("amplitudes", "shaft-amplitudes"), Study("basin", "shaft-basin"))
 BASIN_RELEASES = (0.01, 0.1, 0.3, 1.0)   # m: the columns of the basin table
-
-
-def span(lo: float, hi: float, fmt: str = ".3f") -> str:
-    """``lo–hi`` in ``fmt``, one value when both read the same."""
-    a, b = format(lo, fmt), format(hi, fmt)
-    return a if a == b else f"{a}–{b}"
 
 
 # --- stability: the map and the critical curves --------------------------------------------------
@@ -60,15 +54,13 @@ def knl_for_minimum_at(study, F: float) -> float:
 
 def min_mu_span(study, family: str = "fig6_mu_F_knl") -> str:
     """Smallest and largest of the curves' minimum mu_c (k_nl > 0 for Fig. 6), ``a–b``."""
-    v = [f["min_mu"] for k, f in facts(study, family).items() if k != "k_nl = 0"]
-    lo, hi = f"{min(v):.3f}", f"{max(v):.3f}"
-    return lo if lo == hi else f"{lo}–{hi}"
+    return span([f["min_mu"] for k, f in facts(study, family).items() if k != "k_nl = 0"], ".3f")
 
 
 def at_c1_span(study) -> str:
     """Smallest and largest c1 of the maxima of Figs. 8-9, ``a–b``."""
-    v = [f["at_c1"] for fam in ("fig8_mu_c1_F", "fig9_mu_c1_knl") for f in facts(study, fam).values()]
-    return f"{min(v):.3f}–{max(v):.3f}"
+    return span([f["at_c1"] for fam in ("fig8_mu_c1_F", "fig9_mu_c1_knl") for f in facts(study, fam).values()],
+                ".3f")
 
 
 def F_span_unstable(study, mu: float, k_nl: float) -> str:
@@ -76,7 +68,7 @@ def F_span_unstable(study, mu: float, k_nl: float) -> str:
     F = np.linspace(0.25, 50.0, int(study.points_per_curve))
     mc = sb.critical_mu(**sb.params_args(dict(study.parameters), sb.critical_mu, F=F, k_nl=k_nl))
     inside = F[mc < mu]
-    return f"{inside.min():.0f}–{inside.max():.0f}" if inside.size else "none"
+    return span(inside, ".0f") if inside.size else "none"
 
 
 def c1_step(study) -> float:
@@ -88,7 +80,7 @@ def mu_c_span_over_c1(study, k_nl: float, F: float) -> str:
     """Smallest and largest critical mu over c1 = 0-1 at (k_nl, F), as ``a–b``."""
     c1 = np.linspace(0.0, 1.0, int(study.points_per_curve))
     mu = sb.critical_mu(**sb.params_args(dict(study.parameters), sb.critical_mu, c1=c1, F=F, k_nl=k_nl))
-    return f"{np.nanmin(mu):.2f}–{np.nanmax(mu):.2f}"
+    return span(mu[np.isfinite(mu)], ".2f")
 
 
 # --- amplitudes: KBM, harmonic balance and the sweeps -------------------------------------------
@@ -100,8 +92,8 @@ def kbm_err(study, mu: str, variant: str, comp: str) -> float:
 
 def error_range(case, variant: str) -> str:
     """The smallest and largest |relative error| (%) of ``variant``'s x, y, x' amplitudes, ``a–b``."""
-    errs = sorted(100 * abs(case[variant][k]["relative_error"]) for k in ("x", "y", "vx"))
-    return f"{errs[0]:.1f}–{errs[-1]:.1f}" if errs[-1] < 10 else f"{errs[0]:.0f}–{errs[-1]:.0f}"
+    errs = [100 * abs(case[variant][k]["relative_error"]) for k in ("x", "y", "vx")]
+    return span(errs, ".1f" if max(errs) < 10 else ".0f")
 
 
 def hb(case, n: int) -> dict:
@@ -119,7 +111,7 @@ def kbm_low_span(study) -> str:
     (mu = 0.43, variable sign): the smallest and largest |error| (%), ``a–b``."""
     errs = [abs(kbm_err(study, mu, v, c)) for mu, v in (("0.31", "kbm_slip"), ("0.43", "kbm_stick-slip"))
             for c in ("x", "y", "vx")]
-    return f"{min(errs):.0f}–{max(errs):.0f}"
+    return span(errs, ".0f")
 
 
 def hb_converged_from(case, tol: float = 1e-6) -> int:
@@ -173,7 +165,7 @@ def grid_bracket_span(study) -> str:
     bracket's ends to the linear mu_c over the grid's F, ``a–b``."""
     r = [e for b in study.refined_boundary.values() for e in
          (b["numerical_mu_bracket"][0] / b["linear_mu"], b["numerical_mu_bracket"][1] / b["linear_mu"])]
-    return f"{min(r):.3f}–{max(r):.3f}"
+    return span(r, ".3f")
 
 
 def lines(study, F: float | None = None, k_nl: float | None = None, dx0: float | None = None) -> list:
@@ -185,8 +177,7 @@ def lines(study, F: float | None = None, k_nl: float | None = None, dx0: float |
 def bracket(study, F: float, dx0: float, k_nl: float = 10.0) -> str:
     """The bracket of the lowest stick-slip mu, in units of the linear mu_c: ``0.675–0.750``."""
     (ln,) = lines(study, F, k_nl, dx0)
-    lo, hi = ln["bracket_fraction_of_mu_c"]
-    return f"{lo:.3f}–{hi:.3f}"
+    return span(ln["bracket_fraction_of_mu_c"], ".3f")
 
 
 def lowest_fraction(study, F: float, dx0: float, k_nl: float = 10.0) -> float:
