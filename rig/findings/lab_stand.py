@@ -139,4 +139,5 @@ def mechanisms_table(r: Results) -> str:
 
 TABLES = {"readings": readings_table, "mechanisms": mechanisms_table}
 
-PAGE = Page("lab_stand", "docs/findings_lab_stand.md", STUDIES, TABLES, FUNCTIONS)
+PAGE = Page("lab_stand", "docs/findings_lab_stand.md", STUDIES, TABLES, FUNCTIONS,
+            figures={"docs/figures/line_100hz.png": ("line100", "line_100hz.png")})
