@@ -123,3 +123,17 @@ def test_the_bifurcation_page_reads_windows_and_ends_of_chaos_from_a_section():
     assert b.around_longest(study, "full", 1) == "the grid's start, period 1 from 84.5"
     # a k1 without a slip onset is named, not counted as irregular
     assert b.classes(sec) == "2 / 1 / 0 / 0 / 3 (and 1 without a slip onset)"
+
+
+def test_a_page_figure_is_copied_from_its_run_and_a_missing_one_is_named(tmp_path):
+    study = core.Study("s", "case3")
+    page = core.Page("p", "docs/p.md", (study,), {}, figures={"docs/fig.png": ("s", "figure.png")})
+    out, root = tmp_path / "runs", tmp_path / "repo"
+    with pytest.raises(core.PageError, match="figure docs/fig.png: the run of 's' has no figure.png"):
+        core.copy_figures(page, out, root)
+    src = core.run_folder(study, out, core.code_fingerprint()) / "figure.png"
+    src.parent.mkdir(parents=True)
+    src.write_bytes(b"png bytes")
+    assert core.copy_figures(page, out, root) == ["docs/fig.png"]
+    assert (root / "docs/fig.png").read_bytes() == b"png bytes"
+    assert core.copy_figures(page, out, root) == []        # the same bytes: nothing written
