@@ -2,7 +2,7 @@
 
 Study keys: ``e201`` the Exudyn rig and ``b201`` the batched engine, both at the default 201 k1
 per model, ``settled`` / ``zoom`` 120 s runs with 80 s dropped (101 k1 over 83-88, 51 k1 over
-84.5-85 N/m), ``b5001`` the paper's resolution, and ``v10`` ... ``long17`` the exploration of the
+84.5-85 N/m), ``b5001`` the paper's resolution, ``ezoom`` the rig at 0.01 N/m around the paper's threshold, and ``v10`` ... ``long17`` the exploration of the
 set-up (belt speed, exciter, constant torque Q) on the batched engine. Periods are those of the
 slip-onset section, by ``repeat_lag`` (section points per period; 0 = irregular).
 Full resolution only: the quick forms would show nothing the lab stand's quick page does not.
@@ -30,6 +30,7 @@ STUDIES = (Study("e201", "fig4-bifurcation"),
            Study("zoom", "fig4-bifurcation", {**SETTLED, "k1_min": 84.5, "k1_max": 85.0, "k1_count": 51},
                  duration=120.0),
            Study("b5001", "fig4-bifurcation", {**BATCHED, "k1_count": 5001}),
+           Study("ezoom", "fig4-bifurcation", {"k1_min": 84.2, "k1_max": 84.8, "k1_count": 61}),
            *(Study(k, "fig4-bifurcation", {**BATCHED, "k1_count": 21, **s}) for k, s in EXPLORATION),
            *(Study(k, "fig4-bifurcation", {**BATCHED, **THREE_K1, **s}) for k, s in EXPLORATION_3K1),
            Study("long17", "fig4-bifurcation", {**BATCHED, "omega_p": 10.0, "k1_min": 84.0, "k1_max": 86.0,
@@ -300,5 +301,5 @@ TABLES = {"main_drive": main_drive_table, "settled": settled_table, "paper_resol
           "engine_check": engine_check_table, "exploration": exploration_table}
 FIGURES = {f"docs/findings_bifurcation_{name}.png": (key, "bifurcation.png")
            for name, key in (("exudyn", "e201"), ("batched", "b201"), ("batched_settled", "settled"),
-                             ("batched_zoom", "zoom"), ("5001", "b5001"))}
+                             ("batched_zoom", "zoom"), ("5001", "b5001"), ("exudyn_zoom", "ezoom"))}
 PAGE = Page("bifurcation", "docs/findings_bifurcation.md", STUDIES, TABLES, FUNCTIONS, quick=False, figures=FIGURES)
