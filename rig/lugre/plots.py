@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import rerun as rr
 import rerun.blueprint as rrb
 
 from models.friction_materials import MATERIAL_NAMES, TABLE1
@@ -86,7 +87,9 @@ def plot_curves(rec, entity: str, curves, names, x_label: str, y_label: str, row
     entries = []
     for i, ((x, y), name) in enumerate(zip(curves, names)):
         color = recording.PALETTE[i % len(recording.PALETTE)]
-        c.log_line(rec, f"{entity}/{name}", x, y, color, 1.5, name)
+        # the name is a label ("100 rpm", "NBR (nitrile rubber)"): escaped as a path part, as
+        # Rerun reads it anyway, but without its warning per unescaped character
+        c.log_line(rec, f"{entity}/{rr.escape_entity_path_part(name)}", x, y, color, 1.5, name)
         entries.append((name, color))
     c.log_legend(rec, f"{entity}/legend", entries)
     return c
