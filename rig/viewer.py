@@ -108,15 +108,15 @@ class ViewerProcess:
         if not keep:
             atexit.register(self.stop)
 
-    def wait_listening(self, timeout_s: float = 15.0, settle_s: float = 0.0) -> bool:
-        """Wait until the process listens on its port and is still running ``settle_s``
-        later (a viewer that cannot open its window listens, then exits); False if it exits
-        or times out."""
+    def wait_listening(self, timeout_s: float = 15.0, settle_s: float = 0.0, also: tuple[int, ...] = ()) -> bool:
+        """Wait until the process listens on its port (and on the ports ``also``, which it may
+        open a little later) and is still running ``settle_s`` later (a viewer that cannot open
+        its window listens, then exits); False if it exits or times out."""
         end = time.monotonic() + timeout_s
         while time.monotonic() < end:
             if self.proc.poll() is not None:
                 return False
-            if listening(self.host, self.port):
+            if all(listening(self.host, p) for p in (self.port, *also)):
                 time.sleep(settle_s)
                 return self.proc.poll() is None
             time.sleep(0.1)
@@ -160,7 +160,7 @@ def start_web_server(grpc_port: int, web_port: int, bind: str = LOOPBACK) -> Vie
     """Rerun's gRPC server and web viewer on ``bind`` (stopped when this process ends)."""
     v = ViewerProcess(["--serve-web", "--bind", bind, "--port", str(grpc_port), "--web-viewer-port",
                        str(web_port)], _connect_host(bind), grpc_port, "web viewer")
-    if not (v.wait_listening() and listening(_connect_host(bind), web_port)):
+    if not v.wait_listening(also=(web_port,)):   # the web port opens after the data port
         v.stop()
         raise ParameterError(f"the web viewer did not start on {bind}:{web_port} (data port {grpc_port})")
     return v

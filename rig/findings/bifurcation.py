@@ -2,7 +2,8 @@
 
 Study keys: ``e201`` the Exudyn rig and ``b201`` the batched engine, both at the default 201 k1
 per model, ``settled`` / ``zoom`` 120 s runs with 80 s dropped (101 k1 over 83-88, 51 k1 over
-84.5-85 N/m), ``b5001`` the paper's resolution, ``ezoom`` the rig at 0.01 N/m around the paper's threshold, and ``v10`` ... ``long17`` the exploration of the
+84.5-85 N/m), ``b5001`` the paper's resolution, ``ezoom`` the rig at 0.01 N/m around the paper's
+threshold, and ``v10`` ... ``long17`` the exploration of the
 set-up (belt speed, exciter, constant torque Q) on the batched engine. Periods are those of the
 slip-onset section, by ``repeat_lag`` (section points per period; 0 = irregular).
 Full resolution only: the quick forms would show nothing the lab stand's quick page does not.
