@@ -202,10 +202,10 @@ def render(spec: str, page: Page, results: Results, stamp: str) -> str:
     try:
         names: dict[str, object] = {"__builtins__": {}, **SAFE_BUILTINS, **page.functions}
         value = eval(expr, names, {k: Figures(v) for k, v in results.items()})  # noqa: S307 -- the expressions are the repository's own docs
+        text = format(value, fmt.strip()) if fmt else str(value)
     except (AttributeError, NameError, KeyError, TypeError, SyntaxError, ZeroDivisionError, ValueError,
             IndexError, StopIteration) as e:
         raise PageError(f"{page.path}: region {spec!r}: {type(e).__name__}: {e}") from None
-    text = format(value, fmt.strip()) if fmt else str(value)
     return EXPONENT.sub(lambda m: f"e{m[1].replace('+', '')}{m[2]}", text)   # 7e-06 -> 7e-6, 1e+06 -> 1e6
 
 
