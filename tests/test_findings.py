@@ -70,6 +70,8 @@ def test_regions_render_tables_expressions_and_refuse_what_they_cannot():
         core.fill("<!-- report: s.missing -->1<!-- /report -->", page, res, "")
     with pytest.raises(ValueError, match=r"region .__import__\('os'\).*not defined"):
         core.fill("<!-- report: __import__('os') -->1<!-- /report -->", page, res, "")
+    with pytest.raises(core.PageError, match="region 's.f :.2q'.*Unknown format code"):
+        core.fill("<!-- report: s.f :.2q -->1<!-- /report -->", page, res, "")
     assert core.unplaced_tables("no regions", page) == ["t"]
 
 
