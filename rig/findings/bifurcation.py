@@ -13,7 +13,7 @@ from __future__ import annotations
 import statistics
 from collections import Counter
 
-from rig.findings.core import Page, Results, Study
+from rig.findings.core import Page, Results, Study, span
 
 BATCHED = {"engine": "batched"}
 SETTLED = {**BATCHED, "t_transient": 80.0}
@@ -86,13 +86,10 @@ def runs_of(sec: dict, period: int) -> list[tuple[float, float]]:
 
 def windows(study, model: str, period: int, digits: int = 3, longest_first: bool = False, limit: int = 12) -> str:
     """The runs of ``period`` as ``83.0-83.15, 84.0`` (N/m; the ``limit`` widest when ``longest_first``)."""
-    runs = runs_of(section(study, model), period)
-    if longest_first:
-        runs = sorted(runs, key=lambda r: r[1] - r[0], reverse=True)[:limit]
-        runs.sort()
-    fmt = f".{digits}f"
-    text = ", ".join(format(a, fmt) if a == b else f"{a:{fmt}}-{b:{fmt}}" for a, b in runs[:limit])
-    more = len(runs_of(section(study, model), period)) - min(len(runs), limit)
+    every = runs_of(section(study, model), period)
+    runs = sorted(sorted(every, key=lambda r: r[1] - r[0], reverse=True)[:limit]) if longest_first else every[:limit]
+    text = ", ".join(span(r, f".{digits}f", "-") for r in runs)
+    more = len(every) - len(runs)
     return (text or "none") + (f" and {more} more" if more > 0 else "")
 
 
@@ -258,7 +255,7 @@ def regimes_table(m: dict) -> str:
 
 
 def _fmt_range(r) -> str:
-    return "-" if r is None else (f"{r[0]:.2f}" if abs(r[0] - r[1]) < 5e-3 else f"{r[0]:.2f}-{r[1]:.2f}")
+    return "-" if r is None else span(r, ".2f", "-")
 
 
 def engine_check_table(r: Results) -> str:

@@ -43,15 +43,19 @@ def run_values(study, field: str, scale: float = 1.0) -> list:
     return [scale * run[field] for run in study.runs.values()]
 
 
+def _drift_pct(run: dict) -> float:
+    """Drift of a run's last cycle in percent of its largest displacement."""
+    return 100 * run["drift_per_cycle_m"] / run["max_displacement_m"]
+
+
 def drift_pct(presliding) -> list:
     """Drift of the last cycle in percent of the run's largest displacement, per run."""
-    return [100 * r["drift_per_cycle_m"] / r["max_displacement_m"] for r in presliding.runs.values()]
+    return [_drift_pct(r) for r in presliding.runs.values()]
 
 
 def largest_drift(presliding) -> str:
     """The run (``alpha = 0.9, 100 rpm``) with the largest relative drift."""
-    key = max(presliding.runs, key=lambda k: presliding.runs[k]["drift_per_cycle_m"]
-              / presliding.runs[k]["max_displacement_m"])
+    key = max(presliding.runs, key=lambda k: _drift_pct(presliding.runs[k]))
     return key.replace("=", " = ").replace(",", ", ")
 
 
