@@ -36,7 +36,7 @@ from rig.study import LONG_S
 def _cmd_list(args) -> int:
     from rig import experiments
 
-    for group, items in experiments.GROUPS.items():
+    for group, items in experiments.by_rig().items():
         print(f"{group}:")
         for e in items:
             dur = f" [{e.default_duration:g} s]" if e.default_duration else ""
@@ -80,7 +80,7 @@ def _chosen(args) -> list:
     if args.all:
         if args.names:
             raise ParameterError("give experiment names or --all, not both")
-        groups = experiments.GROUPS
+        groups = experiments.by_rig()
         if args.group is not None and args.group not in groups:
             raise ParameterError(f"unknown group {args.group!r}: one of {', '.join(groups)}")
         chosen = [e for g, items in groups.items() if args.group in (None, g) for e in items]

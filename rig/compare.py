@@ -6,11 +6,10 @@ the titles -- and gives a :class:`Comparison`: ``plot()`` overlays the rig's tim
 its spectrum (one line per run), ``to_rerun(path)`` records them on one shared time line
 (each view one series per run, the animated rigs side by side), ``save(folder)`` writes
 ``run.rrd``, ``overlay.png`` and ``summary.json``. The quantities are the rig's view
-module's ``COMPARE`` list (``rig.run.VIEWS``).
+module's ``COMPARE`` list (:func:`rig.rigs.views`).
 """
 from __future__ import annotations
 
-import importlib
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -19,7 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from models.parameters import ParameterError
-from rig.run import VIEWS, Run
+from rig.rigs import views
+from rig.run import Run
 
 MAX_ANIMATED = 4   # rigs drawn side by side; more would be too small to read
 SPECTRUM = dict(width=520.0, height=220.0)   # canvas of the spectrum chart
@@ -84,7 +84,7 @@ class Comparison:
     @property
     def view(self):
         """The view module of the runs' rig."""
-        return importlib.import_module(VIEWS[self.runs[0].rig])
+        return views(self.runs[0].rig)
 
     def quantities(self) -> list:
         """The rig's compared time series (``COMPARE``) that every run has: (key, title, signal, scale)."""
@@ -215,7 +215,7 @@ def compare(runs: Sequence, names: Sequence[str] | None = None) -> Comparison:
     rigs = {r.rig for r in runs}
     if len(rigs) > 1:
         raise ParameterError(f"compare needs runs of one rig; these are of: {', '.join(sorted(rigs))}")
-    if next(iter(rigs)) not in VIEWS:
+    if views(next(iter(rigs))) is None:
         raise ParameterError(f"no view of the rig {next(iter(rigs))!r} to compare with")
     names = list(names) if names is not None else labels(runs)
     if len(names) != len(runs):

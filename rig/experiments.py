@@ -16,19 +16,18 @@ from pathlib import Path
 from models.options import Options
 from models.parameter_files import read_parameter_file
 from models.parameters import ParameterError, ParameterSet
-from rig.lab_stand.experiments import EXPERIMENTS as LAB_STAND
-from rig.lugre.experiments import EXPERIMENTS as LUGRE
 from rig.output import check_target, run_folder, run_folder_name, write_json
-from rig.stern_bearing.experiments import EXPERIMENTS as STERN_BEARING
+from rig.rigs import registry
 from rig.study import Experiment, RunRequest, check_duration, progress_to_stderr, split_settings
 
-#: Every experiment, by rig.
-GROUPS = {"lab-stand": LAB_STAND, "stern-bearing": STERN_BEARING, "lugre": LUGRE}
+def by_rig() -> dict[str, list[Experiment]]:
+    """Every experiment, by rig (:func:`rig.rigs.registry`), in the order ``rig list`` shows them."""
+    return {name: entry.experiment_list() for name, entry in registry().items()}
 
 
 def all_experiments() -> dict[str, Experiment]:
     """Every experiment by name, rig by rig, in the order ``rig list`` shows them."""
-    return {e.name: e for group in GROUPS.values() for e in group}
+    return {e.name: e for group in by_rig().values() for e in group}
 
 
 def get(name: str) -> Experiment:
@@ -111,7 +110,7 @@ def run_experiment(setup: Setup, out: str | Path = "runs", quick: bool = False,
     exp, changes = setup.experiment, setup.changes()
     parent = check_target(Path(out) / exp.name)  # before any work
     session = viewers.session(viewer)
-    stream = session.stream(exp.group) if session else None
+    stream = session.stream(exp.rig) if session else None
     req = RunRequest(setup.params, setup.options, setup.duration, quick, progress, parent / ".cache", stream)
     t0 = time.perf_counter()
     with run_folder(parent, run_folder_name(changes, quick)) as folder:

@@ -9,12 +9,12 @@ records itself for Rerun (``run.to_rerun(path)``) and reads itself back
 
 How a run is drawn and recorded depends on its rig: each rig has a *view* module with
 ``figure(run) -> matplotlib Figure``, ``blueprint(run) -> rerun Blueprint`` and
-``record(run, rec)`` (logs the run into a recording stream); :data:`VIEWS` names them, and a
-run without one falls back to stacked time histories and plain series.
+``record(run, rec)`` (logs the run into a recording stream), found through the registry
+(:func:`rig.rigs.views`); a rig without one (or without one of the three) falls back to
+stacked time histories and plain series.
 """
 from __future__ import annotations
 
-import importlib
 import json
 import os
 from dataclasses import dataclass, field
@@ -25,10 +25,6 @@ import numpy as np
 from models.options import Options
 from models.parameters import Parameter, ParameterError, ParameterSet
 from rig.engine import SolveStats
-
-#: The view module of each rig (``figure(run)`` and ``record(run, rec)``), imported on use.
-VIEWS = {"lab-stand": "rig.lab_stand.report", "stern-bearing": "rig.stern_bearing.plots",
-         "lugre": "rig.lugre.plots"}
 
 RUN_FILES = ("signals.parquet", "figure.png", "run.rrd", "summary.json")
 
@@ -104,23 +100,24 @@ class Run:
                    self.options, self.stats, self.title, dict(self.measured), dict(self.context),
                    list(self.notes))
 
-    def _view(self):
-        name = VIEWS.get(self.rig)
-        return importlib.import_module(name) if name else None
+    def _view(self, name: str):
+        """The rig's view function ``name`` (``figure``, ``blueprint``, ``record``), or None."""
+        from rig.rigs import views
+        return getattr(views(self.rig), name, None)
 
     def plot(self):
         """The rig's figure of this run (a matplotlib ``Figure``)."""
-        view = self._view()
-        return view.figure(self) if view else time_histories(self)
+        figure = self._view("figure")
+        return figure(self) if figure else time_histories(self)
 
     def to_rerun(self, path: str | os.PathLike) -> Path:
         """Write the Rerun recording of this run to ``path`` (``.rrd``)."""
         from rig import recording
-        view = self._view()
+        blueprint, record = self._view("blueprint"), self._view("record")
         path = Path(path)
-        rec = recording.open_recording(path, view.blueprint(self) if view else None)
+        rec = recording.open_recording(path, blueprint(self) if blueprint else None)
         try:
-            (view.record if view else recording.log_run_signals)(self, rec)
+            (record or recording.log_run_signals)(self, rec)
         finally:
             recording.close_recording(rec)
         return path

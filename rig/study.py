@@ -111,8 +111,8 @@ class Experiment:
         Command-line name (``case1``, ``shaft-stability-map``, ...).
     title : str
         One line: what it reproduces (paper, figure).
-    group : str
-        Which rig (``lab-stand``, ``stern-bearing``, ``lugre``).
+    rig : str
+        Which rig (``lab-stand``, ``stern-bearing``, ``lugre``: :func:`rig.rigs.registry`).
     run : callable(RunRequest) -> Run or StudyResult
     parameters : callable() -> ParameterSet
         The default parameter set (for ``--set`` checks and ``rig show``).
@@ -130,7 +130,7 @@ class Experiment:
 
     name: str
     title: str
-    group: str
+    rig: str
     run: Callable[[RunRequest], Result]
     parameters: Callable[[], ParameterSet]
     options: Callable[[], Options] = no_options

@@ -100,8 +100,8 @@ def sweep_points(axes: dict[str, list], zipped: bool = False) -> list[dict]:
 
 def _other_rig(name: str, exp) -> str | None:
     """The rig whose experiments know ``name`` when ``exp``'s does not."""
-    for group, items in experiments.GROUPS.items():
-        if group != exp.group and any(name in e.parameters() or name in e.options() for e in items):
+    for group, items in experiments.by_rig().items():
+        if group != exp.rig and any(name in e.parameters() or name in e.options() for e in items):
             return group
     return None
 
@@ -114,7 +114,7 @@ def check_names(exp, names) -> None:
             continue
         other = _other_rig(n, exp)
         if other:
-            raise ParameterError(f"{n} is a parameter of the {other} rig, not of {exp.name} ({exp.group}); "
+            raise ParameterError(f"{n} is a parameter of the {other} rig, not of {exp.name} ({exp.rig}); "
                                  f"`rig show {exp.name}` lists what it has")
         experiments.prepare(exp, {n: 0.0})  # the registry's own message: unknown name, close names
         raise ParameterError(f"{exp.name} has no parameter {n!r}")  # not reached: prepare refused it

@@ -426,14 +426,10 @@ def session(viewer: "str | Session | None", **kw) -> Session | None:
 
 
 def _live_labels(rig: str | None) -> dict:
-    if rig is None:
-        return {}
-    import importlib
+    from rig.rigs import views
 
-    from rig.run import VIEWS
-
-    name = VIEWS.get(rig)
-    return dict(getattr(importlib.import_module(name), "LIVE", {})) if name else {}
+    view = views(rig) if rig is not None else None
+    return dict(getattr(view, "LIVE", {}))
 
 
 # --- opening finished runs ---------------------------------------------------------------------

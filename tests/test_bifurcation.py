@@ -72,7 +72,7 @@ def test_bad_set_leaves_no_output(tmp_path):
 
 def test_quick_run_writes_the_diagram(tmp_path):
     exp = experiments.get("fig4-bifurcation")
-    assert exp.group == "lab-stand" and exp.long
+    assert exp.rig == "lab-stand" and exp.long
     outcome = experiments.run(exp, {"k1_count": 4}, out=tmp_path, quick=True, progress=None)  # 4 of the quick 11
     s, out = outcome.summary, outcome.folder
     m = s["measured"]

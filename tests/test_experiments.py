@@ -103,9 +103,9 @@ def test_fit_scenario_runs(tmp_path, monkeypatch, capsys):
 
 
 def test_registry_is_an_explicit_list_without_duplicates():
-    names = [e.name for group in experiments.GROUPS.values() for e in group]
+    names = [e.name for group in experiments.by_rig().values() for e in group]
     assert len(names) == len(set(names)) == len(EXPERIMENTS) >= 24
-    assert all(e.group == g for g, group in experiments.GROUPS.items() for e in group)
+    assert all(e.rig == g for g, group in experiments.by_rig().items() for e in group)
 
 
 def test_runs_are_kept_and_latest_points_to_the_newest(tmp_path):

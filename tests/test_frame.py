@@ -12,7 +12,7 @@ from models import lab_stand as ls
 from models.parameters import ParameterError
 from rig.lab_stand import rig as rl
 from rig.lab_stand.cases import CASES
-from rig.lab_stand.report import measure
+from rig.lab_stand.measures import measure
 from rig.run import Run
 
 DATA = Path(__file__).resolve().parent / "data" / "lab_stand_rigid_frame.json"

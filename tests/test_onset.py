@@ -9,6 +9,7 @@ from models.hopf import hopf_point
 from rig.engine import RunDiverged
 from rig.stern_bearing import basin
 from rig.stern_bearing import rig as rig_sb
+from rig.stern_bearing.measures import steady_amplitudes
 
 FIG12 = basin.basin_parameters()  # k_nl = 10, F = 35 N
 
@@ -57,7 +58,7 @@ def test_normal_form_gives_the_first_order_kbm_ratio_at_onset():
 def pure_slip_rig():
     """The rig at mu = 0.31 (pure slip), 300 s from the equilibrium + 0.01 m, steady amplitudes."""
     p = rig_sb.parameters(sample_period=0.01).updated(mu=0.31)
-    return p, rig_sb.steady_amplitudes(rig_sb.simulate(p, duration=300.0), 250.0)
+    return p, steady_amplitudes(rig_sb.simulate(p, duration=300.0), 250.0)
 
 
 def test_harmonic_balance_converges_to_the_rig(pure_slip_rig):

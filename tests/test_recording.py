@@ -77,7 +77,7 @@ def lab(tmp_path_factory):
 
 
 def test_lab_stand_recording_holds_its_views(lab):
-    from rig.lab_stand import report
+    from rig.lab_stand import views as report
 
     run, store = lab
     paths = _paths(store)
@@ -120,7 +120,7 @@ def test_lab_stand_recording_holds_its_views(lab):
 
 
 def test_lab_stand_animation_follows_the_block(lab):
-    from rig.lab_stand import report
+    from rig.lab_stand import views as report
 
     run, store = lab
     idx = rec_.frame_indices(run.time_s)
@@ -137,7 +137,8 @@ def test_lab_stand_animation_follows_the_block(lab):
 
 
 def test_stern_bearing_recording_holds_its_views(tmp_path):
-    from rig.stern_bearing import plots
+    from rig.stern_bearing import views as plots
+    from rig.stern_bearing.measures import steady_from
     from rig.stern_bearing.rig import simulate
     from rig.stern_bearing.studies import run_parameters
 
@@ -145,7 +146,7 @@ def test_stern_bearing_recording_holds_its_views(tmp_path):
     store = _store(run.to_rerun(tmp_path / "run.rrd"))
     assert {"/phase/steady", "/phase/state", "/spectrum/record", "/mechanism/slider", "/mechanism/rubber",
             "/mechanism/k1", "/mechanism/k", "/velocity/stuck", "/events"} <= _paths(store)
-    w = run.window(plots.steady_from(run))
+    w = run.window(steady_from(run))
     chart = plots._phase_chart(w["x_m"], w["vx_m_s"], run.params["v_b"])
     orbit = _data(chart, np.concatenate(_column(store, "/phase/steady", "LineStrips2D:strips")[1][0]))
     np.testing.assert_allclose(orbit, np.column_stack([w["x_m"], w["vx_m_s"]]), atol=1e-5 * np.ptp(w["vx_m_s"]))
@@ -183,7 +184,7 @@ def test_lugre_recording_draws_the_bristles(tmp_path):
 
 def test_stability_map_and_curves_on_their_axes(tmp_path):
     from models import stern_bearing as sb
-    from rig.stern_bearing import plots
+    from rig.stern_bearing import views as plots
     from rig.stern_bearing.studies import critical_curves, eigen_map, stability_parameters
 
     p = stability_parameters()
@@ -211,7 +212,7 @@ def test_stability_map_and_curves_on_their_axes(tmp_path):
 
 
 def test_lugre_study_curves_keep_their_units(tmp_path):
-    from rig.lugre import plots
+    from rig.lugre import views as plots
 
     v = np.linspace(0.0, 0.5, 50)
     curves = [(v, 0.06 + 0.1 * np.exp(-(v / 0.3) ** 2)), (v, 0.05 + 0.2 * np.exp(-(v / 0.2) ** 2))]

@@ -15,6 +15,7 @@ from rig.experiments import run as run_experiment
 from rig.run import Run
 from rig.stern_bearing import rig as rig_sb
 from rig.stern_bearing import studies
+from rig.stern_bearing.measures import regime, steady_amplitudes
 from rig.sweep import read_store, run_sweep
 
 #: mu = 0.43, F = 15 N, k_nl = 5 N/m^3, v_b = 0.15 m/s: stick-slip without contact loss
@@ -80,7 +81,7 @@ def test_contact_loss_gives_zero_normal_force():
     assert lost.any()
     assert np.all(rig["normal_force_N"][lost] == 0.0)
     assert np.all(rig["friction_force_N"][lost] == 0.0)
-    assert rig_sb.regime(rig_sb.steady_amplitudes(rig)) == "limit cycle with contact loss"
+    assert regime(steady_amplitudes(rig)) == "limit cycle with contact loss"
 
 
 def test_stable_equilibrium_decays_at_the_linear_rate():

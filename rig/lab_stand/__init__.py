@@ -13,7 +13,7 @@ come from ``models.lab_stand`` (re-exported here).
 from models.drive_programs import Constant, LinearSweep
 from models.lab_stand import Programs, default_programs, lab_stand_options, machine_driven_chain_table1
 from rig.lab_stand.cases import CASES
-from rig.lab_stand.report import measure
+from rig.lab_stand.measures import measure
 from rig.lab_stand.rig import build, simulate
 
 __all__ = ["build", "simulate", "measure", "CASES", "machine_driven_chain_table1", "lab_stand_options",

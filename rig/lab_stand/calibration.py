@@ -1,7 +1,7 @@
 """``rig calibrate CASE``: identify lab-stand parameters from measured figures or a recording.
 
 A Table 2 case is simulated at points of the free parameters (:func:`rig.calibration.search`)
-and its figures are measured as ``rig run`` measures them (:func:`rig.lab_stand.report.measure`,
+and its figures are measured as ``rig run`` measures them (:func:`rig.lab_stand.measures.measure`,
 the names of ``summary.json``), plus:
 
 * ``linearized_eigenfrequency_1_hz``, ``_2_hz``: the conservative system linearized
@@ -38,11 +38,11 @@ from models.parameters import ParameterError, parse_assignments
 from rig import calibration as cal
 from rig import signals as an
 from rig.lab_stand.cases import CASES
-from rig.lab_stand.report import OBSERVED, SWEEP_WINDOW_S, settle_time
+from rig.lab_stand.measures import OBSERVED, SWEEP_WINDOW_S, settle_time
 from rig.output import write_json
 from rig.study import RunRequest, check_duration, split_settings
 
-#: The scalar figures of :func:`rig.lab_stand.report.measure` (a test holds this list to it).
+#: The scalar figures of :func:`rig.lab_stand.measures.measure` (a test holds this list to it).
 MEASURED = ("analysed_from_s", "block_dominant_hz", "observed_dominant_hz", "stick_threshold_m_s", "stick_fraction",
             "mean_stick_s", "n_sticks", "stick_slip_end_s", "block_peak_to_peak_mm", "block_robust_range_mm",
             "block_mean_cycle_amplitude_mm", "block_cycle_amplitude_std_mm", "block_n_cycles",
@@ -61,7 +61,7 @@ FIGURES = MEASURED + STATIC + PLATEAUS + LASER + LASER_PLATEAUS
 
 
 def laser_figures(t, y, sweep: bool = False) -> dict:
-    """What a laser signal alone gives, measured as :func:`rig.lab_stand.report.measure` does
+    """What a laser signal alone gives, measured as :func:`rig.lab_stand.measures.measure` does
     (the first :func:`settle_time` left out): its dominant frequency in 0.5-50 Hz (Hz), the mean,
     spread and peak-to-peak of its cycle amplitudes (mm), and in a sweep the plateaus of its
     frequency track (Hz; with no sliding velocity the track cannot stop where stick-slip ends).

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from models import lab_stand as ls
 from models.options import Options
 from models.parameters import ParameterError, ParameterSet
-from rig.lab_stand.report import OBSERVED, measure
+from rig.lab_stand.measures import OBSERVED, measure
 from rig.lab_stand.rig import simulate
 from rig.run import Run
 from rig.study import Experiment, RunRequest
@@ -26,7 +26,7 @@ EXCITER_ON = 1256.6      # rad/s: the MT68 near 12,000 rpm, a 200 Hz line (docs/
 PAPER_EIGENFREQUENCIES_HZ = (9.87007, 14.1971)
 QUICK_DURATION = 3.0     # s, for --quick smoke runs (about ten stick-slip cycles)
 #: The shortest run a case is measured on (s): the lines at 100 and 200 Hz are read on the
-#: analysed last 80 % in at least four spectrum segments of 0.05 s (rig.lab_stand.report).
+#: analysed last 80 % in at least four spectrum segments of 0.05 s (rig.lab_stand.measures).
 MIN_DURATION = 0.25
 MIN_DURATION_WHY = "the 100/200 Hz line levels need four 0.05 s spectrum segments in the analysed last 80 %"
 

@@ -15,7 +15,7 @@ from models import lab_stand as ls
 from models.drive_programs import belt_speed_from_pulley
 from rig import signals as an
 from rig.lab_stand.cases import CASES
-from rig.lab_stand.report import settle_time, stick_threshold
+from rig.lab_stand.measures import settle_time, stick_threshold
 from rig.study import Experiment, RunRequest, StudyResult, check_duration
 
 QUICK_DURATION_S = 3.0
@@ -23,7 +23,7 @@ _STATE = {k: i for i, k in enumerate(ls.STATE)}
 
 
 def _figures(t, x1, v_rel, p) -> dict:
-    """The figures of merit of a block trace (as ``rig.lab_stand.report.measure`` takes them)."""
+    """The figures of merit of a block trace (as ``rig.lab_stand.measures.measure`` takes them)."""
     keep = t >= settle_time(t[-1])
     tk, xk = t[keep], x1[keep]
     amp = an.amplitude_range(tk, xk, f_min=0.5, f_max=50.0)

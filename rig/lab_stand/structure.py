@@ -3,7 +3,7 @@
 * ``frame-mode-sweep``: Table 2 case 2 (pendulum laser, exciter on) and case 1 (exciter off,
   the control) on frames whose mount mode runs over a band around the exciter's 200 Hz; each
   point measures the 200 Hz line above its floor in the pendulum's and the block's laser (the
-  measure of ``rig.lab_stand.report``) and the 200 Hz amplitudes of arm, block and frame.
+  measure of ``rig.lab_stand.measures``) and the 200 Hz amplitudes of arm, block and frame.
 * ``line-100hz``: the mechanisms tried for the weak 100 Hz line of Fig. 8, each a case 2 run
   with one change (a second rotor at a near speed, a stronger imbalance that modulates the
   normal force, a 100 Hz ripple of the exciter's motor torque, a 100 Hz frame mode), measured
@@ -29,7 +29,7 @@ from models import lab_stand as ls
 from models.parameters import Parameter, ParameterError, ParameterSet
 from rig import signals as an
 from rig.lab_stand.cases import CASES
-from rig.lab_stand.report import measure, settle_time
+from rig.lab_stand.measures import measure, settle_time
 from rig.run import Run
 from rig.study import Experiment, RunRequest, StudyResult, check_duration
 from rig.sweep import grid, run_sweep

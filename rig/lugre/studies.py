@@ -3,7 +3,7 @@
 Every study takes a :class:`rig.study.RunRequest` (parameters of :mod:`rig.lugre.parameters`,
 validated) and returns a :class:`rig.study.StudyResult` (``lugre-run``: a :class:`rig.run.Run`)
 whose ``measured`` holds the figures, ``tables["signals"]`` the time histories worth keeping,
-and whose figures and recording are drawn by :mod:`rig.lugre.plots` from the computed data.
+and whose figures and recording are drawn by :mod:`rig.lugre.views` from the computed data.
 Nothing here writes a file.
 """
 from __future__ import annotations
@@ -19,9 +19,10 @@ from models.lugre import PassivityWarning, StaticStribeck, critical_pull_rate, u
 from models.lugre_oscillator import Drive, Oscillator
 from models.parameters import ParameterError, ParameterSet
 from rig import signals as analysis
-from rig.lugre import plots
+from rig.lugre import views
+from rig.lugre.measures import cycle_stats, forcing_section, loop_measures, loop_width_v, measure, stick_fraction
 from rig.lugre.parameters import ALPHAS, RPMS, SPEEDS
-from rig.lugre.rig import model_of, simulate, simulate_model
+from rig.lugre.rig import simulate, simulate_model
 from rig.run import Run
 from rig.study import RunRequest, StudyResult
 
@@ -61,31 +62,13 @@ def _notes(req: RunRequest) -> list:
 
 
 def _result(name: str, req: RunRequest, measured: dict, notes: list, data: dict, figure: str,
-            draw, record, views, signals: dict | None = None) -> StudyResult:
+            draw, record, panels, signals: dict | None = None) -> StudyResult:
     """The StudyResult of study ``name``: the figure ``figure`` drawn by ``draw(data)``, the
-    recording made by ``record(rec, data)`` in the views ``views()``, the signals table."""
+    recording made by ``record(rec, data)`` in the views ``panels()``, the signals table."""
     return StudyResult(name, TITLES[name], req.params, req.options, measured,
                        tables={"signals": signals} if signals else {},
                        figures={figure: lambda: draw(data)}, record=lambda rec: record(rec, data),
-                       blueprint=lambda: plots.study_blueprint(views(), name), notes=notes)
-
-
-def stick_fraction(t, v, v_ref: float, tol: float = 0.01) -> float:
-    """Fraction of the record with |v| < tol * v_ref (``rig.signals.stick_phases``)."""
-    return analysis.stick_phases(t, v, tol * abs(v_ref)).stick_fraction
-
-
-def stick_slip_period(t, v, v_ref: float, tol: float = 0.01) -> float:
-    """Mean time between the starts of complete stick phases (s); NaN if fewer than two."""
-    sticks = analysis.stick_phases(t, v, tol * abs(v_ref))
-    starts = sticks.intervals[~sticks.truncated, 0]
-    return float(np.mean(np.diff(starts))) if starts.size >= 2 else float("nan")
-
-
-def forcing_section(t, ys, f_hz: float):
-    """Poincare section once per forcing period: ``ys`` where sin(2 pi f t) crosses 0 upward."""
-    return analysis.poincare_section(t, np.column_stack(ys), np.sin(2 * np.pi * f_hz * t),
-                                     direction="up")
+                       blueprint=lambda: views.study_blueprint(panels(), name), notes=notes)
 
 
 # --- 5.1 g(v) and friction coefficient ---------------------------------------------------
@@ -109,7 +92,7 @@ def stribeck_curves(req: RunRequest) -> StudyResult:
     measured = {"materials": rows, "largest_g": max(rows, key=lambda k: rows[k]["g0_um"]),
                 "fastest_g_drop": sorted(rows, key=lambda k: rows[k]["g_drop_ratio"])[:2]}
     return _result("lugre-stribeck-curves", req, measured, _notes(req), data, "stribeck_curves",
-                   plots.stribeck_curves_figure, plots.stribeck_curves_record, plots.stribeck_curves_views)
+                   views.stribeck_curves_figure, views.stribeck_curves_record, views.stribeck_curves_views)
 
 
 # --- 5.2 friction transient --------------------------------------------------------------
@@ -141,20 +124,10 @@ def transient(req: RunRequest) -> StudyResult:
              **{f"z_v{v}_m": runs[v]["z_m"] for v in SPEEDS}}
     data = {"runs": runs, "model": model, "Fn": ps["Fn"], "tau": tau}
     return _result("lugre-transient", req, measured, notes, data, "transient",
-                   plots.transient_figure, plots.transient_record, plots.transient_views, table)
+                   views.transient_figure, views.transient_record, views.transient_views, table)
 
 
 # --- 5.3 pre-sliding ---------------------------------------------------------------------
-def _loop_measures(x, F):
-    """Max |x|, loop area (energy per cycle, J) and width: x span at F = 0 crossings."""
-    area = float(abs(np.trapezoid(F, x)))
-    s = np.sign(F)
-    idx = np.nonzero(np.diff(s) != 0)[0]
-    widths = x[idx]
-    width = float(widths.max() - widths.min()) if widths.size >= 2 else 0.0
-    return float(np.max(np.abs(x))), area, width
-
-
 def presliding(req: RunRequest) -> StudyResult:
     """Displacement under F_u = alpha Fs sin(omega t): alpha x rpm loops of friction vs displacement."""
     ps, measured, notes = req.params, {}, _notes(req)
@@ -172,7 +145,7 @@ def presliding(req: RunRequest) -> StudyResult:
         t, x, F = r.time_s, r["x_m"], r["friction_force_N"]
         T = 60.0 / n
         last = t >= t[-1] - T - 1e-12  # the last full cycle
-        xmax, area, width = _loop_measures(x[last], F[last])
+        xmax, area, width = loop_measures(x[last], F[last])
         prev = (t >= t[-1] - 2 * T - 1e-12) & ~last
         drift = float(abs(x[last][-1] - x[prev][-1])) if prev.any() else float("nan")
         rows[f"alpha={alpha},rpm={n:g}"] = {
@@ -194,23 +167,10 @@ def presliding(req: RunRequest) -> StudyResult:
         "width_alpha0.9_by_rpm_m": {f"{n:g}": wd[n][2] for n in RPMS}})
     data = {"loops": loops, "Fs": model.Fs}
     return _result("lugre-presliding", req, measured, notes, data, "presliding_loops",
-                   plots.presliding_figure, plots.presliding_record, plots.presliding_views, table)
+                   views.presliding_figure, views.presliding_record, views.presliding_views, table)
 
 
 # --- 5.4 hysteresis ----------------------------------------------------------------------
-def _loop_width_v(v, F):
-    """Largest difference of F between the rising and falling branches at equal v (N)."""
-    dv = np.gradient(v)
-    up, down = dv > 0, dv < 0
-    if up.sum() < 3 or down.sum() < 3:
-        return 0.0
-    grid = np.linspace(max(v[up].min(), v[down].min()), min(v[up].max(), v[down].max()), 200)
-    o_up, o_dn = np.argsort(v[up]), np.argsort(v[down])
-    Fu = np.interp(grid, v[up][o_up], F[up][o_up])
-    Fd = np.interp(grid, v[down][o_dn], F[down][o_dn])
-    return float(np.max(np.abs(Fu - Fd)))
-
-
 def hysteresis(req: RunRequest) -> StudyResult:
     """Friction against velocity under v0 = v (sin(2 pi n t/60) + 1.5)."""
     ps, measured, notes = req.params, {}, _notes(req)
@@ -228,7 +188,7 @@ def hysteresis(req: RunRequest) -> StudyResult:
         mu = F[last] / ps["Fn"]
         rows[f"v={v},rpm={n:g}"] = {"v_range_m_s": [float(vel.min()), float(vel.max())],
                                     "mu_range": [float(mu.min()), float(mu.max())],
-                                    "loop_width_mu": _loop_width_v(vel[last], F[last]) / ps["Fn"]}
+                                    "loop_width_mu": loop_width_v(vel[last], F[last]) / ps["Fn"]}
         loops[v, n] = (vel[last], F[last])
         table.setdefault("time_s", r.time_s)
         table[f"friction_force_v{v}_{n:g}rpm_N"] = F
@@ -240,7 +200,7 @@ def hysteresis(req: RunRequest) -> StudyResult:
                      "width_grows_with_rpm_at_v0.1": bool(w[0.1][0] < w[0.1][1] < w[0.1][2])})
     data = {"loops": loops, "model": model, "Fn": ps["Fn"]}
     return _result("lugre-hysteresis", req, measured, notes, data, "hysteresis",
-                   plots.hysteresis_figure, plots.hysteresis_record, plots.hysteresis_views, table)
+                   views.hysteresis_figure, views.hysteresis_record, views.hysteresis_views, table)
 
 
 # --- 5.5 break-away force ----------------------------------------------------------------
@@ -325,7 +285,7 @@ def breakaway(req: RunRequest) -> StudyResult:
     data = {"rates": rates, "ramp": ramp, "pull": pull, "critical": critical, "Fs": model.Fs,
             "examples": examples}
     return _result("lugre-breakaway", req, measured, notes, data, "breakaway",
-                   plots.breakaway_figure, plots.breakaway_record, plots.breakaway_views, table)
+                   views.breakaway_figure, views.breakaway_record, views.breakaway_views, table)
 
 
 # --- 5.6 dynamical response --------------------------------------------------------------
@@ -370,22 +330,11 @@ def dynamic_response(req: RunRequest) -> StudyResult:
     data = {"runs": runs, "sections": sections, "spectra": spectra, "peaks": peaks,
             "t_settled": t_settled}
     return _result("lugre-dynamic-response", req, measured, notes, data, "dynamic_response",
-                   plots.dynamic_response_figure, plots.dynamic_response_record,
-                   plots.dynamic_response_views, table)
+                   views.dynamic_response_figure, views.dynamic_response_record,
+                   views.dynamic_response_views, table)
 
 
 # --- LuGre vs Stribeck on the shaft ------------------------------------------------------
-def _cycle_stats(r: Run, v_ref: float, t_drop: float) -> dict:
-    win = r.time_s >= t_drop
-    t, v, F = r.time_s[win], r["sliding_velocity_m_s"][win], r["friction_force_N"][win]
-    period = stick_slip_period(t, v, v_ref)
-    return {"stick_fraction": stick_fraction(t, v, v_ref), "velocity_ptp_m_s": float(np.ptp(v)),
-            "peak_friction_N": float(F.max()), "min_friction_N": float(F.min()),
-            "stick_slip_period_s": period, "stick_slip_frequency_Hz": 1.0 / period,
-            "dominant_frequency_Hz": analysis.dominant_frequency(t, v, 0.02, 10.0),
-            "wall_s": r.stats.wall_s, "solver": r.context["solver"]}
-
-
 def lugre_vs_stribeck(req: RunRequest) -> StudyResult:
     """Stick-slip of the shaft driven at constant speed: LuGre against the static law eq. (5)."""
     ps, measured, notes = req.params, {}, _notes(req)
@@ -401,7 +350,7 @@ def lugre_vs_stribeck(req: RunRequest) -> StudyResult:
                         h=min(dt, 1e-4))
     v_ref = ps["r"] * ps["Omega"]
     t_drop = min(ps["t_drop"], 0.5 * duration)
-    rows = {"LuGre": _cycle_stats(lg, v_ref, t_drop), "Stribeck": _cycle_stats(st, v_ref, t_drop)}
+    rows = {"LuGre": cycle_stats(lg, v_ref, t_drop), "Stribeck": cycle_stats(st, v_ref, t_drop)}
     a, b = rows["LuGre"], rows["Stribeck"]
     measured.update({"models": rows, "duration_s": duration,
                      "frequency_difference_pct": 100 * (a["stick_slip_frequency_Hz"] /
@@ -417,8 +366,8 @@ def lugre_vs_stribeck(req: RunRequest) -> StudyResult:
             "t_stick": lg.time_s[stops[-1]] if stops.size else lg.time_s[len(lg.time_s) // 2],
             "ring_Hz": math.sqrt(model.sigma0 * r_j ** 2 / ps["j"]) / (2 * math.pi)}
     return _result("lugre-vs-stribeck", req, measured, notes, data, "lugre_vs_stribeck",
-                   plots.lugre_vs_stribeck_figure, plots.lugre_vs_stribeck_record,
-                   plots.lugre_vs_stribeck_views, table)
+                   views.lugre_vs_stribeck_figure, views.lugre_vs_stribeck_record,
+                   views.lugre_vs_stribeck_views, table)
 
 
 # --- the four linings on the same shaft ---------------------------------------------------
@@ -469,7 +418,7 @@ def linings(req: RunRequest) -> StudyResult:
     data = {"linings": rows, "examples": examples, "r": ps["r"], "Omega": float(speeds[show]),
             "duration": duration}
     return _result("lugre-linings", req, measured, notes, data, "linings",
-                   plots.linings_figure, plots.linings_record, plots.linings_views, table)
+                   views.linings_figure, views.linings_record, views.linings_views, table)
 
 
 # --- lugre-run: any set, any drive -------------------------------------------------------
@@ -479,19 +428,14 @@ def lugre_run(req: RunRequest) -> Run:
     if req.quick:
         ps = ps.updated(dt_out=5 * ps["dt_out"], source="--quick: 5 x the output period")
     _friction(ps, measured, notes)
-    friction, _, _ = model_of(ps, req.options)
     duration = req.duration_or(20.0)
     run = simulate(ps, req.options, duration, stream=req.stream, progress=lambda f: req.progress(
         0.9 * f, f"lugre-run: {f * duration:.3g} of {duration:g} s simulated"))
     run.notes = notes + run.notes   # the step check says which step it chose
     run.title = TITLES["lugre-run"]
-    v_ref = max(abs(ps["Omega"]) * (ps["r"] if req.options["body"] == "shaft" else 1.0),
-                abs(ps["v_mean"]), 1e-3)
-    measured.update({"stick_fraction": stick_fraction(run.time_s, run["sliding_velocity_m_s"], v_ref),
-                     "peak_friction_N": float(np.max(np.abs(run["friction_force_N"])))})
+    measured.update(measure(run))
     if "z_m" in run.signals:
-        z_ratio = float(np.max(np.abs(run["z_m"])) / friction.z_bound())
-        measured["max_abs_z_over_bound"] = z_ratio
+        z_ratio = measured["max_abs_z_over_bound"]
         if z_ratio > 1.0:  # the exact solution cannot; the trapezoidal rule is not L-stable
             run.notes.append(f"|z| exceeded its bound Fs/sigma0 by {z_ratio - 1:.2g} (relative): "
                              "numerical overshoot of the implicit trapezoidal step in fast "

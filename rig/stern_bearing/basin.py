@@ -31,8 +31,9 @@ from models.hopf import hopf_point, supercritical_ranges
 from models.parameters import ParameterSet
 from rig.engine import RunDiverged
 from rig.signals import envelope_slope
-from rig.stern_bearing import onset_plots as plots
-from rig.stern_bearing.rig import parameters, simulate, steady_amplitudes
+from rig.stern_bearing import onset_plots
+from rig.stern_bearing.measures import steady_amplitudes
+from rig.stern_bearing.rig import parameters, simulate
 from rig.study import RunRequest, StudyResult
 from rig.sweep import run_sweep
 
@@ -240,11 +241,11 @@ def basin_study(req: RunRequest) -> StudyResult:
     F_fine = np.linspace(2.0, 50.0, 97)
     mc_lin = sb.critical_mu(**sb.params_args(p, sb.critical_mu, F=F_fine))
     tables = {"points": _arrow(sweep.rows + sweep.failed)}
-    figures = {"fig12_basin": partial(plots.fig12_basin_figure, measured, F_fine, mc_lin, p),
-               "basin_map": partial(plots.basin_map_figure, measured, p)}
+    figures = {"fig12_basin": partial(onset_plots.fig12_basin_figure, measured, F_fine, mc_lin, p),
+               "basin_map": partial(onset_plots.basin_map_figure, measured, p)}
     return StudyResult(NAME, TITLE, p, req.options, measured, tables=tables, figures=figures,
-                       record=partial(plots.record_basin, measured=measured, F_fine=F_fine, mu_c=mc_lin),
-                       blueprint=plots.basin_blueprint)
+                       record=partial(onset_plots.record_basin, measured=measured, F_fine=F_fine, mu_c=mc_lin),
+                       blueprint=onset_plots.basin_blueprint)
 
 
 def onset_check(measured: dict) -> dict:

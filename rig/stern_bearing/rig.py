@@ -15,7 +15,7 @@ is held by
   no Python runs in the time loop.
 
 Explicit RK4 with the fixed step ``h``; sensors every ``sample_period``. :func:`simulate`
-returns a :class:`rig.run.Run`; :func:`steady_amplitudes` and :func:`regime` measure it.
+returns a :class:`rig.run.Run`; :mod:`rig.stern_bearing.measures` measures it.
 """
 from __future__ import annotations
 
@@ -280,25 +280,3 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     title = (f"stern bearing: mu = {params['mu']:g}, F = {params['F']:g} N, k_nl = {params['k_nl']:g} "
              f"N/m^3, v_b = {params['v_b']:g} m/s")
     return Run(RIG, t, signals, params, options, stats, title, context=context)
-
-
-# --- measures ------------------------------------------------------------------------------------
-
-def steady_amplitudes(run: Run, t_start: float | None = None) -> dict:
-    """Half peak-to-peak amplitudes of x, y (m), x', y' (m/s) from ``t_start`` s on (default:
-    the last quarter), the fraction of samples in stick and with the contact lost."""
-    t0 = run.time_s[-1] * 0.75 if t_start is None else t_start
-    w = run.window(t0)
-    half = {k: float(np.ptp(w[name]) / 2) for k, name in (("x", "x_m"), ("y", "y_m"), ("vx", "vx_m_s"),
-                                                          ("vy", "vy_m_s"))}
-    return {**half, "stick_fraction": float(w["stick"].mean()),
-            "contact_lost_fraction": float((w["normal_force_N"] <= 0).mean())}
-
-
-def regime(amp: dict) -> str:
-    """The kind of motion that :func:`steady_amplitudes` describe."""
-    if amp["x"] < 1e-6:
-        return "static equilibrium (stable)"
-    if amp["contact_lost_fraction"] > 0:
-        return "limit cycle with contact loss"
-    return "stick-slip" if amp["stick_fraction"] > 0 else "pure slip"

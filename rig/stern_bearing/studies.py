@@ -1,4 +1,4 @@
-"""The stern-bearing paper's studies: they compute, ``rig.stern_bearing.plots`` draws.
+"""The stern-bearing paper's studies: they compute, ``rig.stern_bearing.views`` draws.
 
 ``shaft-run``                 one rig run: trajectories, phase portrait, spectrum, stick phases
 ``shaft-stability-map``       real/imaginary parts over (mu, F), k_nl = 0 and 5 (Figs. 4-5)
@@ -32,8 +32,9 @@ from models.parameters import Parameter, ParameterError, ParameterSet
 from rig.engine import RunDiverged, RunFailed
 from rig.run import Run
 from rig.signals import dominant_frequency, envelope_slope
-from rig.stern_bearing import onset_plots, plots
-from rig.stern_bearing.rig import parameters, regime, simulate, steady_amplitudes
+from rig.stern_bearing import onset_plots, views
+from rig.stern_bearing.measures import regime, steady_amplitudes
+from rig.stern_bearing.rig import parameters, simulate
 from rig.study import RunRequest, StudyResult
 from rig.sweep import point_key, run_sweep
 
@@ -223,12 +224,12 @@ def stability_map(req: RunRequest) -> StudyResult:
     closed = sb.critical_mu_closed_form(p["m"], p["k"], p["k1"], p["k2"], p["theta_deg"], p["c1"]) \
         if p["c1"] == p["c2"] else None
     measured["closed_form_mu_c_knl0"] = closed
-    figures = {f"stability_map_knl{k:g}": partial(plots.stability_map_figure, mu, F, lam, k, p["c1"])
+    figures = {f"stability_map_knl{k:g}": partial(views.stability_map_figure, mu, F, lam, k, p["c1"])
                for k, lam in maps.items()}
     notes = f"closed form mu_c (k_nl = 0, c1 = c2): {closed}"
     return _result("shaft-stability-map", req, measured, figures=figures,
-                   record=partial(plots.record_stability_maps, maps=maps, notes=notes),
-                   blueprint=plots.stability_map_blueprint)
+                   record=partial(views.record_stability_maps, maps=maps, notes=notes),
+                   blueprint=views.stability_map_blueprint)
 
 
 # --- shaft-critical-curves (Figs. 6-9) ------------------------------------------------------------
@@ -271,9 +272,9 @@ def critical_curves_study(req: RunRequest) -> StudyResult:
     measured = {"computation_time_s": time.perf_counter() - t0, "points_per_curve": n,
                 "facts": curve_facts(fams)}
     return _result("shaft-critical-curves", req, measured,
-                   figures={"critical_curves": partial(plots.critical_curves_figure, fams, p["c1"])},
-                   record=partial(plots.record_critical_curves, families=fams),
-                   blueprint=plots.critical_curves_blueprint)
+                   figures={"critical_curves": partial(views.critical_curves_figure, fams, p["c1"])},
+                   record=partial(views.record_critical_curves, families=fams),
+                   blueprint=views.critical_curves_blueprint)
 
 
 # --- shaft-kbm-amplitudes (Figs. 10-11) -----------------------------------------------------------
@@ -313,10 +314,10 @@ def kbm_study(req: RunRequest) -> StudyResult:
                                             dx0=p["dx0"], t_end=kbm_t, second_harmonic=True)
             case["kbm_slip_second_harmonic"] = _errors(kbms["second"], amp)
         run.measured = case
-        run.context["steady_from_s"] = t_end - plots.SHOWN_S
+        run.context["steady_from_s"] = t_end - views.SHOWN_S
         cases[f"mu={mu:g}"] = case
         runs[f"mu{mu:g}"] = run
-        figures[f"kbm_vs_numerical_mu{mu:g}"] = partial(plots.kbm_figure, run, kbms, fig_no)
+        figures[f"kbm_vs_numerical_mu{mu:g}"] = partial(views.kbm_figure, run, kbms, fig_no)
     hopf = hopf_point(**sb.params_args(base, hopf_point))
     measured = {"duration_s": t_end, "cases": cases,
                 "critical_mu_linear": sb.critical_mu(**sb.params_args(base, sb.critical_mu)),
@@ -380,9 +381,9 @@ def linear_vs_numerical(req: RunRequest) -> StudyResult:
     rows = [{**row, "round": k + 1} for k, r in enumerate(bisection) for row in r.rows()]
     return _result("shaft-linear-vs-numerical", req, measured,
                    tables={"grid": grid.to_arrow(), **({"bisection": _arrow(rows)} if rows else {})},
-                   figures={"linear_vs_numerical": partial(plots.fig12_figure, F, mu, unstable, conflict,
+                   figures={"linear_vs_numerical": partial(views.fig12_figure, F, mu, unstable, conflict,
                                                            F_fine, mc_lin, brackets.mean(axis=1), dot, p)},
-                   record=partial(plots.record, dot), blueprint=plots.blueprint, runs={"red_dot": dot})
+                   record=partial(views.record, dot), blueprint=views.blueprint, runs={"red_dot": dot})
 
 
 def _fig12_measures(p, F, mu, grid, unstable, brackets, bisection, dot_amp) -> tuple[dict, np.ndarray]:
@@ -490,6 +491,6 @@ def amplitudes_study(req: RunRequest) -> StudyResult:
                      **{f"{key}_{c}": r[key][c] for key in ("kbm_slip", "kbm_stick-slip") for c in r[key]}})
     measured = {"duration_s": t_end, "timing": _timing(res), "sweeps": table}
     return _result("shaft-amplitudes", req, measured, tables={"sweep": _arrow(rows)},
-                   figures={"amplitudes": partial(plots.amplitudes_figure, table, p, 0.8 * t_end)},
-                   record=partial(plots.record_amplitudes, sweeps=table),
-                   blueprint=partial(plots.amplitudes_blueprint, list(sweeps)))
+                   figures={"amplitudes": partial(views.amplitudes_figure, table, p, 0.8 * t_end)},
+                   record=partial(views.record_amplitudes, sweeps=table),
+                   blueprint=partial(views.amplitudes_blueprint, list(sweeps)))

@@ -29,7 +29,7 @@ from models.numerics import SCALAR  # noqa: E402
 from rig.engine import solve_explicit  # noqa: E402
 from rig.lab_stand import rig as rl  # noqa: E402
 from rig.lab_stand.cases import CASES  # noqa: E402
-from rig.lab_stand.report import measure  # noqa: E402
+from rig.lab_stand.measures import measure  # noqa: E402
 
 
 def _median_time(fn, repeat):

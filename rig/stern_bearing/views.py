@@ -1,7 +1,7 @@
 """How the stern-bearing rig's runs and studies look: figures (matplotlib, no pyplot) and Rerun
 recordings.
 
-The *view* of a :class:`rig.run.Run` of this rig (``rig.run.VIEWS``): :func:`figure`,
+The *view* of a :class:`rig.run.Run` of this rig: :func:`figure`,
 :func:`blueprint`, :func:`record`. Then one figure (and recording) per study of
 ``rig.stern_bearing.studies``; they draw what the studies computed and compute nothing that
 is measured.
@@ -20,15 +20,11 @@ from models import stern_bearing as sb
 from rig import recording as rec_
 from rig.figures import new_figure
 from rig.signals import magnitude_spectrum_db
+from rig.stern_bearing.measures import steady_from
 
 COLORS = {"num": "tab:red", "slip": "tab:blue", "stick-slip": "black", "linear": "tab:blue",
           "second": "tab:green"}
 SHOWN_S = 5.0  # the time histories show the last 5 s
-
-
-def steady_from(run) -> float:
-    """Start of the steady part of a run (s): the study's choice, else the last fifth."""
-    return float(run.context.get("steady_from_s", run.time_s[0] + 0.8 * run.duration_s))
 
 
 # --- the view of one run -----------------------------------------------------------------------
