@@ -20,6 +20,7 @@ from rig.output import check_target, run_folder, run_folder_name, write_json
 from rig.rigs import registry
 from rig.study import Experiment, RunRequest, check_duration, progress_to_stderr, split_settings
 
+
 def by_rig() -> dict[str, list[Experiment]]:
     """Every experiment, by rig (:func:`rig.rigs.registry`), in the order ``rig list`` shows them."""
     return {name: entry.experiment_list() for name, entry in registry().items()}
