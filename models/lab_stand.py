@@ -166,7 +166,8 @@ def machine_driven_chain_table1() -> ParameterSet:
                                 "friction load, a drive soft enough for the feedback to show",
            low_open=True, description="DC motor model T_e = d_m (w_ref - w) + b w_ref + T_l"),
         _p("g", G, "m/s^2", "standard gravity", low_open=True),
-        _p("sensor_rate", 2000.0, "Hz", "sec. 4: laser sensors at 2000 readings/s", low=10.0, high=20000.0),
+        _p("sample_rate", 2000.0, "Hz", "sec. 4: laser sensors at 2000 readings/s", low=10.0, high=20000.0,
+           description="sensor sample rate (alias sensor_rate)"),
         _p("h", 2.5e-4, "s", "fixed RK4 step of the rig: 20 steps per 200 Hz rotor turn, 2 per 2000 Hz sample; "
            "0.13 um from h = 5e-5 over 4 s with the exciter on", low=1e-6, high=1e-3),
     ], note=("Paper 001 (authors and year not in the seed text): 'Influence of weak structural vibrations on a "

@@ -65,7 +65,7 @@ class ParameterFile:
 
     def apply(self, params: ParameterSet, options: Options) -> tuple[ParameterSet, Options]:
         """``params`` and ``options`` with the file's values; every name and value validated."""
-        unknown = [k for k in self.values if k not in params]
+        unknown = [k for k in self.values if not params.knows(k)]
         if unknown:
             raise ParameterError(f"{self.path}: {', '.join(map(repr, unknown))} not in {params.name} "
                                  f"(known: {', '.join(params)})")

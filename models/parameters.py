@@ -140,6 +140,13 @@ def _num(x: float) -> str:
     return f"{x:g}"
 
 
+#: Names users type for a parameter that the rigs call otherwise: alias -> (name, the alias's
+#: unit, its value converted to the name's). The rigs share one sample rate, ``sample_rate`` (Hz).
+ALIASES = {"sensor_rate": ("sample_rate", "Hz", lambda v: v),
+           "sample_period": ("sample_rate", "s", lambda v: 1.0 / v),
+           "dt_out": ("sample_rate", "s", lambda v: 1.0 / v)}
+
+
 class ParameterSet(Mapping):
     """An immutable, validated set of :class:`Parameter` named after its source.
 
@@ -190,14 +197,32 @@ class ParameterSet(Mapping):
         hint = f"; did you mean {' or '.join(repr(c) for c in close)}?" if close else "."
         return f"unknown parameter {key!r} for {self.name}{hint} Known: {', '.join(self._p)}"
 
+    def knows(self, key: str) -> bool:
+        """``key`` names a parameter of the set, itself or by an alias (:data:`ALIASES`)."""
+        return key in self._p or (key in ALIASES and ALIASES[key][0] in self._p)
+
+    def _resolved(self, changes: dict) -> dict:
+        """``changes`` with aliases (:data:`ALIASES`) replaced by the names they stand for."""
+        out = {}
+        for key, value in changes.items():
+            if key not in self._p and key in ALIASES and ALIASES[key][0] in self._p:
+                name, unit, convert = ALIASES[key]
+                value = convert(check_value(key, value, 0.0, low_open=True, unit=unit, owner=self.name))
+                key = name
+            if key in out:
+                raise ParameterError(f"parameter '{key}' of {self.name} is given twice (by its name and an alias)")
+            out[key] = value
+        return out
+
     def updated(self, changes: Mapping[str, object] | None = None, /, source: str = "set by user",
                 **kw) -> "ParameterSet":
         """A copy with some values changed; every change is validated.
 
         Values may be numbers or numeric strings (as typed on the command line). Only a value
         that differs from the current one takes ``source``; an unchanged value keeps its own.
+        An alias (:data:`ALIASES`, e.g. ``dt_out`` in s for ``sample_rate`` in Hz) is converted.
         """
-        changes = {**(changes or {}), **kw}
+        changes = self._resolved({**(changes or {}), **kw})
         params = dict(self._p)
         for key, value in changes.items():
             if key not in params:

@@ -87,8 +87,12 @@ class Comparison:
         return views(self.runs[0].rig)
 
     def quantities(self) -> list:
-        """The rig's compared time series (``COMPARE``) that every run has: (key, title, signal, scale)."""
-        return [q for q in getattr(self.view, "COMPARE", []) if all(q[2] in r.signals for r in self.runs)]
+        """The rig's compared time series (its view's ``COMPARE``; a rig without one: every
+        signal) that every run has: (key, title, signal, scale)."""
+        listed = getattr(self.view, "COMPARE", None)
+        if listed is None:
+            listed = [(name, name, name, 1.0) for name in self.runs[0].signals]
+        return [q for q in listed if all(q[2] in r.signals for r in self.runs)]
 
     def plot(self):
         """The overlay figure: each quantity, then the spectrum, one line per run."""

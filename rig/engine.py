@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import SimpleNamespace
 
 import exudyn as exu
@@ -27,6 +27,37 @@ def new_system():
     """A fresh ``(SystemContainer, MainSystem)`` pair."""
     sc = exu.SystemContainer()
     return sc, sc.AddSystem()
+
+
+@dataclass
+class Model:
+    """An assembled Exudyn model of a rig, with the handles a run needs (every rig's
+    ``build`` returns one; :func:`rig.simulate.simulate` solves it).
+
+    Attributes
+    ----------
+    sc, mbs : exudyn SystemContainer and MainSystem
+    params : ParameterSet
+        The parameters it was built from (step and sample rate included).
+    options : Options
+    sensors : dict of str to int
+        The sensors a run samples, by name (the rig's ``signals`` reads them by these names).
+    nodes : dict of str to int
+        The nodes of the rig's coordinates, by name (its bounds read them).
+    handles : dict
+        The rig's own handles (geometry, speed programs, bodies, laws, ...).
+    context : dict
+        JSON-ready facts a run of it records (an equilibrium, a band, the solver).
+    """
+
+    sc: object
+    mbs: object
+    params: object
+    options: object
+    sensors: dict
+    nodes: dict = field(default_factory=dict)
+    handles: dict = field(default_factory=dict)
+    context: dict = field(default_factory=dict)
 
 
 def keep_alive(mbs, obj) -> None:
@@ -178,7 +209,7 @@ def choose_step(rates: dict, h: float, period: float, h_is_default: bool,
            f"(rate x h <= {RK4_RATE_STEP:g}); h = {h:g} s gives {rate * h:.3g}")
     if not h_is_default:
         raise ParameterError(f"h = {h:g} s is too coarse: {why}; use h = {chosen:.6g} s "
-                             f"(the sensor period / {n})")
+                             f"(the sample period / {n})")
     return chosen, f"h = {chosen:.6g} s chosen by the step check: {why}"
 
 
@@ -333,10 +364,25 @@ def whole_steps(t_end: float, h: float) -> tuple[float, int]:
     return (t_end if abs(n * h - t_end) <= 1e-9 * t_end else n * h), n
 
 
-def solve_explicit(mbs, t_end: float, h: float, write_period: float,
-                   solver=exu.DynamicSolverType.RK44, check=None, on_chunk=None) -> SolveStats:
-    """Integrate ``mbs`` with a fixed-step explicit solver, writing sensors every
-    ``write_period`` (a multiple of h), in health-checked chunks (:func:`solve`), up to the
-    last whole step h at or before ``t_end`` (:func:`whole_steps`)."""
-    ss = quiet_settings(*whole_steps(t_end, h), write_period)
-    return solve(mbs, ss, solver, sample_period=write_period, check=check, on_chunk=on_chunk)
+ADAPTIVE = ("DOPRI5",)
+
+
+def solve_settings(solver: str, duration: float, h: float, period: float, rtol: float = 1e-7):
+    """``SimulationSettings`` of a solve of ``duration`` s with ``solver``, sensors every
+    ``period`` (s): a fixed step ``h`` (s) up to the last whole step at or before ``duration``
+    (:func:`whole_steps`); an adaptive solver's largest step is ``period``, its tolerances
+    ``rtol`` (relative) and ``rtol * 1e-3`` (absolute)."""
+    if solver in ADAPTIVE:
+        t_end, n_steps = duration, max(1, int(round(duration / period)))
+    else:
+        t_end, n_steps = whole_steps(duration, h)
+    ss = quiet_settings(t_end, n_steps, period)
+    if solver != "RK44":
+        ti = ss.timeIntegration
+        ti.relativeTolerance = rtol
+        ti.absoluteTolerance = rtol * 1e-3
+        # Exudyn's implicit step adaptation with modified Newton was measured to accept diverged
+        # steps on the LuGre ODE1 system (a final |v| = 1e5 m/s at h = 1e-5 s): keep it fixed
+        ti.adaptiveStep = solver not in _IMPLICIT
+        ti.newton.useModifiedNewton = True
+    return ss

@@ -258,7 +258,7 @@ def split_settings(settings: Mapping[str, object], params: ParameterSet,
     for k, v in settings.items():
         if k in options:
             o_changes[k] = v
-        elif k in params:
+        elif params.knows(k):
             p_changes[k] = v
         else:
             try:

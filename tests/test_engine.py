@@ -33,6 +33,11 @@ def oscillator(stiffness=(2 * math.pi) ** 2, x0=1.0, v0=0.0):
     return sc, mbs, s
 
 
+def fixed_step(mbs, T, h, P, **kw):
+    """A fixed-step RK44 solve to T (s), step h, sensors every P (as rig.simulate runs one)."""
+    return engine.solve(mbs, engine.solve_settings("RK44", T, h, P), "RK44", sample_period=P, **kw)
+
+
 @pytest.mark.parametrize("h,P", [(2.5e-4, 5e-4), (1e-3, 1e-2), (1e-3, 1e-3)])
 def test_chunks_change_no_step_and_no_sample(h, P):
     T = 20.0
@@ -52,7 +57,7 @@ def test_chunks_change_no_step_and_no_sample(h, P):
                                    (400.0, 1e-3, 1e-2)])   # ... and at 302 s
 def test_sample_grid_is_exact_past_the_drift(T, h, P):
     sc, mbs, s = oscillator(stiffness=0.0, x0=0.0, v0=1.0)  # x = t: each value tells its own time
-    engine.solve_explicit(mbs, T, h, P)
+    fixed_step(mbs, T, h, P)
     t, x = engine.samples(mbs, s, P, T, h)
     assert len(t) == int(round(T / P)) + 1
     assert np.max(np.abs(x[:, 0] - t)) < 1e-6 * T
@@ -63,7 +68,7 @@ def test_longest_allowed_duration_in_steps():
     steps of a one-coordinate node, every sample on its grid."""
     T, h, P = 3600.0, 2.5e-4, 5e-4
     sc, mbs, s = oscillator(stiffness=0.0, x0=0.0, v0=1.0)
-    engine.solve_explicit(mbs, T, h, P)
+    fixed_step(mbs, T, h, P)
     t, x = engine.samples(mbs, s, P, T, h)
     assert len(t) == 7_200_001 and np.max(np.abs(x[:, 0] - t)) < 1e-5
 
@@ -71,16 +76,16 @@ def test_longest_allowed_duration_in_steps():
 def test_divergence_stops_the_run_and_names_node_and_time():
     sc, mbs, s = oscillator(stiffness=1e8)  # RK4 needs h < 2.8/1e4 s; 1e-3 s explodes
     with pytest.raises(engine.RunDiverged, match=r"t = .* node 'mass'"):
-        engine.solve_explicit(mbs, 10.0, 1e-3, 1e-2)
+        fixed_step(mbs, 10.0, 1e-3, 1e-2)
 
 
 def test_a_rig_check_stops_the_run():
     sc, mbs, s = oscillator()
     check = lambda t: "x beyond 0.5 m" if abs(mbs.GetNodeOutput(0, exu.OutputVariableType.Coordinates)) > 2 else None  # noqa: E731
-    engine.solve_explicit(mbs, 2.0, 1e-3, 1e-2, check=check)   # |x| <= 1: passes
+    fixed_step(mbs, 2.0, 1e-3, 1e-2, check=check)   # |x| <= 1: passes
     sc, mbs, s = oscillator(x0=3.0)
     with pytest.raises(engine.RunDiverged, match=r"run stopped at t = 0.0[45]\d* s: x beyond"):
-        engine.solve_explicit(mbs, 2.0, 1e-3, 1e-2, check=check)
+        fixed_step(mbs, 2.0, 1e-3, 1e-2, check=check)
 
 
 def test_ctrl_c_ends_the_solve_between_chunks():
@@ -92,12 +97,12 @@ def test_ctrl_c_ends_the_solve_between_chunks():
         if len(seen) == 3:
             raise KeyboardInterrupt
     with pytest.raises(KeyboardInterrupt):
-        engine.solve_explicit(mbs, 10.0, 1e-3, 1e-2, on_chunk=on_chunk)
+        fixed_step(mbs, 10.0, 1e-3, 1e-2, on_chunk=on_chunk)
     assert seen[-1] < 10.0
 
 
 def test_a_missing_sample_is_refused():
     sc, mbs, s = oscillator()
-    engine.solve_explicit(mbs, 1.0, 1e-3, 1e-2)
+    fixed_step(mbs, 1.0, 1e-3, 1e-2)
     with pytest.raises(engine.SolverFailed, match="expected 201"):
         engine.samples(mbs, s, 5e-3, 1.0, 1e-3)   # asked for a finer grid than was written

@@ -90,7 +90,7 @@ def test_a_user_adds_a_part_to_the_frame():
     from exudyn.itemInterface import LoadCoordinate, MarkerNodeCoordinate
 
     def push(model):
-        marker = model.mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=model.frame.node, coordinate=0))
+        marker = model.mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=model.handles["frame"].node, coordinate=0))
         model.mbs.AddLoad(LoadCoordinate(markerNumber=marker, load=1.0))
 
     p = ls.machine_driven_chain_table1().updated(QUIET)

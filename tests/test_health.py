@@ -22,6 +22,7 @@ from rig import cli
 from rig.engine import RK4_RATE_STEP
 from rig.lab_stand import rig as rl
 from rig.lugre import rig as lugre
+from rig.simulate import checked_step
 from rig.stern_bearing import rig as rig_sb
 
 TABLE1 = ls.machine_driven_chain_table1()
@@ -34,10 +35,10 @@ def test_a_stiff_base_is_refused_or_given_a_step_naming_k_by(options):
     stiff = TABLE1.updated(k_by=1e9)
     with pytest.raises(ParameterError, match=r"h = 0.000125 s is too coarse: the soft base .*'k_by'.*use h ="):
         rl.simulate(stiff.updated(h=1.25e-4), options, 0.5)           # a step the user set
-    p, note = rl._checked_step(stiff, options)                        # the default step
+    p, note = checked_step(rl, stiff, options)                        # the default step
     assert "'k_by'" in note and p["h"] < TABLE1["h"]
     assert max(ls.stiff_rates(p, options).values()) * p["h"] <= RK4_RATE_STEP
-    assert (1.0 / p["sensor_rate"] / p["h"]) == pytest.approx(round(1.0 / p["sensor_rate"] / p["h"]))
+    assert (1.0 / p["sample_rate"] / p["h"]) == pytest.approx(round(1.0 / p["sample_rate"] / p["h"]))
 
 
 def test_the_creep_branch_sets_the_step():
@@ -45,7 +46,7 @@ def test_the_creep_branch_sets_the_step():
     steep = TABLE1.updated(alpha=2000.0)
     with pytest.raises(ParameterError, match=r"too coarse: the creep branch of eq. \(9\) .*'alpha'"):
         rl.simulate(steep.updated(h=5e-4), RIGID, 0.5)
-    p, note = rl._checked_step(steep, RIGID)
+    p, note = checked_step(rl, steep, RIGID)
     assert "'alpha'" in note and ls.stiff_rates(p, RIGID)["alpha"] * p["h"] <= RK4_RATE_STEP < \
         ls.stiff_rates(p, RIGID)["alpha"] * TABLE1["h"]
 
@@ -59,8 +60,11 @@ def test_a_chosen_step_runs_sound():
 
 def test_the_stern_bearing_names_the_spring_and_refuses_absurd_steps():
     p = rig_sb.parameters()
-    with pytest.raises(ParameterError, match=r"the oblique spring k dominates.*set by 'k'"):
-        rig_sb.simulate(p.updated(k=1e9), duration=1.0)
+    with pytest.raises(ParameterError, match=r"h = 0.001 s is too coarse: the springs .*the oblique spring k "
+                                             r"dominates.*set by 'k'"):
+        rig_sb.simulate(p.updated(k=1e9, h=1e-3), duration=1.0)        # a step the user set: refused
+    run = rig_sb.simulate(p.updated(k=1e9), duration=0.05)            # the default step: replaced, and said
+    assert "set by 'k'" in run.notes[0] and run.params["h"] < 1e-4
     with pytest.raises(ParameterError, match=r"no step down to 1e-05 s resolves the dampers"):
         rig_sb.simulate(p.updated(m=1e-6), duration=1.0)
 
@@ -73,16 +77,20 @@ def test_lugre_rk44_step_checked_against_the_bristles():
     with pytest.raises(ParameterError, match=r"h = 0.001 s is too coarse: the bristles .*'sigma0'"):
         lugre.simulate_model(NBR, MASS, PULL, 0.01, solver="RK44", h=1e-3)
     run = lugre.simulate_model(NBR, MASS, PULL, 0.01, solver="RK44")      # default: chosen, said
-    rates = lugre.stiff_rates(NBR, MASS, PULL, 0.1)
+    rates = lugre.model_rates(NBR, MASS, PULL, 0.1)
     assert run.notes and max(rates.values()) * run.context["solver_info"]["step_s"] <= RK4_RATE_STEP
     with pytest.raises(ParameterError, match=r"no step down to 1e-07 s resolves the bristles"):
         lugre.simulate_model(LuGre(1e10, 0.02, 0.0203, 0.061, 0.1799, 0.3316), MASS, PULL, 0.01, solver="RK44")
 
 
 def test_lugre_bristle_bound_stops_a_run_that_left_physics():
-    check = lugre._bristle_check(lugre.build_model(NBR, MASS, PULL, z0=1.0), NBR, 0.0, 1e-4, "RK44")
-    assert "bristle deflection z = 1 m is beyond" in check(0.0)   # z0 = 1 m against Fs/sigma0 = 1.8 um
-    assert lugre._bristle_check(lugre.build_model(NBR, MASS, PULL), NBR, 0.0, 1e-4, "RK44")(0.0) is None
+    from rig.simulate import health_check
+    ps = lugre.with_controls(lugre.model_parameters(NBR, MASS, PULL), 1000.0, 1e-4, 1e-7)
+    model = lugre.build(ps, lugre.run_options(solver="RK44"), models=(NBR, MASS, PULL))
+    check = health_check(lugre, model, 1.0)
+    assert check(0.0) is None
+    model.mbs.systemData.SetODE1Coordinates([0.0, 0.0, 1.0])    # z = 1 m against 10 Fs/sigma0 = 18 um
+    assert "the bristle deflection z is 1 m, beyond its bound 1.8e-05 m (10 Fs / sigma0)" in check(0.0)
 
 
 def test_durations_too_short_are_refused_with_the_minimum(capsys):

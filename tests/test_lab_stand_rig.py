@@ -91,7 +91,7 @@ def test_detached_pendulum_runs_block_alone():
 
 def test_step_must_divide_sensor_period():
     p = machine_driven_chain_table1().updated(h=2e-4)
-    with pytest.raises(ParameterError, match="must divide the sensor period"):
+    with pytest.raises(ParameterError, match="must divide the sample period"):
         rl.simulate(p, duration=0.1)
 
 
@@ -121,7 +121,8 @@ def test_no_step_resolves_an_absurd_part():
 def test_a_run_that_leaves_its_physical_range_stops_and_says_when_and_where():
     from rig.engine import RunDiverged
     p = machine_driven_chain_table1().updated(Q=5.0)   # 80 times Table 1's torque: the pendulum swings over
-    with pytest.raises(RunDiverged, match=r"t = .* s: the pendulum angle is .* \(bound 1.5708\)"):
+    with pytest.raises(RunDiverged, match=r"t = .* s: the pendulum angle is .* beyond its bound 1.57 rad .*"
+                                          r"changed from the defaults: Q = 5 N m"):
         rl.simulate(p, duration=1.0)
 
 
@@ -144,3 +145,12 @@ def test_any_function_of_time_drives_the_rotor():
     assert w[0] == 0.0
     # the motors (slope d_un, inertia J_u: time constant 21 s) follow the ramp with a lag
     assert 0.0 < w[1000] < 1256.6 * 0.5 and np.all(np.diff(w) >= -1e-9)
+
+
+def test_a_soft_spring_far_from_table1_runs_to_the_end():
+    """k1 = 2 N/m with the pendulum detached and a belt ten times faster: the block is dragged
+    past 0.5 m (where a constant bound once stopped it, blaming the base) and runs on; its
+    bounds follow from the set-up (rig.lab_stand.rig.bounds)."""
+    p = machine_driven_chain_table1().updated(m_a=0.0, k2=0.0, k3=0.0, k1=2.0, omega_p=72.0)
+    run = rl.simulate(p, lab_stand_options(), 8.0)
+    assert run.time_s[-1] == 8.0 and np.max(run["block_x_m"]) > 0.5

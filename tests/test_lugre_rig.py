@@ -116,7 +116,7 @@ def test_simulate_from_parameters_and_options():
                             Drive("pull", Omega=1.0), 5.0)
     assert np.array_equal(run["theta_rad"], direct["theta_rad"])
     assert run.params["Omega"] == 1.0 and run.options.changed() == {"body": "shaft"}
-    sliding = parameters().updated(v_mean=0.1, dt_out=1e-5, h=1e-6)
+    sliding = parameters().updated(v_mean=0.1, sample_rate=1e5, h=1e-6)
     dahl = simulate(sliding, run_options(friction="dahl", drive="velocity"), 2e-4)
     assert dahl["friction_force_N"][-1] == pytest.approx(NBR.Fc, rel=1e-6)   # eq. (6): F -> Fc
 

@@ -57,7 +57,7 @@ def test_normal_form_gives_the_first_order_kbm_ratio_at_onset():
 @pytest.fixture(scope="module")
 def pure_slip_rig():
     """The rig at mu = 0.31 (pure slip), 300 s from the equilibrium + 0.01 m, steady amplitudes."""
-    p = rig_sb.parameters(sample_period=0.01).updated(mu=0.31)
+    p = rig_sb.parameters(sample_rate=100.0).updated(mu=0.31)
     return p, steady_amplitudes(rig_sb.simulate(p, duration=300.0), 250.0)
 
 

@@ -19,7 +19,7 @@ from rig.stern_bearing.measures import regime, steady_amplitudes
 from rig.sweep import read_store, run_sweep
 
 #: mu = 0.43, F = 15 N, k_nl = 5 N/m^3, v_b = 0.15 m/s: stick-slip without contact loss
-STICK_SLIP = rig_sb.parameters(sample_period=0.01)
+STICK_SLIP = rig_sb.parameters(sample_rate=100.0)
 QUIET = dict(progress=lambda f, m: None)
 
 
@@ -38,7 +38,7 @@ def stick_slip_runs():
 
 def test_rig_starts_at_perturbed_equilibrium():
     eq = sb.equilibrium(1.0, 12.0, 20.0, 10.0, 45.0, 15.0, 5.0, 0.43)
-    run = rig_sb.simulate(STICK_SLIP.updated(sample_period=1e-3), duration=0.1, release=(0.01, 0.0))
+    run = rig_sb.simulate(STICK_SLIP.updated(sample_rate=1000.0), duration=0.1, release=(0.01, 0.0))
     assert run["x_m"][0] == pytest.approx(float(eq.x) + 0.01, abs=1e-12)
     assert run["y_m"][0] == pytest.approx(float(eq.y), abs=1e-12)
     assert run["normal_force_N"][0] == pytest.approx(float(eq.N), rel=1e-9)
@@ -104,14 +104,14 @@ def test_bad_input_is_a_parameter_error():
         rig_sb.simulate(STICK_SLIP, duration=-1.0)
     with pytest.raises(ParameterError, match="options"):
         rig_sb.simulate(STICK_SLIP, 1.0)  # the duration given where the options go
-    with pytest.raises(ParameterError, match="sample_period.*multiple"):
-        rig_sb.simulate(STICK_SLIP.updated(sample_period=2.5e-3), duration=1.0)
-    with pytest.raises(ParameterError, match="unknown parameter 'h'"):
+    with pytest.raises(ParameterError, match="must divide the sample period"):
+        rig_sb.simulate(STICK_SLIP.updated(sample_period=2.5e-3), duration=1.0)   # the alias, in s
+    with pytest.raises(ParameterError, match="lacks the stern-bearing rig's controls 'h', 'sample_rate'"):
         rig_sb.simulate(sb.amplitude_parameters(), duration=1.0)
 
 
 #: m = 10 g with h = 5 ms: RK4 is unstable (h omega ~ 9 > 2.8): refused before the run
-TOO_COARSE = {"m": 1e-5, "h": 5e-3, "sample_period": 0.01}
+TOO_COARSE = {"m": 1e-5, "h": 5e-3, "sample_rate": 100.0}
 
 
 def test_a_step_too_coarse_for_the_springs_is_refused():
@@ -122,7 +122,8 @@ def test_a_step_too_coarse_for_the_springs_is_refused():
 def test_diverged_run_stops_and_says_when():
     """A stiff rubber (k_nl = 1e6 N/m^3) pressed 1 m: the contact stiffens far beyond what the
     step check saw at the equilibrium, RK4 blows up, the run stops at once and says when."""
-    with pytest.raises(RunDiverged, match=r"t = [0-9.]+ s: the slider left its range.*smaller step h"):
+    with pytest.raises(RunDiverged, match=r"t = [0-9.]+ s: the slider [xy] is .* beyond its bound .*changed from "
+                                          r"the defaults: k_nl = 1e\+06 N/m\^3.*the step h"):
         rig_sb.simulate(STICK_SLIP.updated(k_nl=1e6), duration=20.0, release=(0.0, 1.0))
 
 

@@ -63,15 +63,16 @@ def refuse_unmodelled(params, options, defaults) -> None:
 def _inputs(fixed: dict, model: str, k1s) -> tuple:
     """The kernel's inputs for the k1 values ``k1s`` (N/m) of ``model``: constants, start
     states, program speeds, and the step (the rig's step check, the stiffest k1 decides)."""
-    from rig.lab_stand.rig import _checked_step
+    from rig.lab_stand import rig as stand
+    from rig.simulate import checked_step
 
     options = ls.lab_stand_options(model=model)
     rows = []
     for k1 in k1s:
-        p, _note = _checked_step(stand_parameters(fixed, k1), options)
+        p, _note = checked_step(stand, stand_parameters(fixed, k1), options)
         programs = ls.default_programs(p, options)
         rows.append((ls.rate_constants(p, options), ls.static_state(p, options, programs),
-                     programs.belt(0.0), programs.rotor(0.0), p["h"], p["sensor_rate"]))
+                     programs.belt(0.0), programs.rotor(0.0), p["h"], p["sample_rate"]))
     c, s0, v, w, h, rate = (np.array(col) for col in zip(*rows))
     return c, s0, v, w, float(h.min()), float(rate[0])
 

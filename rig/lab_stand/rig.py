@@ -38,6 +38,7 @@ Everything that depends on parameters is built from a ``ParameterSet``
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 
 import exudyn as exu
@@ -65,12 +66,14 @@ from exudyn.itemInterface import (
 
 from models import lab_stand as ls
 from models.angle_bar import angle_bar_inertia
+from models.friction import mu_eq9_peak
 from models.numerics import NUMPY
 from models.options import Options
-from models.parameters import ParameterError, ParameterSet, check_instance, check_value
-from rig.engine import ESYM, choose_step, install_symbolic_generic_ode2_force, new_system, samples, solve_explicit
+from models.parameters import ParameterError, ParameterSet, check_value
+from rig import simulate as skeleton
+from rig.engine import ESYM, Model, install_symbolic_generic_ode2_force, new_system
 from rig.run import Run
-from rig.study import check_duration
+from rig.simulate import Bound
 
 OVT = exu.OutputVariableType
 BLOCK_HALF = (0.06, 0.01)   # half length and half height of the drawn block, m
@@ -99,26 +102,10 @@ def geometry(p) -> Geometry:
     return Geometry(O, A, B, (0.0, -r), (-r, 0.0), (-l / math.sqrt(2), -l / math.sqrt(2)))
 
 
-@dataclass
-class LabStandModel:
-    """An assembled Exudyn model of the stand with the handles a run needs."""
-
-    sc: object
-    mbs: object
-    params: ParameterSet
-    options: Options
-    programs: ls.Programs
-    geometry: Geometry
-    nodes: dict
-    sensors: dict
-    interaction: list       # the ObjectGenericODE2s of the interaction forces, each with its nodes
-    bodies: dict            # the block's body; the marker of the room's coordinate
-    frame: "Frame | None"   # the compliant frame and the pendulum hinged to it (None: rigid)
-
-    @property
-    def full(self) -> bool:
-        """The full model (DC motor with friction feedback) rather than the simplified one."""
-        return self.options["model"] == "full"
+NAME = "lab-stand"
+DEFAULT_DURATION = 10.0
+parameters = ls.machine_driven_chain_table1
+options = ls.lab_stand_options
 
 
 def _marker_coordinate(mbs, node, coordinate=0):
@@ -136,7 +123,7 @@ def _rotor(mbs, inertia, position, w0):
 
 
 def build(params: ParameterSet, options: Options | None = None, programs: ls.Programs | None = None,
-          state0=None, parts=None) -> LabStandModel:
+          state0=None, parts=None, seed: int = 0) -> Model:
     """Assemble the stand (not yet solved).
 
     Parameters
@@ -151,9 +138,16 @@ def build(params: ParameterSet, options: Options | None = None, programs: ls.Pro
     state0 : array, optional
         A reference-ODE state (``models.lab_stand.STATE``, SI units) to start from; default:
         the static equilibrium on the moving belt.
-    parts : callable(LabStandModel), optional
-        Adds the user's own parts (items on ``model.mbs``, attached to ``model.bodies`` and
-        ``model.frame``) before the model is assembled.
+    parts : callable(Model), optional
+        Adds the user's own parts (items on ``model.mbs``, attached to the block's body
+        ``model.handles["block"]``, the room's coordinate marker
+        ``model.handles["ground_coordinate"]`` and the compliant frame ``model.handles["frame"]``)
+        before the model is assembled.
+    seed : int
+        Draws the laser noise (option ``noise = laser``).
+
+    Returns an :class:`rig.engine.Model` whose handles also hold the ``geometry``, the
+    ``programs``, the ``interaction`` objects and ``full`` (the full model).
     """
     p = params
     options = ls.lab_stand_options() if options is None else options
@@ -205,8 +199,9 @@ def build(params: ParameterSet, options: Options | None = None, programs: ls.Pro
                                                  outputVariableType=OVT.Coordinates))
         sensors[name + "_t"] = mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True,
                                                         outputVariableType=OVT.Coordinates_t))
-    model = LabStandModel(sc, mbs, p, options, programs, geo, nodes, sensors, interaction,
-                          {"block": block, "ground_coordinate": ground_coord}, frame)
+    model = Model(sc, mbs, p, options, sensors, nodes,
+                  dict(geometry=geo, programs=programs, interaction=interaction, block=block,
+                       ground_coordinate=ground_coord, frame=frame, full=full, seed=seed))
     if parts is not None:
         parts(model)
     mbs.Assemble()
@@ -394,116 +389,131 @@ def motor_force(p, programs, full: bool, xp=ESYM):
     return force
 
 
-# --- runs -----------------------------------------------------------------------------------
+# --- the rig contract (rig.simulate) ----------------------------------------------------------
 
-def simulate(params: ParameterSet, options: Options | None = None, duration: float = 10.0, *,
+def simulate(params: ParameterSet, options: Options | None = None, duration: float = DEFAULT_DURATION, *,
              programs: ls.Programs | None = None, state0=None, seed: int = 0, progress=None,
              parts=None, stream=None) -> Run:
-    """Build and run the stand for ``duration`` s; return the sensor signals as a :class:`Run`.
+    """Build and run the stand for ``duration`` s (:func:`rig.simulate.simulate`); return the
+    sensor signals as a :class:`Run`.
 
-    Parameters and options as in :func:`build`. Sensors are sampled at
-    ``params['sensor_rate']`` (Hz) on the exact grid k / sensor_rate. The signals (SI units,
-    named with them) are the block's motion ``block_x_m``, ``block_y_m``, ``block_vx_m_s``,
-    ``block_vy_m_s``; the belt speed ``belt_speed_m_s`` and ``v_rel_m_s``; the contact's
-    ``normal_force_N`` and ``friction_force_N``; the rotor's ``rotor_angle_rad`` and
-    ``rotor_speed_rad_s``; with the pendulum ``pendulum_y1_m``, ``pendulum_y1_t_m_s`` and the
-    arm end ``arm_x_m``; and the laser readings ``laser_block_m`` (``laser_arm_m``), exact
+    Parameters, options, ``programs``, ``state0``, ``parts`` and ``seed`` as in :func:`build`.
+    Sensors are sampled at ``params['sample_rate']`` (Hz) on the exact grid k / sample_rate.
+    The signals (SI units, named with them) are the block's motion ``block_x_m``, ``block_y_m``,
+    ``block_vx_m_s``, ``block_vy_m_s``; the belt speed ``belt_speed_m_s`` and ``v_rel_m_s``;
+    the contact's ``normal_force_N`` and ``friction_force_N``; the rotor's ``rotor_angle_rad``
+    and ``rotor_speed_rad_s``; with the pendulum ``pendulum_y1_m``, ``pendulum_y1_t_m_s`` and
+    the arm end ``arm_x_m``; and the laser readings ``laser_block_m`` (``laser_arm_m``), exact
     with ``noise = off``, with the errors of sec. 4 with ``noise = laser`` (``seed`` draws the
     noise). With ``frame = compliant`` the frame's ``frame_x_m``, ``frame_y_m``,
     ``frame_vx_m_s``, ``frame_vy_m_s`` too; the block's motion and the lasers are then
     relative to the room, ``belt_speed_m_s`` and ``v_rel_m_s`` to the frame (the belt's
-    drive sits on it). ``progress(fraction)`` is called as the solve advances; ``parts``
-    adds the user's own parts (:func:`build`); ``stream`` (a viewer's live hook,
-    :class:`rig.viewer.LiveStream`) sends the sensors as they are written.
+    drive sits on it). ``progress(fraction)`` is called as the solve advances; ``stream`` (a
+    viewer's live hook, :class:`rig.viewer.LiveStream`) sends the sensors as they are written.
 
-    The step h is checked against the stiff parts (:func:`models.lab_stand.stiff_rates`): a
-    step the user set too coarse is refused with the step needed; the default step is
-    replaced by one that passes, and the run's notes say so. A run that leaves its physical
-    range (:data:`BOUNDS`) stops with :class:`rig.engine.RunDiverged`.
+    The step h is checked against the stiff parts (:func:`stiff_rates`); a run that leaves
+    its physical range (:func:`bounds`) stops with :class:`rig.engine.RunDiverged`.
 
     >>> from models.lab_stand import machine_driven_chain_table1
     >>> run = simulate(machine_driven_chain_table1(), duration=0.5)
     >>> run.rig, len(run.time_s), run.duration_s
     ('lab-stand', 1001, 0.5)
     """
-    check_instance("params", params, ParameterSet, "machine_driven_chain_table1()")
-    if options is not None:
-        check_instance("options", options, Options, "lab_stand_options()")
-    check_duration(duration, minimum=1.0 / params["sensor_rate"], why="one sensor period, 1/sensor_rate")
-    options = ls.lab_stand_options() if options is None else options
+    return skeleton.simulate(sys.modules[__name__], params, options, duration, progress=progress, stream=stream,
+                             programs=programs, state0=state0, seed=seed, parts=parts)
+
+
+def prepare(params: ParameterSet, options: Options, duration: float, programs=None, **_) -> tuple:
+    """The stand's own input checks: the speed programs over the run (``models.lab_stand.check_programs``)."""
     if programs is not None:
-        ls.check_programs(programs, float(duration))
-    params, note = _checked_step(params, options)
-    rate = params["sensor_rate"]
-    model = build(params, options, programs, state0, parts)
-    on_chunk = (lambda t: progress(t / duration)) if progress else None
-    on_chunk = stream(model.mbs, model.sensors, on_chunk) if stream else on_chunk
-    stats = solve_explicit(model.mbs, duration, params["h"], 1.0 / rate, check=_bounds(model), on_chunk=on_chunk)
-    t, signals = _signals(model, duration, seed)
-    frame = ", compliant frame" if options["frame"] == "compliant" else ""
-    title = f"lab stand, {options['model']} model, belt {options['belt']}{frame}, {duration:g} s"
-    return Run("lab-stand", t, signals, params, options, stats, title, notes=[note] if note else [])
+        ls.check_programs(programs, duration)
+    return params, []
 
 
-#: Where a run of the stand has left physics (m, m, rad, m, m): the block's x and y, the
-#: pendulum's angle, the frame's x and y. The block moves millimetres and sits micrometres
-#: deep in the base; the frame moves micrometres on its mount.
-BOUNDS = {"block x": 0.5, "block y": 0.05, "pendulum angle": math.pi / 2, "frame x": 0.01, "frame y": 0.01}
-
-_PARTS = {"k_by": "soft base", "c_by": "soft base's damping", "alpha": "creep branch of eq. (9)",
-          "k1": "block springs", "d_un": "exciter motor", "k2": "pendulum springs",
-          "c1": "pendulum damping", "d_m": "drive motor", "J_m": "friction feedback on the drive",
-          "k_fx": "frame's mount along the belt", "k_fy": "frame's mount normal to the belt (with the base)",
-          "c_fx": "frame's mount damping along the belt", "c_fy": "frame's mount damping normal to the belt"}
+#: What each rate of :func:`stiff_rates` belongs to, for the step check's message.
+PARTS = {"k_by": "soft base", "c_by": "soft base's damping", "alpha": "creep branch of eq. (9)",
+         "k1": "block springs", "d_un": "exciter motor", "k2": "pendulum springs",
+         "c1": "pendulum damping", "d_m": "drive motor", "J_m": "friction feedback on the drive",
+         "k_fx": "frame's mount along the belt", "k_fy": "frame's mount normal to the belt (with the base)",
+         "c_fx": "frame's mount damping along the belt", "c_fy": "frame's mount damping normal to the belt"}
 
 
-def _checked_step(p: ParameterSet, options: Options) -> tuple[ParameterSet, str]:
-    """``p`` with a step that divides the sensor period and resolves every stiff part."""
-    h, rate = p["h"], p["sensor_rate"]
-    steps = 1.0 / (rate * h)
-    if abs(steps - round(steps)) > 1e-9 * steps or round(steps) < 1:
-        raise ParameterError(f"h = {h:g} s must divide the sensor period 1/sensor_rate = {1 / rate:g} s "
-                             f"(e.g. h = {1 / rate / max(1, math.ceil(steps)):g} s)")
-    default = ls.machine_driven_chain_table1().parameter("h")
-    rates = ls.stiff_rates(p, options)
-    h_new, note = choose_step(rates, h, 1.0 / rate, p.parameter("h").source == default.source, _PARTS,
-                              h_min=p.parameter("h").low)
-    return (p.updated(h=h_new, source=note) if note else p), note
+def stiff_rates(params: ParameterSet, options: Options, **_) -> dict[str, float]:
+    """The fastest rate (1/s) of each stiff part (:func:`models.lab_stand.stiff_rates`)."""
+    return ls.stiff_rates(params, options)
 
 
-def _bounds(model: LabStandModel):
-    """The health check of a run: the block and the pendulum within :data:`BOUNDS`."""
-    mbs, nodes = model.mbs, model.nodes
-    rates = ls.stiff_rates(model.params, model.options)
-    fastest = max(rates, key=rates.get)
-    hint = (f"the fastest part is the {_PARTS.get(fastest, fastest)} ('{fastest}': rate x h = "
-            f"{rates[fastest] * model.params['h']:.2f}); check the parameters far from Table 1")
-
-    def check(t):
-        x, y, _ = mbs.GetNodeOutput(nodes["block"], OVT.Coordinates)
-        values = {"block x": x, "block y": y}
-        if "pendulum" in nodes:
-            values["pendulum angle"] = mbs.GetNodeOutput(nodes["pendulum"], OVT.Coordinates)
-        if "frame" in nodes:
-            q = mbs.GetNodeOutput(nodes["frame"], OVT.Coordinates)
-            values.update({"frame x": q[0], "frame y": q[1]}, **({"pendulum angle": q[2]} if len(q) > 2 else {}))
-        for name, v in values.items():
-            if abs(v) > BOUNDS[name]:
-                return f"the {name} is {v:.4g} (bound {BOUNDS[name]:g}); {hint}"
-        return None
-
-    return check
+def title(model: Model, duration: float) -> str:
+    """One line: model, belt program, frame, duration."""
+    o = model.options
+    frame = ", compliant frame" if o["frame"] == "compliant" else ""
+    return f"lab stand, {o['model']} model, belt {o['belt']}{frame}, {duration:g} s"
 
 
-def _signals(model: LabStandModel, duration: float, seed):
-    mbs, sens, p = model.mbs, model.sensors, model.params
-    period, h = 1.0 / p["sensor_rate"], p["h"]
-    t, data = None, {}
-    for name, sensor in sens.items():
-        t, data[name] = samples(mbs, sensor, period, duration, h)
+def force_scale(p) -> tuple[float, float]:
+    """``(N_max, F)`` (N): the largest normal force on the block (its weight and the imbalance
+    force) and the largest force on it along the belt (eq. 9's peak coefficient on N_max, the
+    imbalance, the pendulum's torque Q / r and weight m_a g through its springs)."""
+    M = p["m"] + p["m_s"]
+    f_imb = p["m_u"] * p["r_un"] * p["omega_un"] ** 2
+    n_max = M * p["g"] + f_imb
+    mu = mu_eq9_peak(p["mu0"], p["alpha"], p["beta"], p["gamma"])[1]
+    return n_max, mu * n_max + f_imb + abs(p["Q"]) / p["r"] + p["m_a"] * p["g"]
+
+
+def bounds(model: Model, duration: float) -> list[Bound]:
+    """Where a run of the stand has left physics, from its set-up (not from Table 1), with
+    N_max and F of :func:`force_scale`:
+
+    * block x: 10 F over the springs that hold the block (k1 + k2; without springs, 10 times
+      a free block's travel under F), plus twice the belt's travel over the run;
+    * block y: 100 times the deepest press into the base, (N_max + F) / k_by, plus 10 times the
+      forced motion of the free block under the imbalance, plus a lift of its own height;
+    * pendulum angle: a quarter turn (its arms would turn past the springs' lines);
+    * frame x, y (compliant frame): 100 times the weight on the mount and twice F, over the mount.
+    """
+    p, mbs, nodes = model.params, model.mbs, model.nodes
+    n_max, force = force_scale(p)
+    M, T = p["m"] + p["m_s"], duration
+    v_belt = ls.pulley_speed_deg_s(p) * math.pi / 180.0 * p["r_bp"]
+    hold = p["k1"] + p["k2"]
+    x_lim = 10.0 * (force / hold if hold > 0 else force * T * T / (2.0 * M)) + 2.0 * v_belt * T
+    w, f_imb = p["omega_un"], p["m_u"] * p["r_un"] * p["omega_un"] ** 2
+    y_lim = 100.0 * (n_max + force) / p["k_by"] + (10.0 * f_imb / (M * w * w) if w > 0 else 0.0) + 2 * BLOCK_HALF[1]
+
+    def block(i):
+        return lambda: mbs.GetNodeOutput(nodes["block"], OVT.Coordinates)[i]
+
+    body = ("m", "m_s", "k1", "k2", "mu0", "alpha", "beta", "gamma", "m_u", "r_un", "omega_un", "Q", "r", "m_a",
+            "omega_p", "r_bp", "steps_per_s")
+    out = [Bound("block x", "m", x_lim, block(0), body, "10 x the largest force along the belt over k1 + k2, "
+                 "plus twice the belt's travel"),
+           Bound("block y", "m", y_lim, block(1), ("m", "m_s", "k_by", "c_by", "k3", "m_u", "r_un", "omega_un"),
+                 "100 x the deepest static press into the base, 10 x the imbalance motion, a lift of its height")]
+    pendulum = ("r", "Q", "k2", "k3", "c1", "c2", "m_a", "a", "b")
+    if "pendulum" in nodes:
+        out.append(Bound("pendulum angle", "rad", math.pi / 2,
+                         lambda: mbs.GetNodeOutput(nodes["pendulum"], OVT.Coordinates), pendulum, "a quarter turn"))
+    if "frame" in nodes:
+        def frame(i):
+            return lambda: mbs.GetNodeOutput(nodes["frame"], OVT.Coordinates)[i]
+        load = (p["m_f"] + p["m_a"] + M) * p["g"] + 2.0 * force
+        mount = ("m_f", "k_fx", "k_fy", "c_fx", "c_fy")
+        why = "100 x the weight on the mount and twice the largest force on the block, over the mount"
+        out += [Bound("frame x", "m", 100.0 * load / p["k_fx"], frame(0), mount + body, why),
+                Bound("frame y", "m", 100.0 * load / p["k_fy"], frame(1), mount + ("m", "m_s", "m_a", "k_by"), why)]
+        if p["m_a"] > 0.0:
+            out.append(Bound("pendulum angle", "rad", math.pi / 2, frame(2), pendulum, "a quarter turn"))
+    return out
+
+
+def signals(model: Model, t, data: dict) -> dict:
+    """The run's signals (see :func:`simulate`) from the sampled sensors ``data``."""
+    p = model.params
     (x, y), (xt, yt) = data["block"][:, :2].T, data["block_t"][:, :2].T
     th, wu = data["rotor"][:, 0], data["rotor_t"][:, 0]
-    v_b = p["r_bp"] * data["pulley_t"][:, 0] if model.full else model.programs.belt(t, NUMPY) + 0 * t
+    programs = model.handles["programs"]
+    v_b = p["r_bp"] * data["pulley_t"][:, 0] if model.handles["full"] else programs.belt(t, NUMPY) + 0 * t
     contact = ls.BaseContact.of(p)
     framed = "frame" in model.nodes
     if framed:   # the base and the belt sit on the frame
@@ -523,12 +533,14 @@ def _signals(model: LabStandModel, duration: float, seed):
                        (data["pendulum"][:, 0], data["pendulum_t"][:, 0]))
         sig["pendulum_y1_m"] = -r * angle
         sig["pendulum_y1_t_m_s"] = -r * rate
-        sig["arm_x_m"] = data["arm"][:, 0] - (model.geometry.pivot[0] + model.geometry.arm_T1[0])
+        geo = model.handles["geometry"]
+        sig["arm_x_m"] = data["arm"][:, 0] - (geo.pivot[0] + geo.arm_T1[0])
     noisy = model.options["noise"] == "laser"
+    seed = model.handles["seed"]
     sig["laser_block_m"] = _laser(x, noisy, seed)
     if "arm_x_m" in sig:
         sig["laser_arm_m"] = _laser(sig["arm_x_m"], noisy, seed + 1)
-    return t, sig
+    return sig
 
 
 LASER_REPEATABILITY = 0.8e-6  # m, sec. 4

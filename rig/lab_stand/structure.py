@@ -249,7 +249,7 @@ def second_rotor(f_hz: float, unbalance: float, phase: float = 0.0):
 
     def add(model):
         mbs = model.mbs
-        centre = mbs.AddMarker(MarkerBodyPosition(bodyNumber=model.bodies["block"], localPosition=[0.0, 0.0, 0.0]))
+        centre = mbs.AddMarker(MarkerBodyPosition(bodyNumber=model.handles["block"], localPosition=[0.0, 0.0, 0.0]))
         mbs.AddLoad(LoadForceVector(markerNumber=centre, loadVector=[0.0, 0.0, 0.0],
                                     loadVectorUserFunction=lambda mbs, t, load: [f0 * math.cos(w * t + phase),
                                                                                  f0 * math.sin(w * t + phase), 0.0]))

@@ -137,9 +137,10 @@ RUN_SET = study_set("lugre-run", [
     _P("v_amp", 0.0, "m/s", "chosen", "its sine amplitude", low=-math.inf),
     _P("n_rpm", 100.0, "rpm", f"{PAPER}: 100, 200, 300 rpm", "frequency of the sine programs",
        low_open=False),
-    _P("dt_out", 1e-3, "s", "chosen", "output period"),
+    _P("sample_rate", 1000.0, "Hz", "chosen", "output rate (alias dt_out, the output period in s)"),
     _P("v_eps", 1e-4, "m/s", "chosen: regularization of sgn(v) in the static law",
        "regularization velocity (friction = stribeck)"),
     _P("h", 2e-4, "s", "measured: accurate to ~1e-6 m on the pull test (docs/findings_lugre.md)",
-       "step of GeneralizedAlpha / RK44")])
+       "step of GeneralizedAlpha / RK44"),
+    _P("rtol", 1e-7, "-", "chosen", "relative tolerance of DOPRI5 (absolute: rtol * 1e-3)", high=1.0)])
 

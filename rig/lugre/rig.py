@@ -22,7 +22,8 @@ Two levels, one result (:class:`rig.run.Run`):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+import sys
+from dataclasses import fields
 
 import numpy as np
 
@@ -36,14 +37,16 @@ from models.lugre_oscillator import (
     initial_state,
     n_states,
     rhs,
-    signals,
     solve_reference,
 )
+from models.lugre_oscillator import signals as lugre_signals
 from models.options import Option, Options
-from models.parameters import Parameter, ParameterError, ParameterSet, check_instance, check_value
-from rig.engine import SolverFailed, SolveStats, choose_step, samples, solve
+from models.parameters import Parameter, ParameterError, ParameterSet, check_value
+from rig import simulate as skeleton
+from rig.engine import Model, SolveStats
 from rig.lugre.parameters import RUN_SET
 from rig.run import Run
+from rig.simulate import Bound
 from rig.study import check_duration
 
 SOLVERS = ("GeneralizedAlpha", "DOPRI5", "RK44")
@@ -94,69 +97,46 @@ def model_of(params: ParameterSet, options: Options):
     return friction, body, drive
 
 
-# --- Exudyn ---------------------------------------------------------------------------
-@dataclass
-class System:
-    """A built Exudyn rig: container, main system, the sensor of ``[q, q', z]``, state count."""
+# --- the rig contract (rig.simulate) -----------------------------------------------------
+NAME = "lugre"
+DEFAULT_DURATION = 20.0
+options = run_options
 
-    container: object
-    mbs: object
-    sensor: int
-    n_states: int
-
-
-def build(params: ParameterSet, options: Options | None = None, z0: float = 0.0) -> System:
-    """The Exudyn system of a parameter set and options (see :func:`build_model`)."""
-    return build_model(*model_of(params, options or run_options()), z0=z0)
+def solver(options: Options) -> str:
+    """The Exudyn solver of a run: the option ``solver``."""
+    return options["solver"]
 
 
-def build_model(friction, body: Oscillator, drive: Drive, z0: float = 0.0) -> System:
-    """The Exudyn system: one NodeGenericODE1 [q, q', z] and one ObjectGenericODE1.
-
-    The symbolic right-hand side is recorded once and kept alive with ``mbs``
-    (:func:`rig.engine.install_symbolic_generic_ode1_rhs`).
-    """
-    import exudyn as exu
-    import exudyn.itemInterface as eii
-
-    from rig.engine import ESYM, install_symbolic_generic_ode1_rhs
-
-    n = n_states(friction, drive)
-    sc = exu.SystemContainer()
-    mbs = sc.AddSystem()
-    node = mbs.AddNode(eii.NodeGenericODE1(referenceCoordinates=[0.0] * n,
-                                           initialCoordinates=initial_state(friction, drive, z0),
-                                           numberOfODE1Coordinates=n))
-    obj = mbs.AddObject(eii.ObjectGenericODE1(nodeNumbers=[node]))
-    install_symbolic_generic_ode1_rhs(mbs, obj, lambda t, q: rhs(t, q, friction, body, drive, ESYM), n)
-    sensor = mbs.AddSensor(eii.SensorNode(nodeNumber=node, storeInternal=True,
-                                          outputVariableType=exu.OutputVariableType.Coordinates))
-    mbs.Assemble()
-    return System(sc, mbs, sensor, n)
+def _models(params: ParameterSet, options: Options, models=None):
+    """``(friction, body, drive)``: the given ``models``, else those of the set (:func:`model_of`)."""
+    return model_of(params, options) if models is None else models
 
 
-def _settings(solver: str, duration: float, h: float, dt_out: float, rtol: float):
-    from rig.engine import quiet_settings, whole_steps
-
-    # adaptive: numberOfSteps sets the largest step; keep it at the output period so the
-    # sensors sample every period
-    if solver == "DOPRI5":
-        t_end, n_steps = duration, max(1, int(round(duration / dt_out)))
-    else:   # fixed step: exactly h (the sensor grid stays exact)
-        t_end, n_steps = whole_steps(duration, h)
-    ss = quiet_settings(t_end, n_steps, dt_out)
-    ti = ss.timeIntegration
-    ti.relativeTolerance = rtol
-    ti.absoluteTolerance = rtol * 1e-3
-    # Exudyn's implicit step adaptation (on by default), together with modified Newton,
-    # was measured to accept diverged steps on this ODE1 system (a final step with
-    # |v| = 1e5 m/s; the whole run at h = 1e-5 s): keep the step fixed.
-    ti.adaptiveStep = solver != "GeneralizedAlpha"
-    ti.newton.useModifiedNewton = True
-    return ss
+def prepare(params: ParameterSet, options: Options, duration: float, models=None, z0: float = 0.0) -> tuple:
+    """The rig's own checks and its step for a fixed-step solver: ``h`` at most the sample period
+    and dividing it (the sensor grid is exact only then); RK44 at the default ``h`` (which is set
+    for the implicit solver) starts from the sample period, so that the step check picks the
+    largest step that passes."""
+    _models(params, options, models)
+    check_value("z0", z0, unit="m")
+    if options["solver"] == "DOPRI5":
+        return params, []
+    period = 1.0 / params["sample_rate"]
+    source = params.parameter("h").source
+    h = period if options["solver"] == "RK44" and source == RUN_SET.parameter("h").source else params["h"]
+    h = min(h, period)
+    return params.updated(h=period / math.ceil(period / h - 1e-9), source=source), []
 
 
-def stiff_rates(friction, body: Oscillator, drive: Drive, v_scale: float) -> dict[str, float]:
+def stiff_rates(params: ParameterSet, options: Options, models=None, **_) -> dict[str, float]:
+    """The fastest rate (1/s) of each stiff part (:func:`model_rates`), the bristles taken at
+    the drive's sliding speed."""
+    friction, body, drive = _models(params, options, models)
+    v_scale = max(abs(drive.v_mean) + abs(drive.v_amp), abs(drive.Omega) * body.lever, 0.01)
+    return model_rates(friction, body, drive, v_scale)
+
+
+def model_rates(friction, body: Oscillator, drive: Drive, v_scale: float) -> dict[str, float]:
     """The fastest rate (1/s) of each stiff part, keyed by the parameter that sets it, for the
     RK44 step check (:func:`rig.engine.choose_step`): the static law's regularized sign
     (slope Fs / v_eps); the bristles' relaxation |v| / g(v) at the sliding speed ``v_scale``
@@ -173,15 +153,45 @@ def stiff_rates(friction, body: Oscillator, drive: Drive, v_scale: float) -> dic
     return rates
 
 
-#: What sets each rate of :func:`stiff_rates`, for the step check's message.
-_PARTS = {"v_eps": "static law's sign regularization (Fs / v_eps on the inertia m or j)",
-          "sigma0": "bristles (sigma0 on the inertia m or j, relaxing at |v| / g(v))",
-          "sigma1": "bristle damping (sigma1 + sigma2 on the inertia m or j)",
-          "c": "body's damping (xi or c_s on the inertia m or j)"}
+#: What sets each rate of :func:`model_rates`, for the step check's message.
+PARTS = {"v_eps": "static law's sign regularization (Fs / v_eps on the inertia m or j)",
+         "sigma0": "bristles (sigma0 on the inertia m or j, relaxing at |v| / g(v))",
+         "sigma1": "bristle damping (sigma1 + sigma2 on the inertia m or j)",
+         "c": "body's damping (xi or c_s on the inertia m or j)"}
 
-#: The smallest RK44 step (s) the rig takes: a part that needs less is far from physics (and
-#: a 20 s run would take more than 2e8 steps).
-H_MIN = 1e-7
+
+def build(params: ParameterSet, options: Options | None = None, models=None, z0: float = 0.0) -> Model:
+    """The Exudyn system: one NodeGenericODE1 [q, q', z] and one ObjectGenericODE1 whose
+    symbolic right-hand side (:func:`models.lugre_oscillator.rhs`) is recorded once and kept
+    alive with ``mbs`` (:func:`rig.engine.install_symbolic_generic_ode1_rhs`). ``models``:
+    ``(friction, body, drive)`` instead of those of the set; ``z0``: the initial bristle
+    deflection (m)."""
+    import exudyn as exu
+    import exudyn.itemInterface as eii
+
+    from rig.engine import ESYM, install_symbolic_generic_ode1_rhs, new_system
+
+    options = run_options() if options is None else options
+    friction, body, drive = _models(params, options, models)
+    n = n_states(friction, drive)
+    sc, mbs = new_system()
+    node = mbs.AddNode(eii.NodeGenericODE1(referenceCoordinates=[0.0] * n,
+                                           initialCoordinates=initial_state(friction, drive, z0),
+                                           numberOfODE1Coordinates=n))
+    obj = mbs.AddObject(eii.ObjectGenericODE1(nodeNumbers=[node]))
+    install_symbolic_generic_ode1_rhs(mbs, obj, lambda t, q: rhs(t, q, friction, body, drive, ESYM), n)
+    sensor = mbs.AddSensor(eii.SensorNode(nodeNumber=node, storeInternal=True,
+                                          outputVariableType=exu.OutputVariableType.Coordinates))
+    mbs.Assemble()
+    name = options["solver"]
+    fixed = name != "DOPRI5"
+    context = {"body": "shaft" if body.torsional else "mass", "drive": drive.kind, "solver": f"Exudyn {name}",
+               "solver_info": {"solver": name, "step_s": params["h"] if fixed else None,
+                               "rtol": None if fixed else params["rtol"]}}
+    if drive.kind != "velocity":
+        context["coordinate"] = coordinate_names(body)[0]
+    return Model(sc, mbs, params, options, {"state": sensor}, {"state": node},
+                 dict(friction=friction, body=body, drive=drive, z0=z0), context)
 
 
 def bristle_bound(friction, z0: float = 0.0) -> float | None:
@@ -193,48 +203,68 @@ def bristle_bound(friction, z0: float = 0.0) -> float | None:
     return 10.0 * max(abs(z0), friction.z_bound())
 
 
-def _bristle_check(system: System, friction, z0: float, h: float, solver: str):
-    """The health check of a run: the bristle deflection within :func:`bristle_bound`."""
+def travel_bound(friction, body: Oscillator, drive: Drive, duration: float) -> float:
+    """Largest |q| (m or rad) a sound run can reach: 10 times the drive's travel over the run
+    (the dragged spring end, the surface), plus 10 times a free body's travel under the largest
+    load (friction and applied load: what a body without a spring covers), plus 100 times that
+    load over the spring."""
+    load = abs(friction.Fs) * body.lever + abs(drive.u0) + abs(drive.u_amp) + abs(drive.u_rate) * duration
+    travel = (abs(drive.Omega) + (abs(drive.v_mean) + abs(drive.v_amp)) / body.lever) * duration
+    free = load * duration ** 2 / (2.0 * body.inertia)
+    spring = 100.0 * load / body.stiffness if body.stiffness > 0 else 0.0
+    return 10.0 * (travel + free) + spring
+
+
+def bounds(model: Model, duration: float) -> list[Bound]:
+    """The bristle deflection within :func:`bristle_bound`; the body's coordinate within
+    :func:`travel_bound` (from the set-up)."""
     import exudyn as exu
 
-    bound = bristle_bound(friction, z0)
-    if bound is None:
-        return None
+    friction, body, drive = (model.handles[k] for k in ("friction", "body", "drive"))
+    state = lambda: np.atleast_1d(model.mbs.GetNodeOutput(model.nodes["state"], exu.OutputVariableType.Coordinates))  # noqa: E731
+    out = []
+    z_bound = bristle_bound(friction, model.handles["z0"])
+    if z_bound is not None:
+        out.append(Bound("bristle deflection z", "m", z_bound, lambda: state()[-1],
+                         ("sigma0", "sigma1", "Fs", "Fc", "vs", "m", "j", "k", "k_s", "h"),
+                         "10 Fs / sigma0"))
+    if drive.kind != "velocity":
+        out.append(Bound(f"body's {coordinate_names(body)[0][:-2]}", "rad" if body.torsional else "m",
+                         travel_bound(friction, body, drive, duration), lambda: state()[0],
+                         ("Omega", "u0", "u_amp", "u_rate", "v_mean", "v_amp", "m", "j", "k", "k_s", "xi", "c_s"),
+                         "10 x the drive's travel and the free body's, 100 x the largest force over the spring"))
+    return out
 
-    def check(t):
-        z = float(np.atleast_1d(system.mbs.GetNodeOutput(0, exu.OutputVariableType.Coordinates))[-1])
-        if abs(z) > bound:
-            return (f"the bristle deflection z = {z:.4g} m is beyond {bound:.3g} m (10 Fs / sigma0): the "
-                    f"{solver} step h = {h:g} s is too coarse for the bristles (parameter 'sigma0', and "
-                    "the inertia m or j), or a parameter is far outside its physical range")
-        return None
 
-    return check
+def signals(model: Model, t, data: dict) -> dict:
+    """The named signals of :func:`models.lugre_oscillator.signals` from the sampled state."""
+    friction, body, drive = (model.handles[k] for k in ("friction", "body", "drive"))
+    return lugre_signals(t, data["state"].T, friction, body, drive)
 
 
-def simulate(params: ParameterSet, options: Options | None = None, duration: float = 20.0,
+def title(model: Model, duration: float) -> str:
+    """One line: body, drive, solver."""
+    c = model.context
+    return f"LuGre rig: {c['body']}, drive {c['drive']}, {c['solver']}"
+
+
+def simulate(params: ParameterSet, options: Options | None = None, duration: float = DEFAULT_DURATION,
              stream=None, progress=None) -> Run:
-    """One run of the rig: ``params`` (:data:`rig.lugre.parameters.RUN_SET`; ``dt_out`` the
-    output period, ``h`` the step of the fixed-step solvers), ``options`` (:data:`OPTIONS`),
-    ``duration`` in s; ``stream``: a viewer's live hook (:class:`rig.viewer.LiveStream`);
-    ``progress(fraction)`` is called as the solve advances (not inside an implicit solve).
-    Returns a :class:`rig.run.Run` (``rig="lugre"``)."""
-    check_instance("params", params, ParameterSet, "rig.lugre.parameters()")
-    options = run_options() if options is None else check_instance("options", options, Options, "run_options()")
-    friction, body, drive = model_of(params, options)
-    solver = options["solver"]
-    # RK44 at the default h (set for the implicit solver) takes the step its stiff parts need
-    h_default = params.parameter("h").source == RUN_SET.parameter("h").source
-    h = None if solver == "DOPRI5" or (solver == "RK44" and h_default) else params["h"]
-    return simulate_model(friction, body, drive, duration, dt_out=params["dt_out"], solver=solver,
-                          h=h, params=params, options=options, stream=stream, progress=progress)
+    """One run of the rig (:func:`rig.simulate.simulate`): ``params``
+    (:data:`rig.lugre.parameters.RUN_SET`; ``sample_rate`` the output rate, ``h`` the step of
+    the fixed-step solvers), ``options`` (:data:`OPTIONS`), ``duration`` in s; ``stream``: a
+    viewer's live hook (:class:`rig.viewer.LiveStream`); ``progress(fraction)`` is called as
+    the solve advances (not inside an implicit solve). Returns a :class:`rig.run.Run`
+    (``rig="lugre"``)."""
+    return skeleton.simulate(sys.modules[__name__], params, options, duration, progress=progress, stream=stream)
 
 
 def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
                    dt_out: float = 1e-3, solver: str = "GeneralizedAlpha", h: float | None = None,
                    rtol: float = 1e-7, z0: float = 0.0, params: ParameterSet | None = None,
                    options: Options | None = None, stream=None, progress=None) -> Run:
-    """Run the Exudyn rig on the models themselves; histories on ``0, dt_out, ..., duration``.
+    """Run the Exudyn rig on the models themselves; histories on ``0, dt_out, ..., duration``
+    (:func:`simulate` with ``models=(friction, body, drive)``).
 
     Parameters
     ----------
@@ -243,79 +273,46 @@ def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
     drive : Drive
     duration : float, s
     dt_out : float, s
-        Output period.
+        Output period (the run's ``sample_rate`` is its inverse).
     solver : {"GeneralizedAlpha", "DOPRI5", "RK44"}
         Implicit GeneralizedAlpha (trapezoidal rule on ODE1 coordinates; default: measured
         fastest at the accuracy needed, see docs/findings_lugre.md) with step ``h``
         (default ``min(dt_out, 2e-4 s)``); adaptive DOPRI5 (steps at most ``dt_out``); or
         RK44 with fixed step ``h`` (default: the largest that divides ``dt_out`` and keeps every
-        stiff part of :func:`stiff_rates` inside RK4's stability region, ``rig.engine.choose_step``
+        stiff part of :func:`model_rates` inside RK4's stability region, ``rig.engine.choose_step``
         -- the LuGre z equation relaxes at |v|/g(v), up to 1e5 1/s); an RK44 step ``h`` given too
-        coarse is refused with the step needed.
-        A fixed-step run whose bristle deflection leaves :func:`bristle_bound` stops with
-        :class:`rig.engine.RunDiverged`.
+        coarse is refused with the step needed. A fixed-step run whose bristle deflection leaves
+        :func:`bristle_bound` stops with :class:`rig.engine.RunDiverged`.
     rtol : float
         Relative tolerance of DOPRI5 (absolute: rtol * 1e-3).
     z0 : float, m
         Initial bristle deflection.
     params, options : optional
         What the run records as its parameters and options (default: the models' own values).
-    stream : callable, optional
-        A viewer's live hook (:class:`rig.viewer.LiveStream`); the implicit solver runs in one
-        chunk, so it sends at the end only.
-    progress : callable(fraction), optional
-        Called after every chunk of the solve (the implicit solver: at its end only).
+    stream, progress : optional
+        As :func:`simulate` (the implicit solver runs in one chunk: it reports at its end only).
     """
-
     if solver not in SOLVERS:
         raise ParameterError(f"solver {solver!r} is not one of: {', '.join(SOLVERS)}")
     check_duration(duration)
     dt_out = check_value("dt_out", dt_out, 0.0, low_open=True, unit="s")
-    check_duration(duration, minimum=dt_out, why="one output period, dt_out")
     rtol = check_value("rtol", rtol, 0.0, 1.0, low_open=True, high_open=True)
-    z0 = check_value("z0", z0, unit="m")
     if h is not None:
         h = check_value("h", h, 0.0, low_open=True, unit="s")
-    v_scale = max(abs(drive.v_mean) + abs(drive.v_amp), abs(drive.Omega) * body.lever, 0.01)
-    h_given = h is not None
-    if h is None:   # RK44: the step check below picks the largest step that passes
-        h = dt_out if solver == "RK44" else 2e-4
-    h = min(h, dt_out)
-    # the sensor grid is exact only if the step divides the output period
-    h = dt_out / math.ceil(dt_out / h - 1e-9)
-    note = ""
-    if solver == "RK44":
-        h, note = choose_step(stiff_rates(friction, body, drive, v_scale), h, dt_out, not h_given, _PARTS,
-                           h_min=H_MIN)
-    system = build_model(friction, body, drive, z0)
-    ss = _settings(solver, duration, h, dt_out, rtol)
-    fixed = solver != "DOPRI5"
-    on_chunk = (lambda t: progress(t / duration)) if progress else None
-    on_chunk = stream(system.mbs, {"state": system.sensor}, on_chunk) if stream else on_chunk
-    stats = solve(system.mbs, ss, solver, sample_period=dt_out if fixed else None,
-                  check=_bristle_check(system, friction, z0, h, solver), on_chunk=on_chunk)
-    if fixed:  # on the exact output grid, checked
-        t, values = samples(system.mbs, system.sensor, dt_out, duration, h)
-        y = values.T
-    else:      # adaptive steps: interpolated onto the output grid
-        data = system.mbs.GetSensorStoredData(system.sensor)
-        _check_solution(data, solver, duration)
-        t = np.arange(0.0, duration + 0.5 * dt_out, dt_out)
-        y = np.vstack([np.interp(t, data[:, 0], data[:, i + 1]) for i in range(data.shape[1] - 1)])
-    info = {"solver": solver, "step_s": h if fixed else None, "rtol": None if fixed else rtol}
-    options = options or _model_options(friction, body, drive, OPTIONS[2], solver)
-    run = _run(t, y, friction, body, drive, stats, f"Exudyn {solver}", info, params, options)
-    run.notes = [note] if note else []
-    return run
+    ps = params if params is not None else model_parameters(friction, body, drive)
+    ps = with_controls(ps, 1.0 / dt_out, h, rtol)
+    opts = options or _model_options(friction, body, drive, OPTIONS[2], solver)
+    return skeleton.simulate(sys.modules[__name__], ps, opts, duration, progress=progress, stream=stream,
+                             models=(friction, body, drive), z0=z0)
 
 
-def _check_solution(data, solver: str, duration: float) -> None:
-    """Raise, saying when and why, if an adaptive solve stopped short (no silent wrong run)."""
-    if len(data) and data[-1, 0] >= duration * (1 - 1e-9):
-        return
-    t_bad = float(data[-1, 0]) if len(data) else 0.0
-    raise SolverFailed(f"Exudyn {solver} stopped at t = {t_bad:.6g} s of {duration:g} s: "
-                       "reduce the tolerance or the output period dt_out")
+def with_controls(ps: ParameterSet, sample_rate: float, h: float | None, rtol: float) -> ParameterSet:
+    """``ps`` with the solver's controls: ``sample_rate`` (Hz), ``h`` (s; None: the default step)
+    and ``rtol``; those it lacks are added with the defaults of :data:`RUN_SET`."""
+    controls = [RUN_SET.parameter(k) for k in ("sample_rate", "h", "rtol")]
+    ps = ParameterSet(ps.name, [ps.parameter(k) for k in ps] + [c for c in controls if c.name not in ps], ps.note)
+    ps = ps.updated(sample_rate=sample_rate, rtol=rtol, source="given")
+    return ps if h is None else ps.updated(h=h, source="given")
 
 
 def solve_scipy(friction, body: Oscillator, drive: Drive, duration: float,
@@ -329,19 +326,14 @@ def solve_scipy(friction, body: Oscillator, drive: Drive, duration: float,
     method = REFERENCE_SOLVER.check(method)
     t, y, info = solve_reference(friction, body, drive, duration, dt_out, method, rtol, z0)
     opts = _model_options(friction, body, drive, REFERENCE_SOLVER, method)
-    return _run(t, y, friction, body, drive, SolveStats(info["wall_s"], 0, duration),
-                f"scipy {method}", {"nfev": info["nfev"]}, None, opts)
-
-
-def _run(t, y, friction, body, drive, stats, solver_name, info, params, options) -> Run:
-    """The :class:`Run` of a solved state history."""
     body_name = "shaft" if body.torsional else "mass"
-    context = {"body": body_name, "drive": drive.kind, "solver": solver_name, "solver_info": info}
+    context = {"body": body_name, "drive": drive.kind, "solver": f"scipy {method}",
+               "solver_info": {"nfev": info["nfev"]}}
     if drive.kind != "velocity":
         context["coordinate"] = coordinate_names(body)[0]
-    return Run("lugre", t, signals(t, y, friction, body, drive),
-               params if params is not None else model_parameters(friction, body, drive), options,
-               stats, f"LuGre rig: {body_name}, drive {drive.kind}, {solver_name}", context=context)
+    return Run(NAME, t, lugre_signals(t, y, friction, body, drive), model_parameters(friction, body, drive), opts,
+               SolveStats(info["wall_s"], 0, duration), f"LuGre rig: {body_name}, drive {drive.kind}, scipy {method}",
+               context=context)
 
 
 def _model_options(friction, body, drive, solver: Option, value: str) -> Options:

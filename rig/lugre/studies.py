@@ -426,7 +426,7 @@ def lugre_run(req: RunRequest) -> Run:
     """One run of either body with any drive; parameters and options from --set."""
     ps, measured, notes = req.params, {}, _notes(req)
     if req.quick:
-        ps = ps.updated(dt_out=5 * ps["dt_out"], source="--quick: 5 x the output period")
+        ps = ps.updated(sample_rate=ps["sample_rate"] / 5, source="--quick: a fifth of the output rate")
     _friction(ps, measured, notes)
     duration = req.duration_or(20.0)
     run = simulate(ps, req.options, duration, stream=req.stream, progress=lambda f: req.progress(

@@ -60,7 +60,7 @@ def basin_parameters() -> ParameterSet:
     base = sb.paper_parameters()
     fig12 = {"k_nl": (10.0, "paper, Fig. 12"), "F": (35.0, "paper, Fig. 12 red dot; the (mu, release) map"),
              "mu": (0.87, "paper, Fig. 12 red dot")}
-    return parameters(sb.with_values(base, "SternBearing2023_Fig12", fig12, base.note), sample_period=0.01)
+    return parameters(sb.with_values(base, "SternBearing2023_Fig12", fig12, base.note), sample_rate=100.0)
 
 
 # --- one point ------------------------------------------------------------------------------------

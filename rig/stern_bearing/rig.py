@@ -14,56 +14,59 @@ is held by
   velocity band). All user functions are symbolic (evaluated in C++, docs/engine_notes.md):
   no Python runs in the time loop.
 
-Explicit RK4 with the fixed step ``h``; sensors every ``sample_period``. :func:`simulate`
+Explicit RK4 with the fixed step ``h``; sensors at ``sample_rate``. :func:`simulate`
 returns a :class:`rig.run.Run`; :mod:`rig.stern_bearing.measures` measures it.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+import sys
 
 import numpy as np
 
 from models import stern_bearing as sb
 from models.options import Options
 from models.parameters import Parameter, ParameterError, ParameterSet, check_value
+from rig import simulate as skeleton
+from rig.engine import Model
 from rig.run import Run
+from rig.simulate import Bound
 
-RIG = "stern-bearing"
+NAME = RIG = "stern-bearing"
+DEFAULT_DURATION = 300.0
 #: The switch model's band and relaxation time, in units of the step h (see :func:`stick_band`).
 BAND_STEPS = 2.0      # eta = BAND_STEPS * (acceleration estimate) * h / 2
 RELAX_STEPS = 5.0     # tau = RELAX_STEPS * h: stable for RK4 (h / tau = 0.2)
 SOLVER = "explicit RK44, fixed step"
 
 
-#: Where a run has left physics (m): the slider moves centimetres to metres.
-BOUND_M = 100.0
-
-
 # --- parameters ---------------------------------------------------------------------------------
 
-def controls(h: float = 1e-3, sample_period: float = 5e-3) -> list[Parameter]:
-    """The rig's numerical controls: the RK4 step and the sensor period (s)."""
+def controls(h: float = 1e-3, sample_rate: float = 200.0) -> list[Parameter]:
+    """The rig's numerical controls: the RK4 step (s) and the sample rate (Hz)."""
     return [Parameter("h", h, "s", "chosen: RK4 step; error against the event-driven reference in "
                       "docs/findings_stern_bearing.md", low=1e-5, high=5e-3,
                       description="integration step of the rig"),
-            Parameter("sample_period", sample_period, "s", f"chosen: {1.25 / sample_period:.0f} samples "
-                      "per period of the 0.8 Hz limit cycle", low=1e-5, high=1.0,
-                      description="sensor period; a whole multiple of h")]
+            Parameter("sample_rate", sample_rate, "Hz", f"chosen: {1.25 * sample_rate:.0f} samples "
+                      "per period of the 0.8 Hz limit cycle", low=1.0, high=1e5,
+                      description="sensor sample rate; 1/sample_rate a whole multiple of h (alias sample_period, s)")]
 
 
 def parameters(physics: ParameterSet | None = None, *extra: Parameter, h: float = 1e-3,
-               sample_period: float = 5e-3) -> ParameterSet:
+               sample_rate: float = 200.0) -> ParameterSet:
     """A parameter set the rig runs on: ``physics`` (default: the amplitude-study set of
     :func:`models.stern_bearing.amplitude_parameters`), then ``extra`` parameters (a study's own),
-    then the controls h and sample_period (s)."""
+    then the controls h (s) and sample_rate (Hz)."""
     ps = sb.amplitude_parameters() if physics is None else physics
     return ParameterSet(ps.name, [ps.parameter(k) for k in ps] + list(extra)
-                        + controls(h, sample_period), ps.note)
+                        + controls(h, sample_rate), ps.note)
 
 
 def default_options() -> Options:
     """The rig's categorical choices: none (one solver, one friction model)."""
     return Options(RIG)
+
+
+options = default_options
 
 
 def stick_band(params: ParameterSet) -> tuple[float, float]:
@@ -91,46 +94,41 @@ def _check(params) -> None:
         raise ParameterError(f"params must be a ParameterSet (rig.stern_bearing.parameters()), "
                              f"got {type(params).__name__}")
     sb.check_physical(**sb.params_args(params, sb.check_physical))
-    h, period = params["h"], params["sample_period"]
-    ratio = period / h
-    if period < h or abs(ratio - round(ratio)) > 1e-9 * ratio:
-        raise ParameterError(f"parameter 'sample_period' = {period:g} s must be a whole multiple "
-                             f"of the step h = {h:g} s (the sensor grid is exact only then)")
 
 
 # --- building ------------------------------------------------------------------------------------
 
-@dataclass
-class Model:
-    """An assembled Exudyn system of the rig, ready to solve.
-
-    Attributes
-    ----------
-    sc, mbs : exudyn SystemContainer and MainSystem
-    sensors : dict of str to int
-        ``pos`` (x, y), ``vel`` (x', y'), ``normal`` (contact force) sensor numbers.
-    stick_band_m_s, relax_time_s : float
-        The switch model's band half-width (m/s) and relaxation time (s).
-    node : int
-        The slider's node (x, y).
-    """
-
-    sc: object
-    mbs: object
-    sensors: dict
-    stick_band_m_s: float
-    relax_time_s: float
-    node: int
+def start_state(params: ParameterSet, release=(0.01, 0.0), start=None) -> tuple:
+    """``(x, y, x', y')`` (m, m/s) at t = 0: at rest at the equilibrium plus ``release`` (dx, dy
+    in m), or the absolute state ``start``; and the equilibrium ``(x_e, y_e)`` (m)."""
+    eq = sb.equilibrium(**sb.params_args(params, sb.equilibrium))
+    xe, ye = float(eq.x), float(eq.y)
+    if start is not None:
+        z0 = tuple(float(v) for v in check_value("start", start, unit="m, m/s"))
+        if len(z0) != 4:
+            raise ParameterError(f"start must be (x, y, vx, vy), 4 numbers, got {start!r}")
+        return z0, (xe, ye)
+    dx, dy = _pair("release", release)
+    return (xe + dx, ye + dy, 0.0, 0.0), (xe, ye)
 
 
-def build(params: ParameterSet, options: Options | None, state0) -> Model:
-    """The Exudyn system for ``params`` (physics, h) from ``state0 = (x, y, x', y')`` (m, m/s)."""
+def prepare(params: ParameterSet, options: Options, duration: float, release=(0.01, 0.0), start=None) -> tuple:
+    """The rig's own checks: a complete, physical set and a start it can take."""
+    _check(params)
+    start_state(params, release, start)
+    return params, []
+
+
+def build(params: ParameterSet, options: Options | None = None, release=(0.01, 0.0), start=None) -> Model:
+    """The Exudyn system for ``params`` (physics, h), started from the equilibrium plus
+    ``release`` (dx, dy in m) or from ``start = (x, y, x', y')`` (m, m/s)."""
     import exudyn as exu
     import exudyn.itemInterface as ei
 
     from rig.engine import ESYM, install_symbolic, install_symbolic_generic_ode2_force, new_system
 
     _check(params)
+    state0, (xe, ye) = start_state(params, release, start)
     p = sb.params_args(params, sb.check_physical)
     st = sb.stiffness(p["k"], p["k1"], p["theta_deg"])
     th = np.deg2rad(p["theta_deg"])
@@ -187,20 +185,24 @@ def build(params: ParameterSet, options: Options | None, state0) -> Model:
                "normal": mbs.AddSensor(ei.SensorObject(objectNumber=cr, storeInternal=True,
                                                        outputVariableType=out.Force))}
     mbs.Assemble()
-    return Model(sc, mbs, sensors, eta, tau, node)
+    context = {"equilibrium_m": [xe, ye], "start": list(state0), "stick_band_m_s": eta, "relax_time_s": tau,
+               "solver": SOLVER}
+    return Model(sc, mbs, params, options or default_options(), sensors, {"slider": node},
+                 dict(stick_band_m_s=eta, relax_time_s=tau, stiffness=st), context)
 
 
-# --- simulating ----------------------------------------------------------------------------------
+# --- the rig contract (rig.simulate) ---------------------------------------------------------------
 
-def simulate(params: ParameterSet, options: Options | None = None, duration: float = 300.0, *,
-             release=(0.01, 0.0), start=None, stream=None) -> Run:
-    """Run the rig from the equilibrium plus ``release`` (dx, dy in m), or from ``start``.
+def simulate(params: ParameterSet, options: Options | None = None, duration: float = DEFAULT_DURATION, *,
+             release=(0.01, 0.0), start=None, stream=None, progress=None) -> Run:
+    """Run the rig from the equilibrium plus ``release`` (dx, dy in m), or from ``start``
+    (:func:`rig.simulate.simulate`).
 
     Parameters
     ----------
     params : ParameterSet
         m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu (SI units, theta in degrees) and the
-        controls h, sample_period (s): see :func:`parameters`.
+        controls h (s), sample_rate (Hz): see :func:`parameters`.
     options : Options, optional
         The rig's options (:func:`default_options`; it has none).
     duration : float
@@ -211,6 +213,8 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
         Absolute initial state instead (m, m/s).
     stream : callable, optional
         A viewer's live hook (:class:`rig.viewer.LiveStream`): the sensors as they are written.
+    progress : callable(fraction), optional
+        Called as the solve advances.
 
     Returns
     -------
@@ -224,59 +228,67 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
         Bad parameters or duration, or a step h too coarse for the springs
         (:func:`rig.engine.choose_step`).
     rig.engine.RunDiverged
-        If the state turns non-finite or leaves |x|, |y| <= :data:`BOUND_M` (says when).
+        If the state turns non-finite or leaves its range (:func:`bounds`; says when).
     """
-    import exudyn as exu
-
-    from rig.engine import choose_step, samples, solve_explicit
-    from rig.study import check_duration
-
     if options is not None and not isinstance(options, Options):
         raise ParameterError(f"options must be an Options (or None), got {options!r}; "
                              "give the duration as duration=")
     _check(params)
-    check_duration(duration, minimum=params["sample_period"], why="one sensor period, sample_period")
-    options = default_options() if options is None else options
+    return skeleton.simulate(sys.modules[__name__], params, options, duration, progress=progress, stream=stream,
+                             release=release, start=start)
+
+
+#: What each rate of :func:`stiff_rates` belongs to, for the step check's message.
+PARTS = {"k": "springs and rubber contact (the oblique spring k dominates)",
+         "k1": "springs and rubber contact (the horizontal spring k1 dominates)",
+         "k2": "springs and rubber contact (the rubber k2, k_nl dominates)",
+         "c1": "dampers (c1 + c2 on m)"}
+
+
+def stiff_rates(params: ParameterSet, options: Options, **_) -> dict[str, float]:
+    """The springs' and the rubber's natural frequency (rad/s), named by the one that dominates,
+    and the dampers' rate (c1 + c2) / m (1/s)."""
     eq = sb.equilibrium(**sb.params_args(params, sb.equilibrium))
-    xe, ye = float(eq.x), float(eq.y)
-    if start is not None:
-        z0 = tuple(check_value("start", start, unit="m, m/s"))
-        if len(z0) != 4:
-            raise ParameterError(f"start must be (x, y, vx, vy), 4 numbers, got {start!r}")
-    else:
-        dx, dy = _pair("release", release)
-        z0 = (xe + dx, ye + dy, 0.0, 0.0)
-    h, period = params["h"], params["sample_period"]
     st = sb.stiffness(params["k"], params["k1"], params["theta_deg"])
     springs = {"k": float(st.k11 - params["k1"] + st.ks), "k1": params["k1"], "k2": float(eq.k_n)}
-    stiffest = max(springs, key=springs.get)      # the message names the spring that dominates
-    rates = {stiffest: float(np.sqrt(sum(springs.values()) / params["m"])),
-             "c1": (params["c1"] + params["c2"]) / params["m"]}
-    choose_step(rates, h, period, False, {"k": "springs and rubber contact (the oblique spring k dominates)",
-                                          "k1": "springs and rubber contact (the horizontal spring k1 dominates)",
-                                          "k2": "springs and rubber contact (the rubber k2, k_nl dominates)",
-                                          "c1": "dampers (c1 + c2 on m)"}, h_min=params.parameter("h").low)
-    model = build(params, options, z0)
+    stiffest = max(springs, key=springs.get)
+    return {stiffest: float(np.sqrt(sum(springs.values()) / params["m"])),
+            "c1": (params["c1"] + params["c2"]) / params["m"]}
 
-    def check(t):
-        x, y = model.mbs.GetNodeOutput(model.node, exu.OutputVariableType.Coordinates)
-        if max(abs(x), abs(y)) > BOUND_M:
-            return (f"the slider left its range (x = {x:.4g} m, y = {y:.4g} m, bound {BOUND_M:g} m); "
-                    f"try a smaller step h (now {h:g} s)")
-        return None
-    stats = solve_explicit(model.mbs, float(duration), h, period, check=check,
-                           on_chunk=stream(model.mbs, model.sensors) if stream else None)
-    t, pos = samples(model.mbs, model.sensors["pos"], period, float(duration), h)
-    vel, nf = (samples(model.mbs, model.sensors[k], period, float(duration), h)[1] for k in ("vel", "normal"))
+
+def bounds(model: Model, duration: float) -> list[Bound]:
+    """The slider within 100 times its largest static excursion, (1 + mu) F over the softer of
+    k1 and k2 (the friction and the preload on the springs that hold it), plus twice the
+    belt's travel over the run (a slider stuck to the belt moves with it)."""
+    import exudyn as exu
+
+    p, mbs, node = model.params, model.mbs, model.nodes["slider"]
+    scale = (1.0 + p["mu"]) * p["F"] / min(p["k1"], p["k2"])
+    limit = 100.0 * scale + 2.0 * p["v_b"] * duration
+
+    def coordinate(i):
+        return lambda: mbs.GetNodeOutput(node, exu.OutputVariableType.Coordinates)[i]
+
+    depends = ("m", "k", "k1", "k2", "k_nl", "theta_deg", "c1", "c2", "mu", "F", "v_b")
+    why = "100 x (1 + mu) F / min(k1, k2) plus twice the belt's travel"
+    return [Bound("slider x", "m", limit, coordinate(0), depends, why),
+            Bound("slider y", "m", limit, coordinate(1), depends, why)]
+
+
+def signals(model: Model, t, data: dict) -> dict:
+    """x, y (m), their rates (m/s), the contact's normal force (N), the switch model's friction
+    force (N) and its stick flag, from the sampled sensors."""
+    params, st = model.params, model.handles["stiffness"]
+    pos, vel, nf = data["pos"], data["vel"], data["normal"]
     x, y, vx, vy = pos[:, 0], pos[:, 1], vel[:, 0], vel[:, 1]
     p = sb.params_args(params, sb.switch_friction)
-    fr, stick = sb.switch_friction(x, y, vx, k11=st.k11, kc=st.kc, **p, eta=model.stick_band_m_s,
-                                   tau=model.relax_time_s)
-    signals = {"x_m": x, "y_m": y, "vx_m_s": vx, "vy_m_s": vy, "normal_force_N": np.abs(nf[:, 0]),
-               "friction_force_N": fr, "stick": stick}
-    context = {"equilibrium_m": [xe, ye], "start": [float(v) for v in z0],
-               "stick_band_m_s": model.stick_band_m_s, "relax_time_s": model.relax_time_s,
-               "solver": SOLVER}
-    title = (f"stern bearing: mu = {params['mu']:g}, F = {params['F']:g} N, k_nl = {params['k_nl']:g} "
-             f"N/m^3, v_b = {params['v_b']:g} m/s")
-    return Run(RIG, t, signals, params, options, stats, title, context=context)
+    fr, stick = sb.switch_friction(x, y, vx, k11=st.k11, kc=st.kc, **p, eta=model.handles["stick_band_m_s"],
+                                   tau=model.handles["relax_time_s"])
+    return {"x_m": x, "y_m": y, "vx_m_s": vx, "vy_m_s": vy, "normal_force_N": np.abs(nf[:, 0]),
+            "friction_force_N": fr, "stick": stick}
+
+
+def title(model: Model, duration: float) -> str:
+    """One line: mu, F, k_nl, v_b."""
+    p = model.params
+    return f"stern bearing: mu = {p['mu']:g}, F = {p['F']:g} N, k_nl = {p['k_nl']:g} N/m^3, v_b = {p['v_b']:g} m/s"

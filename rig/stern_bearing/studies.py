@@ -88,12 +88,12 @@ def linear_vs_numerical_parameters() -> ParameterSet:
     fig12 = {"k_nl": (10.0, "paper, Fig. 12"), "F": (35.0, "paper, Fig. 12 red dot"),
              "mu": (0.87, "paper, Fig. 12 red dot")}
     return parameters(sb.with_values(base, "SternBearing2023_Fig12", fig12, base.note), _release(),
-                      sample_period=0.01)
+                      sample_rate=100.0)
 
 
 def amplitude_parameters() -> ParameterSet:
     """The amplitude-study set, the release dx0 and the controls (sweep runs sampled at 10 ms)."""
-    return parameters(sb.amplitude_parameters(), _release(), sample_period=0.01)
+    return parameters(sb.amplitude_parameters(), _release(), sample_rate=100.0)
 
 
 def _released(p: ParameterSet, duration: float, stream=None) -> Run:
@@ -368,7 +368,7 @@ def linear_vs_numerical(req: RunRequest) -> StudyResult:
                                                rounds=1 if req.quick else 4)
         req.progress(0.9, "red dot run")
         h = p["h"]
-        dot_p = p.updated(sample_period=h * max(1, round(RED_DOT_SAMPLE_PERIOD / h)),
+        dot_p = p.updated(sample_rate=1.0 / (h * max(1, round(RED_DOT_SAMPLE_PERIOD / h))),
                           source="study: finer sensor period for the red dot's figure")
         dot = _released(dot_p, t_end if req.quick else max(t_end, 300.0))
     dot.context["steady_from_s"] = 0.8 * dot.time_s[-1]

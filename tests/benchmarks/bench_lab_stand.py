@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from models.lab_stand import solve_reference  # noqa: E402
 from models.numerics import SCALAR  # noqa: E402
-from rig.engine import solve_explicit  # noqa: E402
+from rig.engine import solve, solve_settings  # noqa: E402
 from rig.lab_stand import rig as rl  # noqa: E402
 from rig.lab_stand.cases import CASES  # noqa: E402
 from rig.lab_stand.measures import measure  # noqa: E402
@@ -46,12 +46,13 @@ def _solve_with(p, options, duration, replace=None):
     model = rl.build(p, options)
     if replace is not None:
         replace(model)
-    return solve_explicit(model.mbs, duration, p["h"], 1.0 / p["sensor_rate"]).wall_s
+    period = 1.0 / p["sample_rate"]
+    return solve(model.mbs, solve_settings("RK44", duration, p["h"], period), "RK44", sample_period=period).wall_s
 
 
 def _python_interaction(model):
-    f = rl.interaction_force(model.params, model.programs, model.full, xp=SCALAR)
-    model.mbs.SetObjectParameter(model.interaction[0][0], "forceUserFunction",
+    f = rl.interaction_force(model.params, model.handles["programs"], model.handles["full"], xp=SCALAR)
+    model.mbs.SetObjectParameter(model.handles["interaction"][0][0], "forceUserFunction",
                                  lambda mbs, t, itemNumber, q, q_t: f(t, q, q_t))
 
 
@@ -59,7 +60,7 @@ def _constant_interaction(model):
     """Only the weight balance: no friction, imbalance or motors (the cost of everything else)."""
     from rig.engine import install_symbolic_generic_ode2_force
     weight = (model.params["m"] + model.params["m_s"]) * model.params["g"]
-    obj, order = model.interaction[0]
+    obj, order = model.handles["interaction"][0]
     n = len(order) + 2
     install_symbolic_generic_ode2_force(model.mbs, obj,
                                         lambda t, q, q_t: [0.0 * t, weight + 0.0 * t] + [0.0 * t] * (n - 2), n)

@@ -45,7 +45,7 @@ def main():
 
     from rig.stern_bearing import rig as rig_sb
     from rig.stern_bearing import studies
-    p = rig_sb.parameters(sample_period=0.01)  # mu = 0.43, F = 15 N, k_nl = 5, v_b = 0.15 m/s
+    p = rig_sb.parameters(sample_rate=100.0)  # mu = 0.43, F = 15 N, k_nl = 5, v_b = 0.15 m/s
     best, med = best_of(3, lambda: rig_sb.simulate(p, duration=300.0))
     print(f"Exudyn rig, 300 s stick-slip at h = 1e-3 (300k RK4 steps): best {best:.2f} s, median {med:.2f} s")
     eq = sb.equilibrium(**sb.params_args(p, sb.equilibrium))
