@@ -44,7 +44,8 @@ def build(p, options):
     sc, mbs = new_system()
     node = mbs.AddNode(Node1D(referenceCoordinates=[0.0]))
     mbs.AddObject(ObjectMass1D(nodeNumber=node, mass=p["m"]))
-    ends = [mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n, coordinate=0)) for n in (mbs.AddNode(NodePointGround()), node)]
+    ground = mbs.AddNode(NodePointGround())
+    ends = [mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n, coordinate=0)) for n in (ground, node)]
     k, c, f, v_b, v_eps = p["k"], p["c"], p["mu"] * p["m"] * p["g"], p["v_b"], p["v_eps"]
     law = lambda mbs_, t, i, x, v, k_, c_, o_: k * x + c * v + f * ESYM.tanh((v - v_b) / v_eps)  # noqa: E731
     install_symbolic(mbs, mbs.AddObject(CoordinateSpringDamper(markerNumbers=ends)), law, "springForceUserFunction")
