@@ -308,13 +308,16 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
         raise
 
 
-def _jsonable(x):
+def jsonable(x):
+    """A JSON-ready copy of ``x``: mappings (keys as str), lists, tuples and numpy arrays and
+    scalars as plain Python; a float that is not finite becomes None (JSON null). The one
+    conversion of the project: ``summary.json``, sweep stores and their keys use it."""
     if isinstance(x, Mapping):
-        return {str(k): _jsonable(v) for k, v in x.items()}
+        return {str(k): jsonable(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
+        return [jsonable(v) for v in x]
     if isinstance(x, np.ndarray):
-        return _jsonable(x.tolist())
+        return jsonable(x.tolist())
     if isinstance(x, (np.floating, float)):
         v = float(x)
         return v if math.isfinite(v) else None
@@ -327,7 +330,7 @@ def _jsonable(x):
 
 def write_json(path: str | os.PathLike, data: Mapping) -> None:
     """Write ``data`` as indented JSON (numpy scalars/arrays converted, NaN -> null)."""
-    atomic_write_bytes(path, (json.dumps(_jsonable(data), indent=2) + "\n").encode())
+    atomic_write_bytes(path, (json.dumps(jsonable(data), indent=2) + "\n").encode())
 
 
 def write_signals_parquet(path: str | os.PathLike, time_s: np.ndarray,

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import atexit
 import itertools
-import json
 import math
 import os
 import re
@@ -34,10 +33,9 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from models.parameters import ParameterError
-from rig.sweep_store import Store, StoreBusy, StoreMismatch, read_store
+from rig.output import jsonable
+from rig.sweep_store import Store, StoreBusy, StoreMismatch, point_key, read_store
 
 #: The old name of :class:`rig.sweep_store.StoreMismatch` (a store of another sweep).
 CheckpointMismatch = StoreMismatch
@@ -48,22 +46,6 @@ __all__ = ["CheckpointMismatch", "StoreBusy", "StoreMismatch", "SweepProgress", 
 
 
 # --- points -----------------------------------------------------------------------------------
-
-def _plain(x):
-    """JSON-ready copy of ``x`` (numpy scalars and arrays to Python floats, ints, lists)."""
-    if isinstance(x, Mapping):
-        return {str(k): _plain(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple, np.ndarray)):
-        return [_plain(v) for v in x]
-    if isinstance(x, (bool, np.bool_)):
-        return bool(x)
-    if isinstance(x, (int, np.integer)):
-        return int(x)
-    if isinstance(x, (float, np.floating)):
-        v = float(x)
-        return v if math.isfinite(v) else None
-    return x
-
 
 def grid(**axes: Iterable) -> list[dict]:
     """All combinations of the axis values, the first axis varying slowest.
@@ -79,13 +61,8 @@ def grid(**axes: Iterable) -> list[dict]:
         One point per combination, values as plain Python numbers.
     """
     names = list(axes)
-    values = [[_plain(v) for v in axes[n]] for n in names]
+    values = [[jsonable(v) for v in axes[n]] for n in names]
     return [dict(zip(names, combo)) for combo in itertools.product(*values)]
-
-
-def point_key(point: Mapping) -> str:
-    """The identity of a point in a store: canonical JSON (sorted keys, exact floats)."""
-    return json.dumps(_plain(point), sort_keys=True, allow_nan=False)
 
 
 # --- progress ---------------------------------------------------------------------------------
@@ -249,7 +226,7 @@ def _evaluate(func, index, point):
         result = func(dict(point))
         if not isinstance(result, Mapping):
             raise TypeError(f"sweep function must return a dict, got {type(result).__name__}")
-        return index, _plain(result), None, time.perf_counter() - t0
+        return index, jsonable(result), None, time.perf_counter() - t0
     except KeyboardInterrupt:
         return index, None, _INTERRUPT, time.perf_counter() - t0
     except Exception as e:  # recorded as a failed point, retried next run: the sweep goes on
@@ -311,9 +288,9 @@ def run_sweep(func: Callable[[dict], Mapping], points: Sequence[Mapping],
     scheduler = scheduler or _SCHEDULER["address"]
     if progress == "stderr":
         progress = StderrProgress()
-    points = [_plain(dict(p)) for p in points]
+    points = [jsonable(dict(p)) for p in points]
     keys = [point_key(p) for p in points]
-    context = None if context is None else _plain(context)
+    context = None if context is None else jsonable(context)
     book = Store(store, context)
     try:
         return _run(func, points, keys, book, workers, progress, scheduler)

@@ -24,6 +24,7 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from models.parameters import ParameterError
+from rig.output import jsonable
 
 FORMAT = "friction-rig sweep store 1"
 PACK_AT = 64  # parts: more than this many are packed into one file when a run starts or ends
@@ -35,6 +36,11 @@ class StoreMismatch(ParameterError):
 
 class StoreBusy(ParameterError):
     """Another sweep holds the store's lock."""
+
+
+def point_key(point: Mapping) -> str:
+    """The identity of a point in a store: canonical JSON (sorted keys, exact floats)."""
+    return json.dumps(jsonable(point), sort_keys=True, allow_nan=False)
 
 
 def point_hash(key: str) -> str:

@@ -401,7 +401,7 @@ def test_spectral_peaks_read_the_magnitude_plot():
     assert np.allclose(levels, [db(1.0), db(0.3), db(0.1)], atol=0.4)
 
 
-def test_paper_spectra_and_summary_dict():
+def test_paper_spectra_and_stick_and_amplitude_figures():
     t = grid(6.0)
     y = np.sin(2 * np.pi * 4.0 * t)
     spectra = an.paper_spectra(t, y)
@@ -409,14 +409,10 @@ def test_paper_spectra_and_summary_dict():
     assert spectra.high.freqs_hz[-1] == 1000.0 and spectra.low.freqs_hz[-1] == 50.0
     assert spectra.spectrum.freqs_hz[-1] == 1000.0
     sticks = an.stick_phases(t, np.sin(2 * np.pi * 1.0 * t), 0.1)
-    summary = an.summary_dict(sticks)
-    assert summary["n_sticks"] == len(summary["durations_s"]) == sticks.n_sticks == 13
-    assert isinstance(summary["stick_fraction"], float) and "intervals" in summary
-    big = an.summary_dict(an.amplitude_range(t, y), max_array=4)
-    assert "cycle_amplitudes" not in big and big["n_cycles"] == 23
-    assert big["mean_cycle_peak_to_peak"] == pytest.approx(2.0, rel=1e-3)
-    with pytest.raises(ValueError, match="result"):
-        an.summary_dict({"a": 1})
+    assert sticks.n_sticks == len(sticks.durations_s) == len(sticks.intervals) == 13
+    assert isinstance(sticks.stick_fraction, float)
+    amp = an.amplitude_range(t, y)
+    assert amp.n_cycles == 23 and amp.mean_cycle_peak_to_peak == pytest.approx(2.0, rel=1e-3)
 
 
 def test_line_against_neighbours_in_a_harmonic_comb_and_in_noise():

@@ -28,6 +28,7 @@ from importlib import metadata
 from pathlib import Path
 
 from models.parameters import ParameterError
+from rig.output import jsonable
 from rig.study import RunRequest
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -140,7 +141,7 @@ def run_study(study: Study, quick: bool, out: Path, fingerprint: str, progress=N
     if quick:
         setup = experiments.prepare(experiments.get(study.experiment), dict(study.settings), None, duration)
         req = RunRequest(setup.params, setup.options, setup.duration, True, progress or _silent)
-        return json.loads(json.dumps(setup.experiment.run(req).summary(), default=_plain))
+        return jsonable(setup.experiment.run(req).summary())   # as its summary.json would hold it
     parent = out / run_key(study, quick, fingerprint)
     done = run_folder(study, out, fingerprint) / "summary.json"
     if done.is_file():
@@ -171,11 +172,6 @@ def copy_figures(page: Page, out: Path, root: Path) -> list[str]:
 
 def _silent(fraction, message=""):
     pass
-
-
-def _plain(x):
-    """numpy scalars and arrays as JSON (as a run's ``summary.json`` holds them)."""
-    return x.tolist() if hasattr(x, "tolist") else float(x)
 
 
 def span(values, fmt: str = ".3g", sep: str = "–") -> str:

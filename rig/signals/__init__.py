@@ -18,7 +18,6 @@ from rig.signals._checks import (
     UNIFORM_RTOL,
     decimate_for_plot,
     sampling_rate,
-    summary_dict,
     time_slice,
     validate_signal,
 )
@@ -55,5 +54,5 @@ __all__ = [
     'line_amplitude', 'band_pass', 'StickStats', 'stick_phases', 'stick_slip_end', 'settling_time',
     'longest_run', 'AmplitudeStats', 'envelope_slope', 'amplitude_range', 'poincare_section',
     'distinct_count', 'repeat_lag', 'map_multiplier', 'UNIFORM_RTOL', 'validate_signal', 'sampling_rate', 'time_slice',
-    'decimate_for_plot', 'summary_dict',
+    'decimate_for_plot',
 ]

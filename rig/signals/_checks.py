@@ -151,25 +151,3 @@ def decimate_for_plot(t, y, max_points: int = 4000, envelope: str = "minmax"):
     idx = np.sort(np.concatenate(picks))
     return t[idx], y[idx]
 
-
-def summary_dict(result, max_array: int = 32) -> dict:
-    """The fields and properties of an analysis result as plain numbers for ``summary.json``.
-
-    Scalars are kept; arrays with at most ``max_array`` elements become lists; longer arrays
-    are left out (they belong in the signal files).
-    """
-    import dataclasses
-
-    if not dataclasses.is_dataclass(result):
-        raise ValueError(f"result must be an analysis dataclass, got {type(result).__name__}")
-    names = [f.name for f in dataclasses.fields(result)]
-    names += [k for k, v in vars(type(result)).items() if isinstance(v, property)]
-    out = {}
-    for name in names:
-        value = getattr(result, name)
-        if isinstance(value, np.ndarray):
-            if value.size <= max_array:
-                out[name] = value.tolist()
-        elif isinstance(value, (int, float, str, bool, np.integer, np.floating, np.bool_)):
-            out[name] = value.item() if isinstance(value, np.generic) else value
-    return out
