@@ -19,8 +19,6 @@ others.
 """
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 import sys
 import time
@@ -31,10 +29,11 @@ from pathlib import Path
 from models.parameters import ParameterError, parse_assignments
 from rig import experiments
 from rig.sweep import SweepResult, check_scheduler, run_sweep
+from rig.sweep_store import store_path
 
 MAX_POINTS = 1000            # points a sweep may have without --yes
 HARD_MAX_POINTS = 1_000_000  # never: a typo in a step, not a study
-STORE_VERSION = 1            # bump when the meaning of a stored point changes
+STORE_VERSION = 1            # of a stored point (experiment_point): part of the store's key (rig.sweep_store)
 _SKIP = {"parameters", "options", "notes", "title", "parameter_set", "rig", "experiment"}
 
 
@@ -216,12 +215,11 @@ def plan(args) -> dict:
         except ParameterError as e:
             raise ParameterError(f"point {p}: {e}") from None
     spec = {"experiment": exp.name, "settings": settings, "params_file": args.params, "duration": args.duration}
-    context = {"v": STORE_VERSION, "experiment": exp.name, "duration": args.duration,
-               "params": base.params.as_dict(), "options": base.options.as_dict()}
-    digest = hashlib.sha1(json.dumps(context, sort_keys=True).encode()).hexdigest()[:12]
+    context = {"experiment": exp.name, "duration": args.duration, "params": base.params.as_dict(),
+               "options": base.options.as_dict()}
     parent = Path(args.out) / f"sweep-{exp.name}"
     return {"exp": exp, "axes": axes, "points": points, "params": params, "spec": spec, "context": context,
-            "store": parent / ".store" / digest, "parent": parent}
+            "store": store_path(parent / ".store", exp.name, context, STORE_VERSION), "parent": parent}
 
 
 def main(args) -> int:

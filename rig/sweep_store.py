@@ -12,6 +12,13 @@ text: results keep their nesting and exact floats), ``error`` (null for a succes
 ``wall_s``. Each part is written under a temporary name and renamed, so a kill -9 at any
 moment leaves finished points whole and nothing half-written; a retried point replaces its
 part. The lock is an ``flock``: the kernel drops it when its process dies, however it dies.
+
+Where a store lives is named by :func:`store_path` alone: a name, the context that defines
+the sweep (fixed parameters, options, duration, ...) and a version. Every study, the
+calibration and ``rig sweep`` get their stores from it (studies through :func:`study_store`).
+The version rule: each module that defines what a stored result means (its sweep function)
+has one ``STORE_VERSION``, bumped when that meaning changes; the version is part of the key,
+so a bump starts a new store and the old one is never read.
 """
 from __future__ import annotations
 
@@ -19,8 +26,10 @@ import fcntl
 import hashlib
 import json
 import os
+import shutil
 import tempfile
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager, suppress
 from pathlib import Path
 
 from models.parameters import ParameterError
@@ -46,6 +55,38 @@ def point_key(point: Mapping) -> str:
 def point_hash(key: str) -> str:
     """The name of a point's part: 20 hex digits of the SHA-1 of its key."""
     return hashlib.sha1(key.encode()).hexdigest()[:20]
+
+
+def store_path(folder: str | os.PathLike, name: str, context: Mapping, version: int) -> Path:
+    """Where the store ``name`` of the sweep defined by ``context`` (JSON-like) lives in
+    ``folder``: ``<folder>/<name>-<digest>.sweep``, the digest 12 hex digits of the SHA-1 of
+    the name, the version (the module's ``STORE_VERSION``) and the context. Another context
+    or version: another store."""
+    key = point_key({"store": name, "version": version, "context": context})
+    return Path(folder) / f"{name}-{hashlib.sha1(key.encode()).hexdigest()[:12]}.sweep"
+
+
+@contextmanager
+def study_store(cache: str | os.PathLike | None, name: str, context: Mapping, version: int, *,
+                keep: bool = True) -> Iterator[Path]:
+    """The path of a study's store (:func:`store_path`) in the cache folder ``cache``.
+
+    With no cache (``None``) nothing is kept: the store lives in a temporary folder, removed
+    at the end. ``keep=False`` removes the store (and the cache folder, once empty) when the
+    study has finished; a study stopped by an exception (Ctrl-C, a failed point) keeps it
+    for the next run either way.
+    """
+    if cache is None:
+        with tempfile.TemporaryDirectory(prefix=f"{name}-") as folder:
+            yield store_path(folder, name, context, version)
+        return
+    path = store_path(cache, name, context, version)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    yield path
+    if not keep:
+        shutil.rmtree(path, ignore_errors=True)
+        with suppress(OSError):  # the cache folder goes too once no other store is in it
+            path.parent.rmdir()
 
 
 def _schema():

@@ -55,7 +55,7 @@ def test_kernel_stops_a_point_that_leaves_physics():
 def test_batched_within_its_stated_tolerance_of_the_rig(tmp_path):
     p, fixed = study_setup(fig4_parameters().updated(k1_count=2, t_transient=2.0), duration=6.0,
                            options=study_options().updated(engine="batched"))
-    check = batched.engine_check(p, fixed, tmp_path, workers=1)
+    check = batched.engine_check(p, fixed, tmp_path / "check.sweep", workers=1)
     assert [(r["model"], r["k1"]) for r in check["points"]] == [(m, k) for m in ("simplified", "full")
                                                                for k in (83.0, 88.0)]
     for row in check["points"]:

@@ -17,6 +17,7 @@ from rig.stern_bearing import rig as rig_sb
 from rig.stern_bearing import studies
 from rig.stern_bearing.measures import regime, steady_amplitudes
 from rig.sweep import read_store, run_sweep
+from rig.sweep_store import study_store
 
 #: mu = 0.43, F = 15 N, k_nl = 5 N/m^3, v_b = 0.15 m/s: stick-slip without contact loss
 STICK_SLIP = rig_sb.parameters(sample_period=0.01)
@@ -186,7 +187,7 @@ def test_failed_and_diverged_points_fail_and_are_retried(tmp_path):
     req = studies.RunRequest(SWEEP_BASE, rig_sb.default_options(), cache=tmp_path, **QUIET)
     points = [{"mu": 0.2}, TOO_COARSE]
     with pytest.raises(studies.SweepFailed, match="1 of 2 points failed.*too coarse"), \
-            studies.study_store(req, "test", {"n": 1}) as path:
+            study_store(req.cache, "test", {"n": 1}, studies.STORE_VERSION, keep=False) as path:
         studies._sweep(points, SWEEP_BASE, 20.0, path, req, "test sweep")
     records = read_store(path)
     assert sorted(r["error"] is None for r in records.values()) == [False, True]

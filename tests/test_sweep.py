@@ -11,9 +11,11 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from rig.sweep import LOOPBACK_HTTP, StoreBusy, StoreMismatch, SweepProgress, grid, read_store, run_sweep
+from rig.sweep_store import store_path, study_store
 
 HERE, TOP = str(Path(__file__).parent), str(Path(__file__).parents[1])
 
@@ -56,7 +58,6 @@ def kills_its_worker_once(point):
 
 
 def test_grid_order_and_plain_values():
-    import numpy as np
     pts = grid(model=[0, 1], k1=np.linspace(83.0, 84.0, 3))
     assert len(pts) == 6
     assert pts[0] == {"model": 0, "k1": 83.0} and pts[-1] == {"model": 1, "k1": 84.0}
@@ -162,6 +163,36 @@ def test_store_of_another_context_or_a_file_is_refused(tmp_path):
     with pytest.raises(StoreMismatch, match="is a file"):
         run_sweep(plain_square, grid(a=[1]), old, workers=1, progress=None)
     assert old.read_text() == "{}\n"
+
+
+def test_a_store_is_named_by_its_name_context_and_version(tmp_path):
+    ctx = {"k1": 85.0, "duration_s": 40.0, "options": {"model": "full"}}
+    one = store_path(tmp_path, "fig4", ctx, 1)
+    assert one.parent == tmp_path and one.name.startswith("fig4-") and one.suffix == ".sweep"
+    # the same context (numpy or not, keys in any order) names the same store; any change another
+    assert store_path(tmp_path, "fig4", {"options": {"model": "full"}, "duration_s": 40.0, "k1": np.float64(85)},
+                      1) == one
+    others = [store_path(tmp_path, "fig4", ctx, 2), store_path(tmp_path, "fig4", {**ctx, "k1": 85.001}, 1),
+              store_path(tmp_path, "fig4b", ctx, 1)]
+    assert len({one, *others}) == 4
+    # a study resumes from its store in the cache; keep=False removes it (and the emptied cache) when done
+    cache = tmp_path / "cache"
+    with study_store(cache, "s", ctx, 1) as path:
+        first = run_sweep(plain_square, grid(a=[1, 2]), path, workers=1, progress=None, context=ctx)
+    with study_store(cache, "s", ctx, 1, keep=False) as again_path:
+        again = run_sweep(plain_square, grid(a=[1, 2, 3]), again_path, workers=1, progress=None, context=ctx)
+    assert again_path == path and again.resumed == 2 and again.computed == 1 and again.results[:2] == first.results
+    assert not cache.exists()
+    # a study stopped by an error keeps its store for the next run, even with keep=False
+    with pytest.raises(RuntimeError), study_store(cache, "s", ctx, 1, keep=False) as path:
+        run_sweep(plain_square, grid(a=[1]), path, workers=1, progress=None, context=ctx)
+        raise RuntimeError("stopped")
+    assert read_store(path)
+    # no cache: a temporary store, gone afterwards
+    with study_store(None, "s", ctx, 1) as tmp_store:
+        run_sweep(plain_square, grid(a=[1]), tmp_store, workers=1, progress=None)
+        assert tmp_store.is_dir()
+    assert not tmp_store.parent.exists()
 
 
 def test_duplicate_points_are_evaluated_once(tmp_path):

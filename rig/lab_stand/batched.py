@@ -17,8 +17,6 @@ frame and its parameters) is refused with a pointer to ``engine = exudyn``.
 """
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 import time
 from functools import partial
@@ -44,7 +42,9 @@ TOLERANCE = {"pointwise_rel": 0.01, "section_range_rel": 0.10}
 #: Options the reduced equations model only at these values.
 MODELLED_OPTIONS = {"noise": "off", "belt": "constant", "frame": "rigid"}
 FRAME_PARAMETERS = ("m_f", "k_fx", "k_fy", "c_fx", "c_fy")
-_VERSION = 1   # bump when the meaning of a chunk's result changes (invalidates checkpoints)
+#: The version of a stored chunk (:func:`chunk_point`) and rig check (:func:`rig_point`), part of
+#: their stores' keys (rig.sweep_store).
+STORE_VERSION = 1
 
 
 def refuse_unmodelled(params, options, defaults) -> None:
@@ -112,17 +112,12 @@ def chunks(p, chunk: int = CHUNK) -> list[dict]:
     return [{"model": m, "k1": k1[j::n]} for j in range(n) for m in MODELS]
 
 
-def checkpoint_path(cache: Path, fixed: dict, kind: str) -> Path:
-    """Where the batched study keeps its chunks (``kind`` = sweep) or its rig checks (check)."""
-    digest = hashlib.sha1(json.dumps({"v": _VERSION, **fixed}, sort_keys=True).encode()).hexdigest()[:10]
-    return Path(cache) / f"fig4-bifurcation.batched-{kind}.{digest}.sweep"
-
-
-def run_study(p, fixed: dict, cache: Path, progress="stderr", workers=None) -> SweepResult:
-    """Both models over the k1 grid on the batched engine, resumable; one row per (model, k1)."""
-    started = time.time()   # chunks evaluated before came from the checkpoint (whatever its form)
-    res = run_sweep(partial(chunk_point, fixed), chunks(p), checkpoint_path(cache, fixed, "sweep"), workers=workers,
-                    progress=progress, context={"v": _VERSION, "engine": "batched", **fixed})
+def run_study(p, fixed: dict, store: Path, progress="stderr", workers=None) -> SweepResult:
+    """Both models over the k1 grid on the batched engine, resumable from the sweep store
+    ``store``; one row per (model, k1)."""
+    started = time.time()   # chunks evaluated before came from the store (whatever its form)
+    res = run_sweep(partial(chunk_point, fixed), chunks(p), store, workers=workers, progress=progress,
+                    context=fixed)
     return spread(res, [bool(r) and r.get("evaluated_unix_s", 0.0) < started for r in res.results])
 
 
@@ -164,16 +159,16 @@ def rig_point(fixed: dict, point: dict) -> dict:
     return {"x_m": run["block_x_m"][run.time_s <= COMPARE_S + 1e-9], **take_sections(run, fixed)}
 
 
-def engine_check(p, fixed: dict, cache: Path, workers=None) -> dict:
-    """Re-run the sampled k1 of both models on the rig and compare with the batched engine.
+def engine_check(p, fixed: dict, store: Path, workers=None) -> dict:
+    """Re-run the sampled k1 of both models on the rig (resumable from the sweep store
+    ``store``) and compare with the batched engine.
 
     Returns per point the pointwise deviation of x1 over the first ``COMPARE_S`` (mm, and
     relative to the rig's x1 range there) and per section the point counts, distinct values
     and ranges of both engines; with :data:`TOLERANCE` and whether every point is within it.
     """
     points = [{"model": m, "k1": k} for m in MODELS for k in check_k1(p)]
-    rig = run_sweep(partial(rig_point, fixed), points, checkpoint_path(cache, fixed, "check"), workers=workers,
-                    progress=None, context={"v": _VERSION, "check": "rig", **fixed})
+    rig = run_sweep(partial(rig_point, fixed), points, store, workers=workers, progress=None, context=fixed)
     rows = []
     for pt, r, err in zip(rig.points, rig.results, rig.errors):
         if err:

@@ -17,11 +17,7 @@ The experiment returns a :class:`rig.study.StudyResult` (tables ``bifurcation`` 
 """
 from __future__ import annotations
 
-import contextlib
-import hashlib
-import json
 import math
-import tempfile
 import time
 from dataclasses import replace
 from functools import partial
@@ -36,6 +32,7 @@ from models.parameters import Parameter, ParameterError, ParameterSet
 from rig.signals import distinct_count, longest_run, map_multiplier, poincare_section, repeat_lag
 from rig.study import Experiment, RunRequest, StudyResult, check_duration
 from rig.sweep import SweepResult, grid, run_sweep
+from rig.sweep_store import study_store
 
 MODELS = ("simplified", "full")                          # the option ``model`` of the stand
 COLORS = {"simplified": (31, 119, 180), "full": (214, 39, 40)}   # the paper's blue and red
@@ -46,7 +43,8 @@ QUICK = {"k1_count": 11, "duration_s": 10.0, "t_transient": 5.0}
 QUICK_SETTINGS = {"k1_count": QUICK["k1_count"], "t_transient": QUICK["t_transient"]}
 SECTIONS = {"poincare": "paper's section: x1 where the block's acceleration crosses 0 from above",
             "slip": "stick-to-slip transitions: x1 where V_rel falls through -v_slip"}
-_VERSION = 2  # bump when the meaning of a point's result changes (invalidates checkpoints)
+#: The version of a stored point (:func:`section_point`), part of its store's key (rig.sweep_store).
+STORE_VERSION = 2
 
 
 def fig4_parameters() -> ParameterSet:
@@ -184,18 +182,10 @@ def study_setup(p: ParameterSet, quick: bool = False, duration: float | None = N
     return p, {**p.as_dict(), "duration_s": float(d), "stand_options": {n: options[n] for n in STAND_OPTIONS}}
 
 
-def checkpoint_path(cache: Path, fixed: dict) -> Path:
-    """Where a study keeps its points: in the cache folder, named by its set-up."""
-    digest = hashlib.sha1(json.dumps({"v": _VERSION, **fixed}, sort_keys=True).encode()).hexdigest()[:10]
-    return Path(cache) / f"fig4-bifurcation.{digest}.sweep"
-
-
-def run_study(p: ParameterSet, fixed: dict, checkpoint: Path, progress="stderr", workers=None) -> SweepResult:
-    """Both models over the k1 grid, resumable from ``checkpoint``."""
+def run_study(p: ParameterSet, fixed: dict, store: Path, progress="stderr", workers=None) -> SweepResult:
+    """Both models over the k1 grid, resumable from the sweep store ``store``."""
     points = grid(model=list(MODELS), k1=k1_values(p))
-    context = {"v": _VERSION, **fixed}
-    return run_sweep(partial(section_point, fixed), points, checkpoint, workers=workers,
-                     progress=progress, context=context)
+    return run_sweep(partial(section_point, fixed), points, store, workers=workers, progress=progress, context=fixed)
 
 
 def regimes(res: SweepResult, model: str, section: str, tol: float) -> dict:
@@ -442,20 +432,20 @@ def run(req: RunRequest) -> StudyResult:
     """The ``fig4-bifurcation`` experiment: both models over the k1 grid, measured."""
     p, fixed = study_setup(req.params, req.quick, req.duration, req.options)
     engine = req.options["engine"]
-    with _checkpoint_folder(req.cache) as cache:
-        if engine == "batched":
-            from rig.lab_stand import batched
-            ck = batched.checkpoint_path(cache, fixed, "sweep")
-        else:
-            ck = checkpoint_path(cache, fixed)
+    version = STORE_VERSION
+    if engine == "batched":
+        from rig.lab_stand import batched
+        version = batched.STORE_VERSION
+    with study_store(req.cache, f"fig4-bifurcation-{engine}", fixed, version) as ck:
         req.progress(0.0, f"fig4: {2 * int(p['k1_count'])} simulations of {fixed['duration_s']:g} s on the "
                           f"{engine} engine (checkpoint {ck.name})")
         t0 = time.perf_counter()
         if engine == "batched":
-            res = batched.run_study(p, fixed, cache, progress=_RequestProgress(req.progress))
+            res = batched.run_study(p, fixed, ck, progress=_RequestProgress(req.progress))
             wall = time.perf_counter() - t0
             req.progress(0.95, "fig4: re-running sampled points on the Exudyn rig (engine check)")
-            check = batched.engine_check(p, fixed, cache)
+            with study_store(req.cache, "fig4-bifurcation-engine-check", fixed, batched.STORE_VERSION) as check_ck:
+                check = batched.engine_check(p, fixed, check_ck)
         else:
             res = run_study(p, fixed, ck, progress=_RequestProgress(req.progress))
             wall = time.perf_counter() - t0
@@ -471,17 +461,6 @@ def run(req: RunRequest) -> StudyResult:
                        figures={"bifurcation": lambda: plot(res, measured)},
                        record=lambda rec: record(res, measured, rec, setup_markdown(measured)),
                        blueprint=blueprint, notes=[kept])
-
-
-@contextlib.contextmanager
-def _checkpoint_folder(cache: Path | None):
-    """``cache`` (created if missing), or a temporary folder removed afterwards."""
-    if cache is not None:
-        Path(cache).mkdir(parents=True, exist_ok=True)
-        yield Path(cache)
-        return
-    with tempfile.TemporaryDirectory(prefix="fig4-") as d:
-        yield Path(d)
 
 
 EXPERIMENT = Experiment(

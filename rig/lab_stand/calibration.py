@@ -23,8 +23,6 @@ evaluation). docs/calibration.md has the shipped sets and the commands that made
 from __future__ import annotations
 
 import functools
-import hashlib
-import json
 import math
 import sys
 import time
@@ -41,6 +39,7 @@ from rig.lab_stand.cases import CASES
 from rig.lab_stand.measures import OBSERVED, SWEEP_WINDOW_S, settle_time
 from rig.output import write_json
 from rig.study import RunRequest, check_duration, split_settings
+from rig.sweep_store import store_path
 
 #: The scalar figures of :func:`rig.lab_stand.measures.measure` (a test holds this list to it).
 MEASURED = ("analysed_from_s", "block_dominant_hz", "observed_dominant_hz", "stick_threshold_m_s", "stick_fraction",
@@ -58,6 +57,8 @@ PLATEAUS = tuple(f"sweep_plateau_{i}_hz" for i in range(1, MAX_PLATEAUS + 1))
 LASER_PLATEAUS = tuple(f"laser_sweep_plateau_{i}_hz" for i in range(1, MAX_PLATEAUS + 1))
 #: Every figure a target may name.
 FIGURES = MEASURED + STATIC + PLATEAUS + LASER + LASER_PLATEAUS
+#: The version of a stored evaluation (:func:`evaluate`), part of its store's key (rig.sweep_store).
+STORE_VERSION = 1
 
 
 def laser_figures(t, y, sweep: bool = False) -> dict:
@@ -228,8 +229,7 @@ def command(args) -> int:
     if (out / "calibration.json").exists():
         raise ParameterError(f"--out {out}: holds a calibration already; name another folder")
     context = {"spec": spec, "targets": targets}
-    key = hashlib.sha1(json.dumps(context, sort_keys=True).encode()).hexdigest()[:12]
-    store = out.parent / ".cache" / f"calibrate-{case.name}-{key}"
+    store = store_path(out.parent / ".cache", f"calibrate-{case.name}", context, STORE_VERSION)
     budget, n_init = job["budget"], job["n_init"]
     log = cal.EvaluationLog(out / "evaluations.csv", free, targets)
     table1 = job["exp"].parameters()   # the case's defaults, with the calibration's options

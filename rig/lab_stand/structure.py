@@ -14,14 +14,10 @@ on all cores through ``rig.sweep`` and keeps its checkpoint in the request's cac
 """
 from __future__ import annotations
 
-import contextlib
-import hashlib
 import json
 import math
-import tempfile
 from dataclasses import replace
 from functools import partial
-from pathlib import Path
 
 import numpy as np
 
@@ -33,12 +29,14 @@ from rig.lab_stand.measures import measure, settle_time
 from rig.run import Run
 from rig.study import Experiment, RunRequest, StudyResult, check_duration
 from rig.sweep import grid, run_sweep
+from rig.sweep_store import study_store
 
 TARGET_ON_DB, TARGET_OFF_DB = 15.0, 3.0   # case 2's pendulum laser at least, case 1's at most (issue 8)
 QUICK_DURATION_S = 1.5          # s per point of the sweep with --quick
 QUICK_MECHANISM_S = 1.0         # s per mechanism with --quick
 QUICK_SWEEP = {"mode_min_hz": 200.0, "mode_max_hz": 250.0, "mode_count": 2.0}   # in this process, no pool
-_VERSION = 1  # bump when the meaning of a point's result changes (invalidates checkpoints)
+#: The version of a stored point (:func:`mode_point`), part of its store's key (rig.sweep_store).
+STORE_VERSION = 1
 
 
 def _case(number: int) -> tuple[ParameterSet, object, dict]:
@@ -124,13 +122,10 @@ def run_sweep_study(req: RunRequest) -> StudyResult:
     check_duration(duration)
     fixed = {**p.as_dict(), "duration_s": duration}
     points = grid(mode_hz=[float(f) for f in modes], exciter=["on", "off"])
-    with _cache(req.cache) as cache:
-        digest = hashlib.sha1(json.dumps({"v": _VERSION, **fixed}, sort_keys=True).encode()).hexdigest()[:10]
-        ck = cache / f"frame-mode-sweep.{digest}.sweep"
+    with study_store(req.cache, "frame-mode-sweep", fixed, STORE_VERSION) as ck:
         req.progress(0.0, f"frame modes: {len(points)} runs of {duration:g} s")
         res = run_sweep(partial(mode_point, fixed), points, ck, workers=1 if req.quick else None,
-                        progress=lambda s: req.progress(0.95 * s.fraction, f"frame modes: {s}"),
-                        context={"v": _VERSION, **fixed})
+                        progress=lambda s: req.progress(0.95 * s.fraction, f"frame modes: {s}"), context=fixed)
     failed = [f"{r['mode_hz']:g} Hz, exciter {r['exciter']}: {r['error']}" for r in res.rows() if r["error"]]
     if failed:
         raise RuntimeError("frame-mode-sweep: points failed: " + "; ".join(failed))
@@ -218,17 +213,6 @@ def _log_over(rec, entity: str, x, series: dict) -> None:
         rec.log(path, rr.SeriesLines(names=[name]), static=True)
         rec.send_columns(path, indexes=[rr.TimeColumn("mode_hz", sequence=np.round(np.asarray(x)).astype(np.int64))],
                          columns=rr.Scalars.columns(scalars=np.asarray(y, float)))
-
-
-@contextlib.contextmanager
-def _cache(cache: Path | None):
-    """``cache`` (created if missing), or a temporary folder removed afterwards."""
-    if cache is not None:
-        Path(cache).mkdir(parents=True, exist_ok=True)
-        yield Path(cache)
-        return
-    with tempfile.TemporaryDirectory(prefix="frame-modes-") as d:
-        yield Path(d)
 
 
 SWEEP = Experiment(

@@ -36,10 +36,13 @@ from rig.stern_bearing.measures import steady_amplitudes
 from rig.stern_bearing.rig import parameters, simulate
 from rig.study import RunRequest, StudyResult
 from rig.sweep import run_sweep
+from rig.sweep_store import study_store
 
 NAME = "shaft-basin"
 TITLE = "Stern bearing Fig. 12: basin of the stick-slip cycle over (mu, F) and release, k_nl = 10"
 WORKERS = 2
+#: The version of a stored point (:func:`basin_point`), part of its store's key (rig.sweep_store).
+STORE_VERSION = 1
 #: Bisection rounds after the grid (each halves the bracket: 0.15 mu_c -> 0.075 mu_c).
 ROUNDS = 1
 #: The grid of each line: mu as fractions of the linear critical mu.
@@ -209,7 +212,6 @@ def onset_types(p: ParameterSet, F_values, k_nl: float) -> dict:
 
 def basin_study(req: RunRequest) -> StudyResult:
     """The basin search (see module docstring): 150 s runs (30 s quick), :data:`ROUNDS` bisection rounds."""
-    from rig.stern_bearing.studies import study_store
     p = req.params
     t_end = req.duration_or(150.0, 30.0)
     cfg = QUICK if req.quick else {"F": FIG12_F, "releases": RELEASES, "map_releases": MAP_RELEASES,
@@ -220,7 +222,7 @@ def basin_study(req: RunRequest) -> StudyResult:
     keys |= {(F0, k0, d) for d in cfg["map_releases"]} | {(F0, k, d) for k, ds in cfg["knl"] for d in ds}
     lines = [Line(F, k, d, _mu_c(p, F, k), []) for F, k, d in sorted(keys)]
     context = {"params": p.as_dict(), "duration": t_end, "rounds": rounds, "fractions": cfg["fractions"]}
-    with study_store(req, NAME, context) as checkpoint:
+    with study_store(req.cache, NAME, context, STORE_VERSION, keep=False) as checkpoint:
         sweep = _Sweeper(req, p, t_end, checkpoint)
         search(lines, cfg["fractions"], rounds, sweep)
         dot = dict(zip(cfg["releases"], sweep([{"F": F0, "k_nl": k0, "dx0": d, "mu": p["mu"]}

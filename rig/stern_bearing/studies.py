@@ -9,17 +9,14 @@
 
 Each takes a :class:`rig.study.RunRequest` and returns a :class:`rig.run.Run` (``shaft-run``)
 or a :class:`rig.study.StudyResult`. Sweeps of rig runs go through :func:`rig.sweep.run_sweep`
-on :data:`WORKERS` Dask workers with a sweep store in ``req.cache``: after Ctrl-C, or a point that
-failed, the same command resumes and computes only what is missing.
+on :data:`WORKERS` Dask workers with a sweep store in ``req.cache`` (:func:`rig.sweep_store.study_store`):
+after Ctrl-C, or a point that failed, the same command resumes and computes only what is missing;
+the store is removed when the study has finished.
 """
 from __future__ import annotations
 
-import shutil
-import tempfile
 import time
-from contextlib import contextmanager, suppress
 from functools import partial
-from hashlib import sha1
 from pathlib import Path
 
 import numpy as np
@@ -36,9 +33,12 @@ from rig.stern_bearing import onset_plots, views
 from rig.stern_bearing.measures import regime, steady_amplitudes
 from rig.stern_bearing.rig import parameters, simulate
 from rig.study import RunRequest, StudyResult
-from rig.sweep import point_key, run_sweep
+from rig.sweep import run_sweep
+from rig.sweep_store import study_store
 
 WORKERS = 2
+#: The version of a stored point (:func:`sweep_point`), part of its store's key (rig.sweep_store).
+STORE_VERSION = 1
 #: Sensor period of the Fig. 12 red-dot run (s), finer than the grid's for its figure.
 RED_DOT_SAMPLE_PERIOD = 5e-3
 
@@ -141,21 +141,6 @@ def sweep_point_for(base: ParameterSet, duration: float, kbm_duration: float | N
     """:func:`sweep_point` with its set-up bound: the picklable function that
     :func:`rig.sweep.run_sweep` evaluates on its workers."""
     return partial(sweep_point, base=base, duration=duration, kbm_duration=kbm_duration)
-
-
-@contextmanager
-def study_store(req: RunRequest, name: str, context: dict):
-    """The sweep store of a study's sweeps, in ``req.cache`` (one per set-up); removed when
-    the study has finished, kept when it stopped (Ctrl-C, a failed point) for the next run."""
-    if req.cache is None:
-        with tempfile.TemporaryDirectory() as folder:
-            yield Path(folder) / f"{name}.sweep"
-        return
-    path = Path(req.cache) / f"{name}-{sha1(point_key(context).encode()).hexdigest()[:12]}.sweep"
-    yield path
-    shutil.rmtree(path, ignore_errors=True)
-    with suppress(OSError):  # the cache folder goes too once no other checkpoint is in it
-        path.parent.rmdir()
 
 
 def _sweep(points: list, base: ParameterSet, duration: float, checkpoint: Path, req: RunRequest,
@@ -360,7 +345,7 @@ def linear_vs_numerical(req: RunRequest) -> StudyResult:
     nF, nmu = (4, 4) if req.quick else (12, 12)
     F, mu = np.linspace(4.0, 48.0, nF), np.linspace(0.2, 1.3, nmu)
     context = {"params": p.as_dict(), "duration": t_end}
-    with study_store(req, "shaft-linear-vs-numerical", context) as checkpoint:
+    with study_store(req.cache, "shaft-linear-vs-numerical", context, STORE_VERSION, keep=False) as checkpoint:
         grid = _sweep([{"F": f, "mu": m} for f in F for m in mu], p, t_end, checkpoint, req,
                       "numerical stability grid")
         unstable = np.array(grid.column("unstable"), bool).reshape(nF, nmu)
@@ -479,7 +464,7 @@ def amplitudes_study(req: RunRequest) -> StudyResult:
     sweeps = amplitude_sweeps(req.quick)
     points = [{name: v} for name, values in sweeps.items() for v in values]
     context = {"params": p.as_dict(), "duration": t_end, "kbm_duration": kbm_t}
-    with study_store(req, "shaft-amplitudes", context) as checkpoint:
+    with study_store(req.cache, "shaft-amplitudes", context, STORE_VERSION, keep=False) as checkpoint:
         res = _sweep(points, p, t_end, checkpoint, req, "amplitude sweeps", kbm_duration=kbm_t)
     table, rows = {name: [] for name in sweeps}, []
     for point, r in zip(points, res.results):
