@@ -9,7 +9,8 @@ from models import lab_stand_batched as kernel
 from models.parameters import ParameterError
 from rig import experiments
 from rig.lab_stand import batched
-from rig.lab_stand.bifurcation import fig4_parameters, k1_values, study_options, study_setup
+from rig.lab_stand.bifurcation import fig4_parameters, study_options, study_setup
+from rig.lab_stand.fig4_points import k1_values
 from rig.signals import poincare_section
 from rig.sweep import SweepResult
 

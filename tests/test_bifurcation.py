@@ -7,7 +7,8 @@ import pytest
 
 from models.parameters import ParameterError
 from rig import experiments
-from rig.lab_stand.bifurcation import MODELS, fig4_parameters, k1_values, regimes, section_measures, study_setup
+from rig.lab_stand.bifurcation import fig4_parameters, regimes, study_setup
+from rig.lab_stand.fig4_points import MODELS, k1_values, section_measures
 from rig.sweep import SweepResult
 
 TOL = 1e-5  # m, the study's distinct_tol

@@ -27,7 +27,7 @@ import numpy as np
 from models import lab_stand as ls
 from models import lab_stand_batched as kernel
 from models.parameters import ParameterError
-from rig.lab_stand.bifurcation import MODELS, k1_values, section_measures, stand_parameters
+from rig.lab_stand.fig4_points import MODELS, k1_values, section_measures, stand_parameters, take_sections
 from rig.sweep import SweepResult, run_sweep
 
 CHUNK = 100                 # k1 values per kernel call (a sweep point): a few seconds of work each
@@ -85,7 +85,7 @@ def run_points(fixed: dict, model: str, k1s, n_trace: int = 0) -> kernel.Batch:
 
 def chunk_point(fixed: dict, point: dict) -> dict:
     """A sweep function: one chunk ``{"model": ..., "k1": [N/m, ...]}``; per k1 the results of
-    ``bifurcation.section_point`` (sections and their measures, x1 range) or its ``error``."""
+    ``fig4_points.take_sections`` (sections and their measures, x1 range) or its ``error``."""
     t0 = time.perf_counter()
     batch = run_points(fixed, point["model"], point["k1"])
     wall = (time.perf_counter() - t0) / len(point["k1"])
@@ -150,8 +150,7 @@ def check_k1(p, per_model: int = CHECKS_PER_MODEL) -> list[float]:
 
 def rig_point(fixed: dict, point: dict) -> dict:
     """A sweep function: the Exudyn rig at one (model, k1): x1 over the first ``COMPARE_S``
-    and the study's sections (``bifurcation.section_point``)."""
-    from rig.lab_stand.bifurcation import take_sections
+    and the study's sections (``fig4_points.take_sections``)."""
     from rig.lab_stand.rig import simulate
 
     run = simulate(stand_parameters(fixed, point["k1"]), ls.lab_stand_options(model=point["model"]),

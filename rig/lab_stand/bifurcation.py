@@ -29,12 +29,12 @@ from models import lab_stand as ls
 from models.drive_programs import belt_speed_from_pulley
 from models.options import Option, Options
 from models.parameters import Parameter, ParameterError, ParameterSet
-from rig.signals import distinct_count, longest_run, map_multiplier, poincare_section, repeat_lag
+from rig.lab_stand.fig4_points import MODELS, k1_values, stand_parameters, take_sections
+from rig.signals import longest_run, map_multiplier
 from rig.study import Experiment, RunRequest, StudyResult, check_duration
 from rig.sweep import SweepResult, grid, run_sweep
 from rig.sweep_store import study_store
 
-MODELS = ("simplified", "full")                          # the option ``model`` of the stand
 COLORS = {"simplified": (31, 119, 180), "full": (214, 39, 40)}   # the paper's blue and red
 PAPER_CHAOS_END_N_M = {"simplified": 85.7, "full": 84.55}
 PAPER_STEP_N_M = 0.001
@@ -93,23 +93,6 @@ def study_options() -> Options:
     return Options("fig4-bifurcation", [ENGINE] + [stand.option(n) for n in STAND_OPTIONS])
 
 
-def k1_values(p) -> np.ndarray:
-    """The swept k1 (N/m): ``k1_count`` values from ``k1_min`` to ``k1_max``."""
-    n = p["k1_count"]
-    if n != int(n):
-        raise ParameterError(f"parameter 'k1_count' must be a whole number, got {n:g}")
-    if not p["k1_min"] <= p["k1_max"]:
-        raise ParameterError(f"k1_min = {p['k1_min']:g} N/m must not exceed k1_max = {p['k1_max']:g} N/m")
-    return np.round(np.linspace(p["k1_min"], p["k1_max"], int(n)), 9)
-
-
-def stand_parameters(fixed: dict, k1: float) -> ParameterSet:
-    """Table 1's set for one point of the study: the study's values and this k1 (N/m)."""
-    table1 = ls.machine_driven_chain_table1()
-    names = set(table1)
-    return table1.updated({k: v for k, v in fixed.items() if k in names}, k1=k1)
-
-
 def section_point(fixed: dict, point: dict) -> dict:
     """Simulate one (k1, model) point and take its Poincaré section (a sweep function).
 
@@ -134,28 +117,6 @@ def section_point(fixed: dict, point: dict) -> dict:
     p = stand_parameters(fixed, point["k1"])
     options = ls.lab_stand_options(model=point["model"], **fixed.get("stand_options", {}))
     return take_sections(simulate(p, options, fixed["duration_s"]), fixed)
-
-
-def take_sections(run, fixed: dict) -> dict:
-    """The sections of a rig run and their measures (:func:`section_point`)."""
-    t, x = run.time_s, run["block_x_m"]
-    a = np.gradient(run["block_vx_m_s"], t)   # central differences at the sensor rate
-    keep = t >= fixed["t_transient"]
-    t, x = t[keep], x[keep]
-    sections = {"poincare": poincare_section(t, x, a[keep], direction="down")[1],
-                "slip": poincare_section(t, x, run["v_rel_m_s"][keep] + fixed["v_slip"], direction="down")[1]}
-    out = {"x_min_m": float(x.min()), "x_max_m": float(x.max()), "solve_wall_s": run.stats.wall_s}
-    for name, xs in sections.items():
-        out.update(section_measures(name, xs, fixed["distinct_tol"]))
-    return out
-
-
-def section_measures(name: str, xs: np.ndarray, tol: float) -> dict:
-    """The values ``xs`` (m) of the section ``name`` and their period measures: count,
-    values distinct by more than ``tol`` (m), and the repeat lag (points per period, 0 =
-    irregular)."""
-    return {f"{name}_x_m": xs, f"{name}_n_points": int(xs.size),
-            f"{name}_n_distinct": distinct_count(xs, tol), f"{name}_repeat_lag": repeat_lag(xs, tol)}
 
 
 # --- the study --------------------------------------------------------------------------------
