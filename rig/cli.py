@@ -51,7 +51,7 @@ def _cmd_show(args) -> int:
     from rig import experiments
 
     exp = experiments.get(args.name)
-    setup = experiments.prepare(exp, parse_assignments(args.set or []), args.params)
+    setup = exp.setup(parse_assignments(args.set or []), args.params)
     print(f"{exp.name}: {exp.title}\n")
     print(f"parameters ({setup.params.name}):")
     print(setup.params.to_table())
@@ -109,7 +109,7 @@ def _cmd_run(args) -> int:
     setups = []
     for exp in chosen:
         try:
-            setups.append(experiments.prepare(exp, settings, args.params, args.duration))
+            setups.append(exp.setup(settings, args.params, args.duration))
         except ParameterError as e:
             raise ParameterError(f"{exp.name}: {e}") from None
     done = []

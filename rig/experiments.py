@@ -1,8 +1,8 @@
 """The registry of experiments (an explicit list, rig by rig) and the runner.
 
-``rig list`` names :func:`all_experiments`; ``rig run NAME`` calls :func:`run_experiment`,
-which prepares the parameters and options (defaults, then ``--params FILE``, then ``--set``),
-runs the experiment, and writes its result into a folder of its own
+``rig list`` names :func:`all_experiments`; ``rig run NAME`` takes the experiment's set-up
+(:meth:`rig.study.Experiment.setup`: defaults, then ``--params FILE``, then ``--set``) and calls
+:func:`run_experiment`, which runs the experiment and writes its result into a folder of its own
 (``runs/<name>/<time>[-quick][-changes]/``, with ``runs/<name>/latest`` pointing to it).
 """
 from __future__ import annotations
@@ -13,12 +13,10 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-from models.options import Options
-from models.parameter_files import read_parameter_file
-from models.parameters import ParameterError, ParameterSet
+from models.parameters import ParameterError
 from rig.output import check_target, run_folder, run_folder_name, write_json
 from rig.rigs import registry
-from rig.study import Experiment, RunRequest, check_duration, progress_to_stderr, split_settings
+from rig.study import Experiment, RunRequest, Setup, progress_to_stderr
 
 
 def by_rig() -> dict[str, list[Experiment]]:
@@ -42,46 +40,6 @@ def get(name: str) -> Experiment:
 
 
 @dataclass(frozen=True)
-class Setup:
-    """An experiment with its validated parameters, options and duration."""
-
-    experiment: Experiment
-    params: ParameterSet
-    options: Options
-    duration: float | None
-
-    def changes(self) -> dict:
-        """What differs from the experiment's defaults (parameters, then options)."""
-        return {**self.params.differences(self.experiment.parameters()), **self.options.changed()}
-
-
-def prepare(exp: Experiment, settings: Mapping[str, object] | None = None,
-            params_file: str | Path | None = None, duration: float | None = None) -> Setup:
-    """Validate everything a run of ``exp`` needs, before any work.
-
-    Parameters
-    ----------
-    exp : Experiment
-    settings : mapping
-        ``--set`` items (parameter or option name to value); they win over the file.
-    params_file : path, optional
-        A parameter file (``rig show --save``, ``rig calibrate``), applied first.
-    duration : float, optional
-        Simulated seconds; refused for an experiment that is not a time simulation.
-    """
-    check_duration(duration, "--duration", minimum=exp.min_duration, why=exp.min_duration_why)
-    if duration is not None and exp.default_duration is None:
-        raise ParameterError(f"{exp.name} is not a time simulation: --duration does not apply "
-                             "(its resolution is set by its parameters, see `rig show "
-                             f"{exp.name}`)")
-    params, options = exp.parameters(), exp.options()
-    if params_file is not None:
-        params, options = read_parameter_file(params_file).apply(params, options)
-    p_changes, o_changes = split_settings(settings or {}, params, options)
-    return Setup(exp, params.updated(p_changes), options.updated(o_changes), duration)
-
-
-@dataclass(frozen=True)
 class Outcome:
     """A finished run: where it was written and its summary."""
 
@@ -99,7 +57,8 @@ def title_with_changes(title: str, changes: Mapping, quick: bool) -> str:
 
 def run_experiment(setup: Setup, out: str | Path = "runs", quick: bool = False,
                    progress=progress_to_stderr, viewer=None) -> Outcome:
-    """Run a prepared experiment into a new folder ``out/<name>/<time>[-quick][-changes]/``.
+    """Run an experiment's set-up (:meth:`rig.study.Experiment.setup`) into a new folder
+    ``out/<name>/<time>[-quick][-changes]/``.
 
     The folder appears complete or not at all; no earlier run is replaced;
     ``out/<name>/latest`` points to the new one. Returns where it went and the summary
@@ -140,5 +99,5 @@ def run(experiment: str | Experiment, settings: Mapping[str, object] | None = No
     (True, {'k1': 400.0})
     """
     exp = get(experiment) if isinstance(experiment, str) else experiment
-    setup = prepare(exp, settings, params_file, duration)
-    return run_experiment(setup, out, quick, progress or (lambda f, m: None), viewer)
+    return run_experiment(exp.setup(settings, params_file, duration), out, quick, progress or (lambda f, m: None),
+                          viewer)

@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Protocol
 
 from models.options import Options
+from models.parameter_files import read_parameter_file
 from models.parameters import ParameterError, ParameterSet
 
 
@@ -143,6 +144,44 @@ class Experiment:
     def long(self) -> bool:
         """More than :data:`LONG_S` of wall time at full resolution."""
         return self.wall_s > LONG_S
+
+    def setup(self, settings: Mapping[str, object] | None = None, params_file: str | os.PathLike | None = None,
+              duration: float | None = None) -> Setup:
+        """The validated set-up of a run of this experiment, checked before any work.
+
+        Parameters
+        ----------
+        settings : mapping
+            ``--set`` items (parameter or option name to value); they win over the file.
+        params_file : path, optional
+            A parameter file (``rig show --save``, ``rig calibrate``), applied first.
+        duration : float, optional
+            Simulated seconds; refused for an experiment that is not a time simulation.
+        """
+        check_duration(duration, "--duration", minimum=self.min_duration, why=self.min_duration_why)
+        if duration is not None and self.default_duration is None:
+            raise ParameterError(f"{self.name} is not a time simulation: --duration does not apply "
+                                 "(its resolution is set by its parameters, see `rig show "
+                                 f"{self.name}`)")
+        params, options = self.parameters(), self.options()
+        if params_file is not None:
+            params, options = read_parameter_file(params_file).apply(params, options)
+        p_changes, o_changes = split_settings(settings or {}, params, options)
+        return Setup(self, params.updated(p_changes), options.updated(o_changes), duration)
+
+
+@dataclass(frozen=True)
+class Setup:
+    """An experiment with its validated parameters, options and duration (:meth:`Experiment.setup`)."""
+
+    experiment: Experiment
+    params: ParameterSet
+    options: Options
+    duration: float | None
+
+    def changes(self) -> dict:
+        """What differs from the experiment's defaults (parameters, then options)."""
+        return {**self.params.differences(self.experiment.parameters()), **self.options.changed()}
 
 
 #: Wall time (s) above which an experiment is long: ``rig run --all`` skips it unless asked.

@@ -1,7 +1,7 @@
 """``rig sweep``: any experiment over any of its parameters, on Dask, resumable.
 
 ``rig sweep case4 --param k1=83:88:0.5 --measure block_dominant_hz --duration 10`` runs the
-experiment at every point (through :func:`rig.experiments.prepare` and the experiment's own
+experiment at every point (through :meth:`rig.study.Experiment.setup` and the experiment's own
 ``run``), keeps every figure of each run's summary (nested keys dotted: ``measured.x``,
 ``solve.wall_s``) in a sweep store under ``OUT/sweep-<experiment>/.store/``, and writes a
 run folder ``OUT/sweep-<experiment>/<time>-<ranges>/`` with
@@ -115,8 +115,8 @@ def check_names(exp, names) -> None:
         if other:
             raise ParameterError(f"{n} is a parameter of the {other} rig, not of {exp.name} ({exp.rig}); "
                                  f"`rig show {exp.name}` lists what it has")
-        experiments.prepare(exp, {n: 0.0})  # the registry's own message: unknown name, close names
-        raise ParameterError(f"{exp.name} has no parameter {n!r}")  # not reached: prepare refused it
+        exp.setup({n: 0.0})  # the registry's own message: unknown name, close names
+        raise ParameterError(f"{exp.name} has no parameter {n!r}")  # not reached: setup refused it
 
 
 # --- the work at one point --------------------------------------------------------------------------
@@ -144,7 +144,7 @@ def experiment_point(spec: dict, point: dict) -> dict:
     raises (``RunFailed``: a diverged run fails its point)."""
     from rig.study import RunRequest
     exp = experiments.get(spec["experiment"])
-    setup = experiments.prepare(exp, {**spec["settings"], **point}, spec["params_file"], spec["duration"])
+    setup = exp.setup({**spec["settings"], **point}, spec["params_file"], spec["duration"])
     result = exp.run(RunRequest(setup.params, setup.options, setup.duration, False, _quiet, None, None))
     return _flat(result.summary())
 
@@ -207,11 +207,11 @@ def plan(args) -> dict:
     points = sweep_points(axes, zipped=args.zip)
     if len(points) > MAX_POINTS and not args.yes:
         raise ParameterError(f"{len(points)} points (more than {MAX_POINTS}); add --yes to run them all")
-    base = experiments.prepare(exp, settings, args.params, args.duration)
+    base = exp.setup(settings, args.params, args.duration)
     params = []
     for p in points:  # every point's values in their ranges, before any runs
         try:
-            params.append(experiments.prepare(exp, {**settings, **p}, args.params, args.duration).params.as_dict())
+            params.append(exp.setup({**settings, **p}, args.params, args.duration).params.as_dict())
         except ParameterError as e:
             raise ParameterError(f"point {p}: {e}") from None
     spec = {"experiment": exp.name, "settings": settings, "params_file": args.params, "duration": args.duration}

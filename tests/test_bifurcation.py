@@ -53,7 +53,7 @@ def test_k1_grid_and_bad_input():
     with pytest.raises(ParameterError, match="t_transient"):
         study_setup(p.updated(t_transient=20), duration=10)
     with pytest.raises(ParameterError, match="unknown parameter 'k1'.*'k1_min'"):
-        experiments.prepare(experiments.get("fig4-bifurcation"), {"k1": 85})
+        experiments.get("fig4-bifurcation").setup({"k1": 85})
 
 
 def test_quick_keeps_what_the_user_set():

@@ -87,7 +87,7 @@ def test_bad_input_exits_2_naming_it(tmp_path, capsys, argv, named):
 def test_every_scalar_figure_of_a_case_can_be_a_target():
     exp = experiments.get("case4")   # exciter on, compliant frame: every measure present
     # 1 s: a record whose line spectrum resolves the rotor's own line (segments of 1/6 s or more)
-    setup = experiments.prepare(exp, {}, None, 1.0)
+    setup = exp.setup({}, None, 1.0)
     run = exp.run(RunRequest(setup.params, setup.options, 1.0, progress=lambda f, m: None))
     scalars = {k for k, v in run.measured.items() if isinstance(v, (int, float)) and not isinstance(v, bool)}
     assert scalars == set(lab_cal.MEASURED)
@@ -98,7 +98,7 @@ def test_every_scalar_figure_of_a_case_can_be_a_target():
 def test_recovers_a_value_from_a_recording_made_by_the_rig(tmp_path, capsys):
     true_m_s = 0.085
     exp = experiments.get("case3")
-    setup = experiments.prepare(exp, {"frame": "rigid", "m_s": true_m_s}, None, 6.0)
+    setup = exp.setup({"frame": "rigid", "m_s": true_m_s}, None, 6.0)
     run = exp.run(RunRequest(setup.params, setup.options, 6.0, progress=lambda f, m: None))
     rec = tmp_path / "measured.csv"   # the laser at 500 Hz, in mm, as a measurement might come
     np.savetxt(rec, np.column_stack([run.time_s[::4], 1e3 * run["laser_block_m"][::4]]), delimiter=",",
@@ -113,7 +113,7 @@ def test_recovers_a_value_from_a_recording_made_by_the_rig(tmp_path, capsys):
     assert abs(m_s - true_m_s) / true_m_s < 0.03, m_s
     assert source.startswith("calibrated to recording measured.csv (laser_dominant_hz=")
     assert "by rig calibrate on" in source
-    loaded = experiments.prepare(exp, {}, out / "calibrated.toml", None)
+    loaded = exp.setup({}, out / "calibrated.toml", None)
     assert loaded.params["m_s"] == m_s and loaded.options["frame"] == "rigid"
     assert len((out / "evaluations.csv").read_text().strip().splitlines()) == 1 + 9   # Table 1 included
     table = (out / "table.md").read_text()
@@ -134,7 +134,7 @@ def test_named_sets_load_and_say_what_they_were_fitted_to(capsys):
         assert "calibrated to" in pf.note and pf.experiment
         calibrated = [k for k, (v, s) in pf.values.items() if s.startswith("calibrated to")]
         assert calibrated and all(math.isfinite(v) for v, _ in pf.values.values())
-        setup = experiments.prepare(experiments.get("case7"), {}, name, None)
+        setup = experiments.get("case7").setup({}, name, None)
         assert all(setup.params[k] == pf.values[k][0] for k in pf.values)
         assert cli.main(["show", "case3", "--params", name]) == 0
         assert pf.note in capsys.readouterr().out

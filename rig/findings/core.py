@@ -139,7 +139,7 @@ def run_study(study: Study, quick: bool, out: Path, fingerprint: str, progress=N
     from rig import experiments
     duration = study.quick_duration if quick else study.duration
     if quick:
-        setup = experiments.prepare(experiments.get(study.experiment), dict(study.settings), None, duration)
+        setup = experiments.get(study.experiment).setup(dict(study.settings), None, duration)
         req = RunRequest(setup.params, setup.options, setup.duration, True, progress or _silent)
         return jsonable(setup.experiment.run(req).summary())   # as its summary.json would hold it
     parent = out / run_key(study, quick, fingerprint)

@@ -35,7 +35,7 @@ from models.parameter_files import write_parameter_file
 from models.parameters import ParameterError, parse_assignments
 from rig import calibration as cal
 from rig import signals as an
-from rig.lab_stand.cases import CASES
+from rig.lab_stand.cases import CASES, experiment
 from rig.lab_stand.measures import OBSERVED, SWEEP_WINDOW_S, settle_time
 from rig.output import write_json
 from rig.study import RunRequest, check_duration, split_settings
@@ -109,7 +109,7 @@ def evaluate(spec: dict, point: dict) -> dict:
     options = case.options().updated(spec["options"])
     if not spec["simulate"]:
         return dict(zip(STATIC, ls.linearized_modes(params).frequencies_hz))
-    run = case.run(RunRequest(params, options, spec["duration"], progress=lambda f, m: None))
+    run = case.measured_run(RunRequest(params, options, spec["duration"], progress=lambda f, m: None))
     return figures_of(run, case)
 
 
@@ -168,14 +168,12 @@ def _case(name: str):
     return cases[name]
 
 
-def prepare(args) -> dict:
+def calibration_job(args) -> dict:
     """Everything a calibration needs, validated before any run (bad input: ParameterError)."""
-    from rig import experiments
-
     case = _case(args.case)
-    exp = experiments.get(case.name)
+    exp = experiment(case)
     check_duration(args.duration)
-    setup = experiments.prepare(exp, parse_assignments(args.set or []), args.params, None)
+    setup = exp.setup(parse_assignments(args.set or []), args.params, None)
     free = cal.parse_free(args.free or [], setup.params)
     fixed_names = set(split_settings(parse_assignments(args.set or []), setup.params, setup.options)[0])
     clash = sorted(fixed_names & {f.name for f in free})
@@ -222,8 +220,9 @@ def _targets_text(targets: dict, recording) -> str:
 
 
 def command(args) -> int:
-    """``rig calibrate``: prepare, search, write; 0 done, 130 interrupted (the best so far written)."""
-    job = prepare(args)
+    """``rig calibrate``: the job, the search, the outputs; 0 done, 130 interrupted (the best so
+    far written)."""
+    job = calibration_job(args)
     case, free, targets, spec = job["case"], job["free"], job["targets"], job["spec"]
     out = Path(args.out) if args.out else Path("runs") / "calibrate" / case.name / time.strftime("%Y%m%d-%H%M%S")
     if (out / "calibration.json").exists():

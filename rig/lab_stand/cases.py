@@ -75,7 +75,7 @@ class Table2Case:
                 "observed_signal": OBSERVED[self.observed][0], "forcing": self.forcing,
                 "sweep": self.sweep}
 
-    def run(self, req: RunRequest) -> Run:
+    def measured_run(self, req: RunRequest) -> Run:
         """Simulate the case with the request's parameters and options; measure it."""
         p, options = req.params, req.options
         if self.observed == "pendulum" and p["m_a"] == 0.0:
@@ -104,7 +104,7 @@ CASES = {n: Table2Case(n, n + 6, obs, forcing, sweep)
 
 def experiment(case: Table2Case) -> Experiment:
     """The runnable experiment of ``case`` (``rig run case4``)."""
-    return Experiment(case.name, case.title, "lab-stand", case.run, case.parameters, case.options,
+    return Experiment(case.name, case.title, "lab-stand", case.measured_run, case.parameters, case.options,
                       case.default_duration, wall_s=2.0 * case.default_duration / 10.0,
                       min_duration=MIN_DURATION, min_duration_why=MIN_DURATION_WHY)
 
