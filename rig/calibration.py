@@ -271,7 +271,7 @@ def search(evaluate: Callable[[dict], dict], free: Sequence[Free], targets: Mapp
                 f"{result.best['cost']:.3g} at " + ", ".join(f"{f.name}={result.best[f.name]:.5g}" for f in free))
         return c
 
-    def run(points, stage, n_workers):
+    def costs_of(points, stage, n_workers) -> list[float]:
         # in chunks of two points per worker, booked as each chunk ends: Ctrl-C loses at most the
         # chunk in flight from the log (its finished points stay in the store for a rerun)
         chunk = 2 * (n_workers or sweep.default_workers())
@@ -289,13 +289,13 @@ def search(evaluate: Callable[[dict], dict], free: Sequence[Free], targets: Mapp
     design = np.vstack([u_start, qmc.LatinHypercube(d, seed=seed).random(n_initial)])
     try:
         if baseline is not None:
-            run([dict(baseline)], "baseline", 1)
+            costs_of([dict(baseline)], "baseline", 1)
             result.start = log.rows[-1]
         if method == "evolution":
-            _evolve(run, point_of, design, budget - len(log.rows), workers, seed, result)
+            _evolve(costs_of, point_of, design, budget - len(log.rows), workers, seed, result)
         else:
-            run([point_of(u) for u in design], "design", workers)
-            _local(run, point_of, free, budget, result)
+            costs_of([point_of(u) for u in design], "design", workers)
+            _local(costs_of, point_of, free, budget, result)
         if result.start is None:
             result.start = next(r for r in log.rows if r["stage"] == "design")
     except KeyboardInterrupt:
@@ -308,7 +308,7 @@ def search(evaluate: Callable[[dict], dict], free: Sequence[Free], targets: Mapp
 METHODS = ("local", "evolution")
 
 
-def _local(run, point_of, free, budget: int, result: Calibration) -> None:
+def _local(costs_of, point_of, free, budget: int, result: Calibration) -> None:
     """Bounded Nelder-Mead from the best point so far, one evaluation at a time."""
     from scipy.optimize import minimize
 
@@ -321,7 +321,7 @@ def _local(run, point_of, free, budget: int, result: Calibration) -> None:
     def objective(u):
         if result.evaluations >= budget:
             raise _BudgetSpent
-        return run([point_of(u)], "local", 1)[0]
+        return costs_of([point_of(u)], "local", 1)[0]
 
     try:
         opt = minimize(objective, u_best, method="Nelder-Mead", bounds=[(0.0, 1.0)] * len(free),
@@ -332,7 +332,7 @@ def _local(run, point_of, free, budget: int, result: Calibration) -> None:
         result.message = f"Nelder-Mead: the budget of {budget} evaluations is spent"
 
 
-def _evolve(run, point_of, design: np.ndarray, left: int, workers, seed: int, result: Calibration) -> None:
+def _evolve(costs_of, point_of, design: np.ndarray, left: int, workers, seed: int, result: Calibration) -> None:
     """``scipy.optimize.differential_evolution`` started from ``design`` as its population,
     each generation evaluated in parallel on the sweep machinery, for as many generations as
     the budget ``left`` holds (no gradient polish: the figures jump between plateaus)."""
@@ -342,7 +342,7 @@ def _evolve(run, point_of, design: np.ndarray, left: int, workers, seed: int, re
     stage = ["design"]
 
     def evaluate_population(_func, population):
-        costs = run([point_of(u) for u in population], stage[0], workers)
+        costs = costs_of([point_of(u) for u in population], stage[0], workers)
         stage[0] = "evolution"
         return costs
 

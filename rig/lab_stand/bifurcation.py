@@ -389,7 +389,7 @@ class _RequestProgress:
             self.report(0.95 * state.fraction, f"fig4: {state}")
 
 
-def run(req: RunRequest) -> StudyResult:
+def bifurcation_study(req: RunRequest) -> StudyResult:
     """The ``fig4-bifurcation`` experiment: both models over the k1 grid, measured."""
     p, fixed = study_setup(req.params, req.quick, req.duration, req.options)
     engine = req.options["engine"]
@@ -426,4 +426,4 @@ def run(req: RunRequest) -> StudyResult:
 
 EXPERIMENT = Experiment(
     "fig4-bifurcation", "Fig. 4: bifurcation diagrams over k1 = 83-88 N/m, simplified vs full model",
-    "lab-stand", run, fig4_parameters, study_options, default_duration=FIG4_DURATION_S, wall_s=300.0)
+    "lab-stand", bifurcation_study, fig4_parameters, study_options, default_duration=FIG4_DURATION_S, wall_s=300.0)

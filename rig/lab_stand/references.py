@@ -45,7 +45,7 @@ def _normal_force(p, s, reading: str) -> np.ndarray:
             - p["c2"] * y1t + f_uy)                                   # eq. (8) as printed
 
 
-def run(req: RunRequest) -> StudyResult:
+def reference_readings_study(req: RunRequest) -> StudyResult:
     """The ``reference-readings`` experiment."""
     from rig.lab_stand.rig import simulate
     p, options = req.params, req.options
@@ -117,5 +117,5 @@ def _record(traces: dict, m: dict, rec) -> None:
 
 EXPERIMENT = Experiment(
     "reference-readings", "The reduced equations (7)-(8) in the project's reading and as printed, and the rig "
-    "(case 3 set-up)", "lab-stand", run, CASES[3].parameters, ls.lab_stand_options,
+    "(case 3 set-up)", "lab-stand", reference_readings_study, CASES[3].parameters, ls.lab_stand_options,
     default_duration=CASES[3].default_duration, wall_s=15.0)

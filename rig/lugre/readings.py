@@ -202,7 +202,7 @@ def readings_figure(table: dict, title: str):
 
 def with_readings(name: str, study):
     """The study ``name`` followed by its readings table (see module doc)."""
-    def run(req: RunRequest) -> StudyResult:
+    def study_with_readings(req: RunRequest) -> StudyResult:
         if req.params["readings"] not in (0.0, 1.0):
             raise ParameterError(f"readings = {req.params['readings']:g} must be 0 (off) or 1 (on)")
         result = study(req)
@@ -213,5 +213,5 @@ def with_readings(name: str, study):
         result.figures["readings"] = lambda: readings_figure(table, result.title)
         result.notes.extend(table_lines(table))
         return result
-    run.__doc__ = study.__doc__
-    return run
+    study_with_readings.__doc__ = study.__doc__
+    return study_with_readings
