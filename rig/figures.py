@@ -1,5 +1,5 @@
 """Figures (matplotlib ``Figure`` objects, no pyplot state): :func:`new_figure` for every rig,
-and the paper-style figure of Figs. 7-14 of paper ``001``.
+:func:`decimate_for_plot` for long lines, and the paper-style figure of Figs. 7-14 of paper ``001``.
 
 One sensor signal per figure: its time history on top, then (a) the spectrogram of the high
 band (0-1000 Hz) with (b) the magnitude spectrum in dB beside it, and (c) the spectrogram of
@@ -9,6 +9,7 @@ with :func:`rig.output.save_figure`.
 """
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -31,6 +32,35 @@ def new_figure(n_rows: int = 1, n_cols: int = 1, width: float = 5.0, height: flo
     fig = Figure(figsize=(width, height))
     axes = fig.subplots(n_rows, n_cols, squeeze=False, **subplots)
     return fig, axes
+
+
+def decimate_for_plot(t, y, max_points: int = 4000, envelope: str = "minmax"):
+    """Decimation for line plots that keeps each bucket's extremes.
+
+    ``envelope="minmax"`` keeps the minimum and the maximum of each of ``max_points``
+    buckets (a time history: a 200 Hz ripple still shows its envelope); ``"max"`` keeps the
+    maximum only (a spectrum in dB: the peaks, not the notches between bins).
+
+    Returns ``(t_d, y_d)``; short signals come back unchanged.
+    """
+    t, y = an.validate_signal(t, y)
+    if int(max_points) < 2:
+        raise ValueError(f"max_points must be >= 2, got {max_points}")
+    if envelope not in ("minmax", "max"):
+        raise ValueError(f"envelope must be 'minmax' or 'max', got {envelope!r}")
+    n = t.size
+    per_bucket = 2 if envelope == "minmax" else 1
+    if n <= per_bucket * max_points:
+        return t, y
+    bucket = int(math.ceil(n / max_points))
+    nb = n // bucket
+    yb = y[: nb * bucket].reshape(nb, bucket)
+    base = np.arange(nb) * bucket
+    picks = [base + np.argmax(yb, axis=1), np.arange(nb * bucket, n)]
+    if envelope == "minmax":
+        picks.append(base + np.argmin(yb, axis=1))
+    idx = np.sort(np.concatenate(picks))
+    return t[idx], y[idx]
 
 
 def paper_figure(t, y, label: str, unit: str, title: str, high_hz: float = 1000.0,
@@ -108,14 +138,14 @@ def paper_figure(t, y, label: str, unit: str, title: str, high_hz: float = 1000.
 
 
 def _plot_time_history(ax, t, y, label, unit, overlay):
-    td, yd = an.decimate_for_plot(t, y)
+    td, yd = decimate_for_plot(t, y)
     ax.plot(td, yd, color=SIGNAL_COLOR, lw=0.7, label=label)
     ax.set_ylabel(f"{label} [{unit}]", color=SIGNAL_COLOR)
     ax.grid(True, alpha=0.3)
     ax.set_title("time history", loc="left", fontsize=10)
     if overlay is not None:
         t2, y2, label2, unit2 = overlay
-        t2, y2 = an.decimate_for_plot(t2, y2)
+        t2, y2 = decimate_for_plot(t2, y2)
         twin = ax.twinx()
         twin.plot(t2, y2, color=OVERLAY_COLOR, lw=1.0, alpha=0.9)
         twin.set_ylabel(f"{label2} [{unit2}]", color=OVERLAY_COLOR)
@@ -138,7 +168,7 @@ def _plot_spectrogram(ax, spec: an.Spectrogram, band, dynamic_range_db):
 
 def _plot_magnitude(ax, spectrum: an.Spectrum, band, db_unit, span_db):
     keep = spectrum.freqs_hz <= band
-    f, level = an.decimate_for_plot(spectrum.freqs_hz[keep], spectrum.level_db[keep], 1200,
+    f, level = decimate_for_plot(spectrum.freqs_hz[keep], spectrum.level_db[keep], 1200,
                                      envelope="max")
     ax.plot(level, f, color=SPECTRUM_COLOR, lw=0.6)
     ax.set_xlabel(f"magnitude [{db_unit}]")

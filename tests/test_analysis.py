@@ -365,17 +365,13 @@ def test_settling_time_of_a_first_order_step():
 
 
 # ---------------------------------------------------------------- helpers
-def test_time_slice_and_decimate_for_plot():
+def test_time_slice():
     t = grid(40.0)
     y = np.sin(2 * np.pi * 4.0 * t) + 0.1 * np.sin(2 * np.pi * 200.0 * t)
     ts, ys = an.time_slice(t, y, t_start=15.0)
     assert ts[0] == pytest.approx(15.0) and ts.size == ys.size == t.size - 30000
     with pytest.raises(ValueError, match="t_start"):
         an.time_slice(t, y, t_start=50.0)
-    td, yd = an.decimate_for_plot(t, y, max_points=2000)
-    assert td.size <= 4000 + 40 and np.all(np.diff(td) >= 0)
-    assert yd.max() == y.max() and yd.min() == y.min()
-    assert an.decimate_for_plot(t[:100], y[:100])[0].size == 100
 
 
 def test_stick_phases_follow_a_varying_threshold():

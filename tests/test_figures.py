@@ -2,7 +2,7 @@
 import numpy as np
 
 from rig import signals as an
-from rig.figures import paper_figure
+from rig.figures import decimate_for_plot, paper_figure
 from rig.output import save_figure
 
 
@@ -41,3 +41,12 @@ def test_paper_figure_without_overlay_has_no_twin_axis():
     t, y = stick_slip_like(3.0)
     fig = paper_figure(t, y, "pendulum arm", "mm", "synthetic")
     assert len(fig.axes) == 8
+
+
+def test_decimate_for_plot_keeps_the_extremes():
+    t = np.arange(80000) / 2000.0
+    y = np.sin(2 * np.pi * 4.0 * t) + 0.1 * np.sin(2 * np.pi * 200.0 * t)
+    td, yd = decimate_for_plot(t, y, max_points=2000)
+    assert td.size <= 4000 + 40 and np.all(np.diff(td) >= 0)
+    assert yd.max() == y.max() and yd.min() == y.min()
+    assert decimate_for_plot(t[:100], y[:100])[0].size == 100

@@ -12,11 +12,10 @@ any uniform time grid ``t`` in seconds. Every public name is re-exported here:
 * :mod:`rig.signals.events`: stick phases, where stick-slip ends, settling, runs of a flag;
 * :mod:`rig.signals.amplitudes`: cycle amplitudes, envelope growth;
 * :mod:`rig.signals.sections`: Poincare sections and their period measures;
-* :mod:`rig.signals._checks`: input checks, slicing and decimation for plots.
+* :mod:`rig.signals._checks`: input checks and slicing.
 """
 from rig.signals._checks import (
     UNIFORM_RTOL,
-    decimate_for_plot,
     sampling_rate,
     time_slice,
     validate_signal,
@@ -54,5 +53,4 @@ __all__ = [
     'line_amplitude', 'band_pass', 'StickStats', 'stick_phases', 'stick_slip_end', 'settling_time',
     'longest_run', 'AmplitudeStats', 'envelope_slope', 'amplitude_range', 'poincare_section',
     'distinct_count', 'repeat_lag', 'map_multiplier', 'UNIFORM_RTOL', 'validate_signal', 'sampling_rate', 'time_slice',
-    'decimate_for_plot',
 ]

@@ -1,9 +1,7 @@
 """Input checks and small helpers shared by the signal measures: uniform time grids, bands,
-segments, runs of a boolean mask, slicing and decimation.
+segments, runs of a boolean mask, slicing.
 """
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
@@ -121,33 +119,4 @@ def time_slice(t, *signals, t_start=None, t_end=None):
             raise ValueError(f"signal {k} has {s.shape[0] if s.ndim else 0} samples but t has {t.size}")
         out.append(s[keep])
     return tuple(out)
-
-
-def decimate_for_plot(t, y, max_points: int = 4000, envelope: str = "minmax"):
-    """Decimation for line plots that keeps each bucket's extremes.
-
-    ``envelope="minmax"`` keeps the minimum and the maximum of each of ``max_points``
-    buckets (a time history: a 200 Hz ripple still shows its envelope); ``"max"`` keeps the
-    maximum only (a spectrum in dB: the peaks, not the notches between bins).
-
-    Returns ``(t_d, y_d)``; short signals come back unchanged.
-    """
-    t, y = validate_signal(t, y)
-    if int(max_points) < 2:
-        raise ValueError(f"max_points must be >= 2, got {max_points}")
-    if envelope not in ("minmax", "max"):
-        raise ValueError(f"envelope must be 'minmax' or 'max', got {envelope!r}")
-    n = t.size
-    per_bucket = 2 if envelope == "minmax" else 1
-    if n <= per_bucket * max_points:
-        return t, y
-    bucket = int(math.ceil(n / max_points))
-    nb = n // bucket
-    yb = y[: nb * bucket].reshape(nb, bucket)
-    base = np.arange(nb) * bucket
-    picks = [base + np.argmax(yb, axis=1), np.arange(nb * bucket, n)]
-    if envelope == "minmax":
-        picks.append(base + np.argmin(yb, axis=1))
-    idx = np.sort(np.concatenate(picks))
-    return t[idx], y[idx]
 
