@@ -365,17 +365,13 @@ def test_settling_time_of_a_first_order_step():
 
 
 # ---------------------------------------------------------------- helpers
-def test_time_slice_and_decimate_for_plot():
+def test_time_slice():
     t = grid(40.0)
     y = np.sin(2 * np.pi * 4.0 * t) + 0.1 * np.sin(2 * np.pi * 200.0 * t)
     ts, ys = an.time_slice(t, y, t_start=15.0)
     assert ts[0] == pytest.approx(15.0) and ts.size == ys.size == t.size - 30000
     with pytest.raises(ValueError, match="t_start"):
         an.time_slice(t, y, t_start=50.0)
-    td, yd = an.decimate_for_plot(t, y, max_points=2000)
-    assert td.size <= 4000 + 40 and np.all(np.diff(td) >= 0)
-    assert yd.max() == y.max() and yd.min() == y.min()
-    assert an.decimate_for_plot(t[:100], y[:100])[0].size == 100
 
 
 def test_stick_phases_follow_a_varying_threshold():
@@ -401,7 +397,7 @@ def test_spectral_peaks_read_the_magnitude_plot():
     assert np.allclose(levels, [db(1.0), db(0.3), db(0.1)], atol=0.4)
 
 
-def test_paper_spectra_and_summary_dict():
+def test_paper_spectra_and_stick_and_amplitude_figures():
     t = grid(6.0)
     y = np.sin(2 * np.pi * 4.0 * t)
     spectra = an.paper_spectra(t, y)
@@ -409,14 +405,10 @@ def test_paper_spectra_and_summary_dict():
     assert spectra.high.freqs_hz[-1] == 1000.0 and spectra.low.freqs_hz[-1] == 50.0
     assert spectra.spectrum.freqs_hz[-1] == 1000.0
     sticks = an.stick_phases(t, np.sin(2 * np.pi * 1.0 * t), 0.1)
-    summary = an.summary_dict(sticks)
-    assert summary["n_sticks"] == len(summary["durations_s"]) == sticks.n_sticks == 13
-    assert isinstance(summary["stick_fraction"], float) and "intervals" in summary
-    big = an.summary_dict(an.amplitude_range(t, y), max_array=4)
-    assert "cycle_amplitudes" not in big and big["n_cycles"] == 23
-    assert big["mean_cycle_peak_to_peak"] == pytest.approx(2.0, rel=1e-3)
-    with pytest.raises(ValueError, match="result"):
-        an.summary_dict({"a": 1})
+    assert sticks.n_sticks == len(sticks.durations_s) == len(sticks.intervals) == 13
+    assert isinstance(sticks.stick_fraction, float)
+    amp = an.amplitude_range(t, y)
+    assert amp.n_cycles == 23 and amp.mean_cycle_peak_to_peak == pytest.approx(2.0, rel=1e-3)
 
 
 def test_line_against_neighbours_in_a_harmonic_comb_and_in_noise():

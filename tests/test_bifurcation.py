@@ -7,7 +7,8 @@ import pytest
 
 from models.parameters import ParameterError
 from rig import experiments
-from rig.lab_stand.bifurcation import MODELS, fig4_parameters, k1_values, regimes, section_measures, study_setup
+from rig.lab_stand.bifurcation import fig4_parameters, regimes, study_setup
+from rig.lab_stand.fig4_points import MODELS, k1_values, section_measures
 from rig.sweep import SweepResult
 
 TOL = 1e-5  # m, the study's distinct_tol
@@ -52,7 +53,7 @@ def test_k1_grid_and_bad_input():
     with pytest.raises(ParameterError, match="t_transient"):
         study_setup(p.updated(t_transient=20), duration=10)
     with pytest.raises(ParameterError, match="unknown parameter 'k1'.*'k1_min'"):
-        experiments.prepare(experiments.get("fig4-bifurcation"), {"k1": 85})
+        experiments.get("fig4-bifurcation").setup({"k1": 85})
 
 
 def test_quick_keeps_what_the_user_set():

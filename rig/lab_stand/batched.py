@@ -17,8 +17,6 @@ frame and its parameters) is refused with a pointer to ``engine = exudyn``.
 """
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 import time
 from functools import partial
@@ -29,7 +27,7 @@ import numpy as np
 from models import lab_stand as ls
 from models import lab_stand_batched as kernel
 from models.parameters import ParameterError
-from rig.lab_stand.bifurcation import MODELS, k1_values, section_measures, stand_parameters
+from rig.lab_stand.fig4_points import MODELS, k1_values, section_measures, stand_parameters, take_sections
 from rig.sweep import SweepResult, run_sweep
 
 CHUNK = 100                 # k1 values per kernel call (a sweep point): a few seconds of work each
@@ -44,7 +42,9 @@ TOLERANCE = {"pointwise_rel": 0.01, "section_range_rel": 0.10}
 #: Options the reduced equations model only at these values.
 MODELLED_OPTIONS = {"noise": "off", "belt": "constant", "frame": "rigid"}
 FRAME_PARAMETERS = ("m_f", "k_fx", "k_fy", "c_fx", "c_fy")
-_VERSION = 1   # bump when the meaning of a chunk's result changes (invalidates checkpoints)
+#: The version of a stored chunk (:func:`chunk_point`) and rig check (:func:`rig_point`), part of
+#: their stores' keys (rig.sweep_store).
+STORE_VERSION = 1
 
 
 def refuse_unmodelled(params, options, defaults) -> None:
@@ -86,7 +86,7 @@ def run_points(fixed: dict, model: str, k1s, n_trace: int = 0) -> kernel.Batch:
 
 def chunk_point(fixed: dict, point: dict) -> dict:
     """A sweep function: one chunk ``{"model": ..., "k1": [N/m, ...]}``; per k1 the results of
-    ``bifurcation.section_point`` (sections and their measures, x1 range) or its ``error``."""
+    ``fig4_points.take_sections`` (sections and their measures, x1 range) or its ``error``."""
     t0 = time.perf_counter()
     batch = run_points(fixed, point["model"], point["k1"])
     wall = (time.perf_counter() - t0) / len(point["k1"])
@@ -113,17 +113,12 @@ def chunks(p, chunk: int = CHUNK) -> list[dict]:
     return [{"model": m, "k1": k1[j::n]} for j in range(n) for m in MODELS]
 
 
-def checkpoint_path(cache: Path, fixed: dict, kind: str) -> Path:
-    """Where the batched study keeps its chunks (``kind`` = sweep) or its rig checks (check)."""
-    digest = hashlib.sha1(json.dumps({"v": _VERSION, **fixed}, sort_keys=True).encode()).hexdigest()[:10]
-    return Path(cache) / f"fig4-bifurcation.batched-{kind}.{digest}.sweep"
-
-
-def run_study(p, fixed: dict, cache: Path, progress="stderr", workers=None) -> SweepResult:
-    """Both models over the k1 grid on the batched engine, resumable; one row per (model, k1)."""
-    started = time.time()   # chunks evaluated before came from the checkpoint (whatever its form)
-    res = run_sweep(partial(chunk_point, fixed), chunks(p), checkpoint_path(cache, fixed, "sweep"), workers=workers,
-                    progress=progress, context={"v": _VERSION, "engine": "batched", **fixed})
+def run_study(p, fixed: dict, store: Path, progress="stderr", workers=None) -> SweepResult:
+    """Both models over the k1 grid on the batched engine, resumable from the sweep store
+    ``store``; one row per (model, k1)."""
+    started = time.time()   # chunks evaluated before came from the store (whatever its form)
+    res = run_sweep(partial(chunk_point, fixed), chunks(p), store, workers=workers, progress=progress,
+                    context=fixed)
     return spread(res, [bool(r) and r.get("evaluated_unix_s", 0.0) < started for r in res.results])
 
 
@@ -156,8 +151,7 @@ def check_k1(p, per_model: int = CHECKS_PER_MODEL) -> list[float]:
 
 def rig_point(fixed: dict, point: dict) -> dict:
     """A sweep function: the Exudyn rig at one (model, k1): x1 over the first ``COMPARE_S``
-    and the study's sections (``bifurcation.section_point``)."""
-    from rig.lab_stand.bifurcation import take_sections
+    and the study's sections (``fig4_points.take_sections``)."""
     from rig.lab_stand.rig import simulate
 
     run = simulate(stand_parameters(fixed, point["k1"]), ls.lab_stand_options(model=point["model"]),
@@ -165,16 +159,16 @@ def rig_point(fixed: dict, point: dict) -> dict:
     return {"x_m": run["block_x_m"][run.time_s <= COMPARE_S + 1e-9], **take_sections(run, fixed)}
 
 
-def engine_check(p, fixed: dict, cache: Path, workers=None) -> dict:
-    """Re-run the sampled k1 of both models on the rig and compare with the batched engine.
+def engine_check(p, fixed: dict, store: Path, workers=None) -> dict:
+    """Re-run the sampled k1 of both models on the rig (resumable from the sweep store
+    ``store``) and compare with the batched engine.
 
     Returns per point the pointwise deviation of x1 over the first ``COMPARE_S`` (mm, and
     relative to the rig's x1 range there) and per section the point counts, distinct values
     and ranges of both engines; with :data:`TOLERANCE` and whether every point is within it.
     """
     points = [{"model": m, "k1": k} for m in MODELS for k in check_k1(p)]
-    rig = run_sweep(partial(rig_point, fixed), points, checkpoint_path(cache, fixed, "check"), workers=workers,
-                    progress=None, context={"v": _VERSION, "check": "rig", **fixed})
+    rig = run_sweep(partial(rig_point, fixed), points, store, workers=workers, progress=None, context=fixed)
     rows = []
     for pt, r, err in zip(rig.points, rig.results, rig.errors):
         if err:

@@ -17,11 +17,7 @@ The experiment returns a :class:`rig.study.StudyResult` (tables ``bifurcation`` 
 """
 from __future__ import annotations
 
-import contextlib
-import hashlib
-import json
 import math
-import tempfile
 import time
 from dataclasses import replace
 from functools import partial
@@ -33,11 +29,12 @@ from models import lab_stand as ls
 from models.drive_programs import belt_speed_from_pulley
 from models.options import Option, Options
 from models.parameters import Parameter, ParameterError, ParameterSet
-from rig.signals import distinct_count, longest_run, map_multiplier, poincare_section, repeat_lag
+from rig.lab_stand.fig4_points import MODELS, k1_values, stand_parameters, take_sections
+from rig.signals import longest_run, map_multiplier
 from rig.study import Experiment, RunRequest, StudyResult, check_duration
 from rig.sweep import SweepResult, grid, run_sweep
+from rig.sweep_store import study_store
 
-MODELS = ("simplified", "full")                          # the option ``model`` of the stand
 COLORS = {"simplified": (31, 119, 180), "full": (214, 39, 40)}   # the paper's blue and red
 PAPER_CHAOS_END_N_M = {"simplified": 85.7, "full": 84.55}
 PAPER_STEP_N_M = 0.001
@@ -46,7 +43,8 @@ QUICK = {"k1_count": 11, "duration_s": 10.0, "t_transient": 5.0}
 QUICK_SETTINGS = {"k1_count": QUICK["k1_count"], "t_transient": QUICK["t_transient"]}
 SECTIONS = {"poincare": "paper's section: x1 where the block's acceleration crosses 0 from above",
             "slip": "stick-to-slip transitions: x1 where V_rel falls through -v_slip"}
-_VERSION = 2  # bump when the meaning of a point's result changes (invalidates checkpoints)
+#: The version of a stored point (:func:`section_point`), part of its store's key (rig.sweep_store).
+STORE_VERSION = 2
 
 
 def fig4_parameters() -> ParameterSet:
@@ -95,23 +93,6 @@ def study_options() -> Options:
     return Options("fig4-bifurcation", [ENGINE] + [stand.option(n) for n in STAND_OPTIONS])
 
 
-def k1_values(p) -> np.ndarray:
-    """The swept k1 (N/m): ``k1_count`` values from ``k1_min`` to ``k1_max``."""
-    n = p["k1_count"]
-    if n != int(n):
-        raise ParameterError(f"parameter 'k1_count' must be a whole number, got {n:g}")
-    if not p["k1_min"] <= p["k1_max"]:
-        raise ParameterError(f"k1_min = {p['k1_min']:g} N/m must not exceed k1_max = {p['k1_max']:g} N/m")
-    return np.round(np.linspace(p["k1_min"], p["k1_max"], int(n)), 9)
-
-
-def stand_parameters(fixed: dict, k1: float) -> ParameterSet:
-    """Table 1's set for one point of the study: the study's values and this k1 (N/m)."""
-    table1 = ls.machine_driven_chain_table1()
-    names = set(table1)
-    return table1.updated({k: v for k, v in fixed.items() if k in names}, k1=k1)
-
-
 def section_point(fixed: dict, point: dict) -> dict:
     """Simulate one (k1, model) point and take its Poincaré section (a sweep function).
 
@@ -138,28 +119,6 @@ def section_point(fixed: dict, point: dict) -> dict:
     return take_sections(simulate(p, options, fixed["duration_s"]), fixed)
 
 
-def take_sections(run, fixed: dict) -> dict:
-    """The sections of a rig run and their measures (:func:`section_point`)."""
-    t, x = run.time_s, run["block_x_m"]
-    a = np.gradient(run["block_vx_m_s"], t)   # central differences at the sensor rate
-    keep = t >= fixed["t_transient"]
-    t, x = t[keep], x[keep]
-    sections = {"poincare": poincare_section(t, x, a[keep], direction="down")[1],
-                "slip": poincare_section(t, x, run["v_rel_m_s"][keep] + fixed["v_slip"], direction="down")[1]}
-    out = {"x_min_m": float(x.min()), "x_max_m": float(x.max()), "solve_wall_s": run.stats.wall_s}
-    for name, xs in sections.items():
-        out.update(section_measures(name, xs, fixed["distinct_tol"]))
-    return out
-
-
-def section_measures(name: str, xs: np.ndarray, tol: float) -> dict:
-    """The values ``xs`` (m) of the section ``name`` and their period measures: count,
-    values distinct by more than ``tol`` (m), and the repeat lag (points per period, 0 =
-    irregular)."""
-    return {f"{name}_x_m": xs, f"{name}_n_points": int(xs.size),
-            f"{name}_n_distinct": distinct_count(xs, tol), f"{name}_repeat_lag": repeat_lag(xs, tol)}
-
-
 # --- the study --------------------------------------------------------------------------------
 
 def study_setup(p: ParameterSet, quick: bool = False, duration: float | None = None,
@@ -184,18 +143,10 @@ def study_setup(p: ParameterSet, quick: bool = False, duration: float | None = N
     return p, {**p.as_dict(), "duration_s": float(d), "stand_options": {n: options[n] for n in STAND_OPTIONS}}
 
 
-def checkpoint_path(cache: Path, fixed: dict) -> Path:
-    """Where a study keeps its points: in the cache folder, named by its set-up."""
-    digest = hashlib.sha1(json.dumps({"v": _VERSION, **fixed}, sort_keys=True).encode()).hexdigest()[:10]
-    return Path(cache) / f"fig4-bifurcation.{digest}.sweep"
-
-
-def run_study(p: ParameterSet, fixed: dict, checkpoint: Path, progress="stderr", workers=None) -> SweepResult:
-    """Both models over the k1 grid, resumable from ``checkpoint``."""
+def run_study(p: ParameterSet, fixed: dict, store: Path, progress="stderr", workers=None) -> SweepResult:
+    """Both models over the k1 grid, resumable from the sweep store ``store``."""
     points = grid(model=list(MODELS), k1=k1_values(p))
-    context = {"v": _VERSION, **fixed}
-    return run_sweep(partial(section_point, fixed), points, checkpoint, workers=workers,
-                     progress=progress, context=context)
+    return run_sweep(partial(section_point, fixed), points, store, workers=workers, progress=progress, context=fixed)
 
 
 def regimes(res: SweepResult, model: str, section: str, tol: float) -> dict:
@@ -438,24 +389,24 @@ class _RequestProgress:
             self.report(0.95 * state.fraction, f"fig4: {state}")
 
 
-def run(req: RunRequest) -> StudyResult:
+def bifurcation_study(req: RunRequest) -> StudyResult:
     """The ``fig4-bifurcation`` experiment: both models over the k1 grid, measured."""
     p, fixed = study_setup(req.params, req.quick, req.duration, req.options)
     engine = req.options["engine"]
-    with _checkpoint_folder(req.cache) as cache:
-        if engine == "batched":
-            from rig.lab_stand import batched
-            ck = batched.checkpoint_path(cache, fixed, "sweep")
-        else:
-            ck = checkpoint_path(cache, fixed)
+    version = STORE_VERSION
+    if engine == "batched":
+        from rig.lab_stand import batched
+        version = batched.STORE_VERSION
+    with study_store(req.cache, f"fig4-bifurcation-{engine}", fixed, version) as ck:
         req.progress(0.0, f"fig4: {2 * int(p['k1_count'])} simulations of {fixed['duration_s']:g} s on the "
                           f"{engine} engine (checkpoint {ck.name})")
         t0 = time.perf_counter()
         if engine == "batched":
-            res = batched.run_study(p, fixed, cache, progress=_RequestProgress(req.progress))
+            res = batched.run_study(p, fixed, ck, progress=_RequestProgress(req.progress))
             wall = time.perf_counter() - t0
             req.progress(0.95, "fig4: re-running sampled points on the Exudyn rig (engine check)")
-            check = batched.engine_check(p, fixed, cache)
+            with study_store(req.cache, "fig4-bifurcation-engine-check", fixed, batched.STORE_VERSION) as check_ck:
+                check = batched.engine_check(p, fixed, check_ck)
         else:
             res = run_study(p, fixed, ck, progress=_RequestProgress(req.progress))
             wall = time.perf_counter() - t0
@@ -473,17 +424,6 @@ def run(req: RunRequest) -> StudyResult:
                        blueprint=blueprint, notes=[kept])
 
 
-@contextlib.contextmanager
-def _checkpoint_folder(cache: Path | None):
-    """``cache`` (created if missing), or a temporary folder removed afterwards."""
-    if cache is not None:
-        Path(cache).mkdir(parents=True, exist_ok=True)
-        yield Path(cache)
-        return
-    with tempfile.TemporaryDirectory(prefix="fig4-") as d:
-        yield Path(d)
-
-
 EXPERIMENT = Experiment(
     "fig4-bifurcation", "Fig. 4: bifurcation diagrams over k1 = 83-88 N/m, simplified vs full model",
-    "lab-stand", run, fig4_parameters, study_options, default_duration=FIG4_DURATION_S, wall_s=300.0)
+    "lab-stand", bifurcation_study, fig4_parameters, study_options, default_duration=FIG4_DURATION_S, wall_s=300.0)
