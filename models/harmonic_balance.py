@@ -18,13 +18,14 @@ The result says whether its cycle really stays in pure slip (max x' < v_b) and i
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import root
 
 from models.hopf import hopf_point
-from models.stern_bearing import contact_force, equilibrium, stiffness
+from models.stern_bearing import check_physical, contact_force, equilibrium, stiffness
 
 
 @dataclass(frozen=True)
@@ -63,11 +64,12 @@ class HBResult:
 
 
 class _Balance:
-    """Residual of the harmonic balance for one parameter point and N."""
+    """Residual of the harmonic balance for one parameter point ``p`` and N."""
 
-    def __init__(self, m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu, n, samples=None):
-        self.m, self.c, self.F, self.k2, self.k_nl, self.mu, self.n = m, (c1, c2), F, k2, k_nl, mu, n
-        st = stiffness(k, k1, theta_deg)
+    def __init__(self, p: Mapping, n, samples=None):
+        self.m, self.c, self.F, self.k2, self.k_nl, self.mu, self.n = \
+            p["m"], (p["c1"], p["c2"]), p["F"], p["k2"], p["k_nl"], p["mu"], n
+        st = stiffness(p["k"], p["k1"], p["theta_deg"])
         self.K = np.array([[st.k11, st.kc], [st.kc, st.ks]])
         self.M = samples or max(64, 8 * n)  # 8 samples per harmonic: the cubic term aliases little
         self.th = np.linspace(0.0, 2 * np.pi, self.M, endpoint=False)
@@ -121,14 +123,15 @@ def _solve(bal: _Balance, coef, w, offset):
     return c + offset, float(w)
 
 
-def harmonic_balance(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, n_harmonics=8) -> HBResult:
-    """The pure-slip limit cycle with ``n_harmonics`` harmonics (SI units; scalars): the last
-    of :func:`harmonic_balance_orders`."""
-    return harmonic_balance_orders(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, n_harmonics)[-1]
+def harmonic_balance(p: Mapping, n_harmonics=8) -> HBResult:
+    """The pure-slip limit cycle of ``p`` with ``n_harmonics`` harmonics: the last of
+    :func:`harmonic_balance_orders`."""
+    return harmonic_balance_orders(p, n_harmonics)[-1]
 
 
-def harmonic_balance_orders(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, n_max=8) -> list[HBResult]:
-    """The pure-slip limit cycle with 1, 2, ..., ``n_max`` harmonics (SI units; scalars).
+def harmonic_balance_orders(p: Mapping, n_max=8) -> list[HBResult]:
+    """The pure-slip limit cycle of the parameters ``p`` (every name of
+    ``models.stern_bearing.MODEL_KEYS``, SI units; numbers) with 1, 2, ..., ``n_max`` harmonics.
 
     Starts from the Hopf normal form's cycle (its amplitude at ``mu``; a guess of 0.05 m where
     it predicts none: subcritical, or mu < mu_c) and raises the number of harmonics one at a
@@ -141,9 +144,10 @@ def harmonic_balance_orders(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, n
     """
     if int(n_max) != n_max or n_max < 1:
         raise ValueError(f"the number of harmonics must be an integer >= 1, got {n_max!r}")
-    args = dict(m=m, k=k, k1=k1, k2=k2, theta_deg=theta_deg, c1=c1, c2=c2, F=F, k_nl=k_nl)
-    eq = equilibrium(m, k, k1, k2, theta_deg, F, k_nl, mu)
-    hopf = hopf_point(**args)
+    check_physical(p)
+    mu = p["mu"]
+    eq = equilibrium(p)
+    hopf = hopf_point(p)
     A = hopf.amplitude_x(mu)
     A = A if np.isfinite(A) else 0.05
     q = hopf.q * (A / abs(hopf.q[0]))
@@ -152,7 +156,7 @@ def harmonic_balance_orders(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, n
     coef[:, 1], coef[:, 2] = q[:2].real, -q[:2].imag  # Re(q e^{i th}) = Re q cos - Im q sin
     out = []
     for n in range(1, int(n_max) + 1):
-        bal = _Balance(**args, mu=mu, n=n)
+        bal = _Balance(p, n)
         if n > 1:  # pad the previous solution with a zero harmonic
             coef = np.insert(coef, [n, 2 * n - 1], 0.0, axis=1)
         offset = np.zeros_like(coef)
@@ -160,9 +164,9 @@ def harmonic_balance_orders(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, n
         found = _solve(bal, coef, w, offset)
         if found is None:
             raise ValueError(f"harmonic balance found no cycle with {n} harmonics at mu = {mu:g}, "
-                             f"F = {F:g} N, k_nl = {k_nl:g} N/m^3 (start amplitude {A:.3g} m)")
+                             f"F = {p['F']:g} N, k_nl = {p['k_nl']:g} N/m^3 (start amplitude {A:.3g} m)")
         coef, w = found
-        out.append(_result(bal, _Balance(**args, mu=mu, n=n, samples=2048), coef, w, v_b))
+        out.append(_result(bal, _Balance(p, n, samples=2048), coef, w, p["v_b"]))
     return out
 
 

@@ -19,6 +19,7 @@ kept (both hold on a small cycle near the equilibrium).
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -88,20 +89,21 @@ def _eigenpair(A):
     return q, p, w
 
 
-def hopf_point(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, dmu=1e-6) -> HopfPoint:
-    """The normal form at the critical mu of one parameter point (SI units, scalars).
+def hopf_point(p: Mapping, dmu=1e-6) -> HopfPoint:
+    """The normal form at the critical mu of one parameter point ``p`` (reads the names of
+    ``models.stern_bearing.MODEL_KEYS`` but v_b and mu; SI units, numbers).
 
     Raises
     ------
     ValueError
         If the equilibrium stays stable up to mu = 3 (no Hopf point).
     """
-    args = dict(m=m, k=k, k1=k1, k2=k2, theta_deg=theta_deg, c1=c1, c2=c2, F=F, k_nl=k_nl)
-    mu_c = critical_mu(**args)
+    m, k_nl = p["m"], p["k_nl"]
+    mu_c = critical_mu(p)
     if not np.isfinite(mu_c):
-        raise ValueError(f"no Hopf point: the equilibrium is stable up to mu = 3 at F = {F:g} N, "
+        raise ValueError(f"no Hopf point: the equilibrium is stable up to mu = 3 at F = {p['F']:g} N, "
                          f"k_nl = {k_nl:g} N/m^3")
-    A, eq = state_matrix(**args, mu=mu_c)
+    A, eq = state_matrix({**p, "mu": mu_c})
     q, p, w = _eigenpair(A)
     e = np.array([0.0, 0.0, mu_c / m, -1.0 / m])  # where the rubber force enters (x'', y'')
     b = 6.0 * k_nl * float(eq.y)  # B(u, v) = b u_y v_y e,  C(u, v, s) = 6 k_nl u_y v_y s_y e
@@ -116,7 +118,7 @@ def hopf_point(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, dmu=1e-6) -> HopfPoint:
     terms = {k_: float(v.real / (2.0 * w)) for k_, v in terms.items()}
 
     def growth(mu):
-        return float(np.max(np.linalg.eigvals(state_matrix(**args, mu=mu)[0]).real))
+        return float(np.max(np.linalg.eigvals(state_matrix({**p, "mu": mu})[0]).real))
 
     slope = (growth(mu_c + dmu) - growth(mu_c - dmu)) / (2 * dmu)
     return HopfPoint(mu_c=float(mu_c), omega=w, l1=sum(terms.values()),
@@ -124,11 +126,10 @@ def hopf_point(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, dmu=1e-6) -> HopfPoint:
                      growth_slope=slope, q=q)
 
 
-def supercritical_ranges(m, k, k1, k2, theta_deg, c1, c2, k_nl, F_values) -> list[tuple[float, float]]:
-    """The intervals of the preload F (N) on the grid ``F_values`` where the onset is
-    supercritical (l1 < 0), as (first, last) grid values; subcritical elsewhere."""
-    args = dict(m=m, k=k, k1=k1, k2=k2, theta_deg=theta_deg, c1=c1, c2=c2, k_nl=k_nl)
-    sup = [hopf_point(**args, F=float(F)).l1 < 0 for F in F_values]
+def supercritical_ranges(p: Mapping, F_values) -> list[tuple[float, float]]:
+    """The intervals of the preload F (N) on the grid ``F_values`` where the onset of ``p`` (its
+    F aside) is supercritical (l1 < 0), as (first, last) grid values; subcritical elsewhere."""
+    sup = [hopf_point({**p, "F": float(F)}).l1 < 0 for F in F_values]
     out, start = [], None
     for F, s, nxt in zip(F_values, sup, sup[1:] + [False]):
         start = F if s and start is None else start
@@ -138,15 +139,14 @@ def supercritical_ranges(m, k, k1, k2, theta_deg, c1, c2, k_nl, F_values) -> lis
     return out
 
 
-def onset_survey(m, k, k1, k2, theta_deg, c1, c2, k_nl_values, F_values) -> dict:
-    """Over a (k_nl, F) grid: the range of first-order KBM's amplitude ratio at onset (where
-    both onsets are supercritical) and the points where first-order KBM gets the onset type
-    wrong (sign of l1_first_order differs from that of l1)."""
-    args = dict(m=m, k=k, k1=k1, k2=k2, theta_deg=theta_deg, c1=c1, c2=c2)
+def onset_survey(p: Mapping, k_nl_values, F_values) -> dict:
+    """Over a (k_nl, F) grid around ``p``: the range of first-order KBM's amplitude ratio at
+    onset (where both onsets are supercritical) and the points where first-order KBM gets the
+    onset type wrong (sign of l1_first_order differs from that of l1)."""
     ratios, wrong = [], []
     for k_nl in k_nl_values:
         for F in F_values:
-            h = hopf_point(**args, F=float(F), k_nl=float(k_nl))
+            h = hopf_point({**p, "F": float(F), "k_nl": float(k_nl)})
             if np.isfinite(h.kbm_ratio):
                 ratios.append(h.kbm_ratio)
             if np.sign(h.l1) != np.sign(h.l1_first_order):

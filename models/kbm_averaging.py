@@ -24,6 +24,7 @@ the limit cycle; its frequency is ``w + nu``.
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -110,8 +111,8 @@ class SlowFlow:
 
     Parameters
     ----------
-    m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu : float
-        Model parameters (SI units, as in :mod:`models.stern_bearing`).
+    p : mapping
+        The model parameters, every name of ``models.stern_bearing.MODEL_KEYS`` (SI units; numbers).
     variant : {"slip", "stick-slip"}
         Treatment of the sign function.
     second_harmonic : bool
@@ -120,21 +121,21 @@ class SlowFlow:
         integrated on a uniform 512-point grid; pure slip only.
     """
 
-    def __init__(self, m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, variant="stick-slip",
-                 second_harmonic=False):
+    def __init__(self, p: Mapping, variant="stick-slip", second_harmonic=False):
         if variant not in VARIANTS:
             raise ParameterError(f"variant must be one of {VARIANTS}, got {variant!r}")
-        check_physical(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu)
+        check_physical(p)
+        m, c1, c2, v_b, F, k2, k_nl, mu = (p[n] for n in ("m", "c1", "c2", "v_b", "F", "k2", "k_nl", "mu"))
         if second_harmonic and variant != "slip":
             # with the sign switch on a uniform grid the slow flow turns rough and LSODA fails
             raise ValueError("the second-harmonic correction is implemented for variant='slip' only")
         self.m, self.c1, self.c2, self.v_b, self.F = m, c1, c2, v_b, F
         self.k2, self.k_nl, self.mu, self.variant = k2, k_nl, mu, variant
         self.second_harmonic = second_harmonic
-        self.st = stiffness(k, k1, theta_deg)
-        eq = equilibrium(m, k, k1, k2, theta_deg, F, k_nl, mu)
+        self.st = stiffness(p["k"], p["k1"], p["theta_deg"])
+        eq = equilibrium(p)
         self.eq = np.array([float(eq.x), float(eq.y)])
-        lam = eigenvalues(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu)[0]
+        lam = eigenvalues(p)[0]
         self.omega = float(abs(lam.imag))
         self.growth_rate = float(lam.real)
         self._offset = self.eq.copy()
@@ -240,9 +241,10 @@ def start_from_displacement(dx0: float, dy0: float = 0.0):
     return np.array([check_value("dx0", dx0, unit="m"), check_value("dy0", dy0, unit="m")], dtype=complex)
 
 
-def kbm_amplitudes(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, variant="stick-slip",
-                   dx0=0.01, t_end=600.0, second_harmonic=False) -> KBMResult:
-    """Limit cycle by integrating the slow flow from a small release (m) until ``t_end`` s.
+def kbm_amplitudes(p: Mapping, variant="stick-slip", dx0=0.01, t_end=600.0,
+                   second_harmonic=False) -> KBMResult:
+    """Limit cycle of the parameters ``p`` (see :class:`SlowFlow`) by integrating the slow flow
+    from a small release ``dx0`` (m) until ``t_end`` s.
 
     Returns the whole slow-flow history; ``result.amp_x`` etc. give the steady amplitudes.
     If the equilibrium is stable the amplitudes decay towards 0.
@@ -250,5 +252,5 @@ def kbm_amplitudes(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, variant="s
     for name, value in (("t_end", t_end), ("dx0", dx0)):
         if not (isinstance(value, (int, float, np.floating, np.integer)) and np.isfinite(value) and value > 0):
             raise ParameterError(f"kbm_amplitudes: {name} = {value!r} is outside the allowed range (0, inf)")
-    flow = SlowFlow(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, variant, second_harmonic)
+    flow = SlowFlow(p, variant, second_harmonic)
     return flow.integrate(start_from_displacement(dx0), t_end)

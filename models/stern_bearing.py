@@ -13,21 +13,30 @@ force, no friction). The paper's equations were lost in extraction; this is the 
 of docs/physics_reference.md, section "2. The stern bearing", which reproduces the paper's
 mu = 1.02 (k_nl = 0, c1 = c2 = 0.1).
 
-Everything here is vectorized: any argument may be a numpy array, arrays broadcast
-(a (mu, F) grid gives a grid of eigenvalues). Derivation: docs/stern_bearing_derivation.md.
-The laws the rig shares (:func:`contact_force`, :func:`switch_friction`) take an array
-namespace ``xp`` (``models.numerics``), so the Exudyn rig records the same formula
-symbolically. :func:`params_args` feeds any of the plain functions from a ParameterSet.
+The functions of the model take its parameters as one mapping ``p`` (a ParameterSet, or any
+mapping of the names of :data:`MODEL_KEYS` to values) and read them by name, ``p["k1"]``.
+Everything here is vectorized: an entry of ``p`` may be a numpy array, arrays broadcast (a
+plain dict ``{**p, "F": F[:, None], "mu": mu[None, :]}`` gives a grid of eigenvalues; a
+ParameterSet holds numbers only). Derivation: docs/stern_bearing_derivation.md.
+The laws the rig shares (:func:`contact_force`, :func:`switch_friction`) take a few values
+and an array namespace ``xp`` (``models.numerics``), so the Exudyn rig records the same
+formula symbolically.
 """
 from __future__ import annotations
 
-import inspect
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
 from models.numerics import NUMPY
 from models.parameters import Parameter, ParameterError, ParameterSet, check_value
+
+#: The model's parameters: the names its functions read from a mapping ``p``.
+MODEL_KEYS = ("m", "k", "k1", "k2", "theta_deg", "c1", "c2", "v_b", "F", "k_nl", "mu")
+#: What the equilibrium reads, and what the linear stability reads besides mu.
+_STATIC_KEYS = ("m", "k", "k1", "k2", "theta_deg", "F", "k_nl", "mu")
+_LINEAR_KEYS = ("m", "k", "k1", "k2", "theta_deg", "c1", "c2", "F", "k_nl")
 
 _POSITIVE = dict(low=0.0, low_open=True)
 #: Real parts below this (1/s) count as zero when looking for the stability boundary.
@@ -84,24 +93,23 @@ def stiffness(k, k1, theta_deg) -> Stiffness:
     return Stiffness(k11=k1 + k * c * c, kc=k * s * c, ks=k * s * s)
 
 
-def check_physical(m=None, k=None, k1=None, k2=None, theta_deg=None, c1=None, c2=None, v_b=None, F=None,
-                   k_nl=None, mu=None) -> None:
-    """Raise :class:`ParameterError` naming the first model parameter given (numbers or
-    arrays; None: not checked) outside the range of :func:`paper_parameters`.
+def check_physical(p: Mapping, names=MODEL_KEYS) -> None:
+    """Raise :class:`ParameterError` naming the first of ``names`` that the mapping ``p`` lacks
+    or holds (a number or an array) outside the range of :func:`paper_parameters`.
 
-    Used by the plain-function interface (the ParameterSet checks the same ranges).
+    Every function of the model checks what it reads (a ParameterSet checks the same ranges).
 
-    >>> check_physical(m=1.0, theta_deg=90.0)
+    >>> check_physical({"m": 1.0, "theta_deg": 90.0}, ("m", "theta_deg"))
     Traceback (most recent call last):
     ...
     models.parameters.ParameterError: parameter 'theta_deg' = 90 deg is outside the allowed range (0, 90) deg
     """
-    for name, value in dict(m=m, k=k, k1=k1, k2=k2, theta_deg=theta_deg, c1=c1, c2=c2, v_b=v_b, F=F,
-                            k_nl=k_nl, mu=mu).items():
-        if value is None:
-            continue
-        p = _RANGES.parameter(name)
-        check_value(name, value, p.low, p.high, low_open=p.low_open, high_open=p.high_open, unit=p.unit)
+    for name in names:
+        if name not in p:
+            raise ParameterError(f"parameter '{name}' is missing: the stern-bearing model reads "
+                                 f"{', '.join(names)}")
+        r = _RANGES.parameter(name)
+        check_value(name, p[name], r.low, r.high, low_open=r.low_open, high_open=r.high_open, unit=r.unit)
 
 
 def contact_force(y, k2, k_nl, xp=NUMPY):
@@ -182,8 +190,9 @@ class Equilibrium:
     iterations: int
 
 
-def equilibrium(m, k, k1, k2, theta_deg, F, k_nl, mu, tol=1e-12, max_iter=60) -> Equilibrium:
-    """Static equilibrium by Newton-Raphson on the two equilibrium equations (vectorized).
+def equilibrium(p: Mapping, tol=1e-12, max_iter=60) -> Equilibrium:
+    """Static equilibrium of the parameters ``p`` (reads m, k, k1, k2, theta_deg, F, k_nl, mu)
+    by Newton-Raphson on the two equilibrium equations (vectorized).
 
     Solves ``k11 x + kc y - mu N(y) = 0`` and ``kc x + ks y + N(y) - F = 0`` for (x, y) in
     sliding contact (sgn = +1: the slider rests, the belt moves). Newton starts at y = 0,
@@ -196,8 +205,9 @@ def equilibrium(m, k, k1, k2, theta_deg, F, k_nl, mu, tol=1e-12, max_iter=60) ->
         Where no equilibrium with contact exists: the softening rubber cannot carry F, or the
         contact force at the equilibrium would be negative (contact lost).
     """
-    check_physical(m=m, k=k, k1=k1, k2=k2, theta_deg=theta_deg, F=F, k_nl=k_nl, mu=mu)
-    st = stiffness(k, k1, theta_deg)
+    check_physical(p, _STATIC_KEYS)
+    k2, F, k_nl, mu = p["k2"], p["F"], p["k_nl"], p["mu"]
+    st = stiffness(p["k"], p["k1"], p["theta_deg"])
     shape = np.broadcast(st.k11, k2, F, k_nl, mu).shape
     k11, kc, ks = (np.broadcast_to(v, shape).astype(float) for v in (st.k11, st.kc, st.ks))
     k2, F, k_nl, mu = (np.broadcast_to(np.asarray(v, float), shape) for v in (k2, F, k_nl, mu))
@@ -250,8 +260,9 @@ def stiffness_matrix(k11, kc, ks, k_n, mu):
     return K
 
 
-def state_matrix(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu):
-    """Jacobian (..., 4, 4) of the state equations z' = f(z), z = (x, y, x', y'), at equilibrium.
+def state_matrix(p: Mapping):
+    """Jacobian (..., 4, 4) of the state equations z' = f(z), z = (x, y, x', y'), at the
+    equilibrium of ``p`` (reads every name of :data:`MODEL_KEYS` but v_b).
 
     Returns
     -------
@@ -260,10 +271,11 @@ def state_matrix(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu):
     eq : Equilibrium
         The equilibrium it was taken at.
     """
-    check_physical(c1=c1, c2=c2)
-    st = stiffness(k, k1, theta_deg)
-    eq = equilibrium(m, k, k1, k2, theta_deg, F, k_nl, mu)
-    K = stiffness_matrix(st.k11, st.kc, st.ks, eq.k_n, mu)
+    check_physical(p, ("c1", "c2"))
+    m, c1, c2 = p["m"], p["c1"], p["c2"]
+    st = stiffness(p["k"], p["k1"], p["theta_deg"])
+    eq = equilibrium(p)
+    K = stiffness_matrix(st.k11, st.kc, st.ks, eq.k_n, p["mu"])
     shape = np.broadcast(K[..., 0, 0], c1, c2, m).shape
     A = np.zeros(shape + (4, 4))
     A[..., 0, 2] = 1.0
@@ -275,17 +287,18 @@ def state_matrix(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu):
     return A, eq
 
 
-def eigenvalues(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu):
-    """Complex eigenvalues (..., 4) of the linearized system (1/s), sorted by real part (descending)."""
-    A, _ = state_matrix(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu)
+def eigenvalues(p: Mapping):
+    """Complex eigenvalues (..., 4) of the linearized system of ``p`` (1/s), sorted by real
+    part (descending)."""
+    A, _ = state_matrix(p)
     lam = np.linalg.eigvals(A)
     order = np.argsort(-lam.real, axis=-1, kind="stable")
     return np.take_along_axis(lam, order, axis=-1)
 
 
-def max_real_part(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu):
-    """Largest real part of the eigenvalues (1/s): > 0 means the equilibrium is unstable."""
-    return eigenvalues(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu)[..., 0].real
+def max_real_part(p: Mapping):
+    """Largest real part of the eigenvalues of ``p`` (1/s): > 0 means the equilibrium is unstable."""
+    return eigenvalues(p)[..., 0].real
 
 
 #: Bisection steps of :func:`critical_mu` at most: 80 halvings take a scan interval below
@@ -293,10 +306,11 @@ def max_real_part(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu):
 MAX_BISECTIONS = 80
 
 
-def critical_mu(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu_max=3.0, n_scan=301, tol=1e-10):
-    """Critical friction coefficient: the smallest mu at which the largest real part crosses 0.
+def critical_mu(p: Mapping, mu_max=3.0, n_scan=301, tol=1e-10):
+    """Critical friction coefficient of ``p``: the smallest mu at which the largest real part
+    crosses 0 (reads every name of :data:`MODEL_KEYS` but v_b and mu).
 
-    Vectorized over the other arguments (e.g. an array of F gives a critical curve). A scan
+    Vectorized over the entries of ``p`` (e.g. an array of F gives a critical curve). A scan
     of ``n_scan`` values on [0, mu_max] brackets the first crossing, bisection refines it to
     ``tol`` (> 0; at most :data:`MAX_BISECTIONS` halvings, which reach float resolution).
 
@@ -304,14 +318,17 @@ def critical_mu(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu_max=3.0, n_scan=301
     -------
     ndarray
         Critical mu (-); NaN where the equilibrium stays stable up to ``mu_max``.
+
+    >>> round(critical_mu({**paper_parameters(), "k_nl": 0.0}), 4)
+    1.0202
     """
-    check_physical(m=m, k=k, k1=k1, k2=k2, theta_deg=theta_deg, c1=c1, c2=c2, F=F, k_nl=k_nl)
+    check_physical(p, _LINEAR_KEYS)
     check_value("mu_max", mu_max, 0.0, low_open=True, owner="critical_mu")
     check_value("tol", tol, 0.0, low_open=True, owner="critical_mu")
     check_value("n_scan", n_scan, 2, 100_000, whole=True, owner="critical_mu")
-    args = np.broadcast_arrays(*(np.asarray(a, float) for a in (m, k, k1, k2, theta_deg, c1, c2, F, k_nl)))
+    args = dict(zip(_LINEAR_KEYS, np.broadcast_arrays(*(np.asarray(p[n], float) for n in _LINEAR_KEYS))))
     mus = np.linspace(0.0, mu_max, int(n_scan))
-    grid = max_real_part(*(a[..., None] for a in args), mu=mus)
+    grid = max_real_part({**{n: a[..., None] for n, a in args.items()}, "mu": mus})
     unstable = grid > _REAL_TOL  # an undamped system has Re = 0 up to round-off
     first = np.argmax(unstable, axis=-1)
     found = unstable.any(axis=-1) & (first > 0)
@@ -321,15 +338,16 @@ def critical_mu(m, k, k1, k2, theta_deg, c1, c2, F, k_nl, mu_max=3.0, n_scan=301
         if not np.max(hi - lo) > tol:
             break
         mid = 0.5 * (lo + hi)
-        up = max_real_part(*args, mu=mid) > _REAL_TOL
+        up = max_real_part({**args, "mu": mid}) > _REAL_TOL
         hi = np.where(up, mid, hi)
         lo = np.where(up, lo, mid)
     out = np.where(found, 0.5 * (lo + hi), np.nan)
     return out if out.shape else float(out)
 
 
-def critical_mu_closed_form(m, k, k1, k2, theta_deg, c=0.0):
-    """Closed-form critical mu for linear rubber (k_nl = 0) and equal damping c1 = c2 = c.
+def critical_mu_closed_form(p: Mapping):
+    """Closed-form critical mu of ``p`` for linear rubber (k_nl = 0) and equal damping
+    c1 = c2 = c (reads m, k, k1, k2, theta_deg, c1, c2; c1 != c2 is refused).
 
     With C = c I the modes of K/m keep their shapes; they merge where the discriminant
     D = (K11 - K22)^2 + 4 kc (kc - mu k2) vanishes, and the merged pair is unstable once
@@ -340,36 +358,26 @@ def critical_mu_closed_form(m, k, k1, k2, theta_deg, c=0.0):
     with K11 = k1 + k cos^2 th, K22 = k2 + k sin^2 th, kc = k sin th cos th. The formula
     holds while c^2 < ... the damped pair is underdamped (always for the paper's values).
     """
-    check_physical(m=m, k=k, k1=k1, k2=k2, theta_deg=theta_deg, c1=c)
-    st = stiffness(k, k1, theta_deg)
+    check_physical(p, ("m", "k", "k1", "k2", "theta_deg", "c1", "c2"))
+    m, k2, c = p["m"], p["k2"], p["c1"]
+    if np.any(np.asarray(c) != p["c2"]):
+        raise ParameterError(f"the closed form holds for equal damping only: c1 = {p['c1']} N s/m, "
+                             f"c2 = {p['c2']} N s/m")
+    st = stiffness(p["k"], p["k1"], p["theta_deg"])
     K22 = k2 + st.ks
     return ((st.k11 - K22) ** 2 + 4 * st.kc ** 2 + 2 * c ** 2 * (st.k11 + K22) / m) / (4 * st.kc * k2)
 
 
-def params_args(p, func, **override):
-    """The keyword arguments that ``func`` takes from the model's parameters, read from the
-    ParameterSet ``p`` (``override`` wins; e.g. an array of F for a critical curve).
-
-    ``func`` is any plain function of the model's parameters: those of this module, of
-    ``models.kbm_averaging`` and ``models.stern_bearing_ref``.
-
-    >>> p = paper_parameters()
-    >>> round(critical_mu(**params_args(p, critical_mu, k_nl=0.0)), 4)
-    1.0202
-    """
-    names = [n for n in inspect.signature(func).parameters if n in MODEL_KEYS]
-    return {**{n: p[n] for n in names}, **override}
-
-
-def rhs(t, z, m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu):
-    """Right-hand side of the state equations in pure sliding (sgn of the relative velocity).
+def rhs(t, z, p: Mapping):
+    """Right-hand side of the state equations of ``p`` in pure sliding (sgn of the relative velocity).
 
     Only for reference and finite-difference checks: the sign is evaluated as it is, the
     stick phase is not treated (see rig/stern_bearing/rig.py and models.stern_bearing_ref).
     """
-    st = stiffness(k, k1, theta_deg)
+    m, c1, c2, v_b, F, mu = p["m"], p["c1"], p["c2"], p["v_b"], p["F"], p["mu"]
+    st = stiffness(p["k"], p["k1"], p["theta_deg"])
     x, y, vx, vy = z
-    n = contact_force(y, k2, k_nl)
+    n = contact_force(y, p["k2"], p["k_nl"])
     fric = mu * n * np.sign(v_b - vx)
     ax = (fric - c1 * vx - st.k11 * x - st.kc * y) / m
     ay = (F - c2 * vy - st.kc * x - st.ks * y - n) / m
@@ -405,7 +413,3 @@ def with_values(base: ParameterSet, name: str, values: dict, note: str) -> Param
                           p.description)
         params.append(p)
     return ParameterSet(name, params, note=note)
-
-
-#: The model's parameters: the keyword arguments of its plain functions (see :func:`params_args`).
-MODEL_KEYS = ("m", "k", "k1", "k2", "theta_deg", "c1", "c2", "v_b", "F", "k_nl", "mu")

@@ -10,6 +10,7 @@ rig (which uses a switch model inside a velocity band) and for the KBM amplitude
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,16 +34,17 @@ class RefSolution:
     n_switches: int
 
 
-def simulate(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu, z0, t_end, dt_out=0.01,
-             rtol=1e-9, atol=1e-11) -> RefSolution:
-    """Integrate from state ``z0 = (x, y, x', y')`` to ``t_end`` s; output every ``dt_out`` s."""
-    check_physical(m, k, k1, k2, theta_deg, c1, c2, v_b, F, k_nl, mu)
+def simulate(p: Mapping, z0, t_end, dt_out=0.01, rtol=1e-9, atol=1e-11) -> RefSolution:
+    """Integrate the parameters ``p`` (every name of ``models.stern_bearing.MODEL_KEYS``) from
+    state ``z0 = (x, y, x', y')`` to ``t_end`` s; output every ``dt_out`` s."""
+    check_physical(p)
+    m, c1, c2, v_b, F, k2, k_nl, mu = (p[n] for n in ("m", "c1", "c2", "v_b", "F", "k2", "k_nl", "mu"))
     t_end = check_value("t_end", t_end, 0.0, low_open=True, unit="s")
     dt_out = check_value("dt_out", dt_out, 0.0, t_end, low_open=True, unit="s")
     if np.shape(z0) != (4,):
         raise ParameterError(f"z0 must be the state (x, y, x', y'): 4 numbers, got {z0!r}")
     z0 = check_value("z0", z0, unit="m, m/s")
-    st = stiffness(k, k1, theta_deg)
+    st = stiffness(p["k"], p["k1"], p["theta_deg"])
     k11, kc, ks = float(st.k11), float(st.kc), float(st.ks)
 
     def required(z):

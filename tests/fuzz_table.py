@@ -226,37 +226,35 @@ def fit_cases() -> list[Case]:
 def _stern_calls():
     from models import kbm_averaging, stern_bearing, stern_bearing_ref
 
-    p = stern_bearing.paper_parameters()
-    funcs = [stern_bearing.equilibrium, stern_bearing.eigenvalues, stern_bearing.state_matrix,
-             stern_bearing.max_real_part, stern_bearing.critical_mu, stern_bearing.critical_mu_closed_form,
-             kbm_averaging.kbm_amplitudes, stern_bearing_ref.simulate]
+    p = {**stern_bearing.paper_parameters(), "k_nl": 0.0}
+    sb, all_ = stern_bearing, stern_bearing.MODEL_KEYS
+    linear = tuple(n for n in all_ if n != "v_b")
+    reads = {sb.equilibrium: ("m", "k", "k1", "k2", "theta_deg", "F", "k_nl", "mu"), sb.eigenvalues: linear,
+             sb.state_matrix: linear, sb.max_real_part: linear, sb.critical_mu: linear[:-1],
+             sb.critical_mu_closed_form: ("m", "k", "k1", "k2", "theta_deg", "c1", "c2"),
+             kbm_averaging.kbm_amplitudes: all_, stern_bearing_ref.simulate: all_}
     extra = {stern_bearing_ref.simulate: {"z0": [0.0, 0.0, 0.0, 0.0], "t_end": 1.0},
              kbm_averaging.kbm_amplitudes: {"t_end": 1.0}}
     bad = {"m": (-1.0, 0.0, math.nan), "k": (-1.0, math.inf), "k1": (0.0, math.nan), "k2": (-5.0, math.inf),
            "theta_deg": (90.0, 0.0, -10.0, math.nan), "c1": (-1.0, math.nan), "c2": (-1.0, math.inf),
            "v_b": (0.0, math.nan), "F": (-1.0, math.inf), "k_nl": (math.nan, -1e9), "mu": (-0.1, math.inf)}
     cases = []
-    for f in funcs:
-        args = {**stern_bearing.params_args(p, f), **extra.get(f, {})}
-        if "k_nl" in args:
-            args["k_nl"] = 0.0
-        for name in args:
-            for val in bad.get(name, ()):
-                cases.append(Case(f"{f.__module__}.{f.__name__}({name}={val})", call=partial(f, **{**args, name: val}),
-                                  names=(name,)))
-    ref = stern_bearing.params_args(p, stern_bearing_ref.simulate, k_nl=0.0)
+    for f, names in reads.items():
+        for name in names:
+            for val in bad[name]:
+                cases.append(Case(f"{f.__module__}.{f.__name__}({name}={val})",
+                                  call=partial(f, {**p, name: val}, **extra.get(f, {})), names=(name,)))
     for label, over, names in [("z0 nan", {"z0": [math.nan, 0, 0, 0]}, ("z0",)),
                                ("z0 short", {"z0": [0.0]}, ("z0",)),
                                ("t_end nan", {"z0": [0, 0, 0, 0], "t_end": math.nan}, ("t_end",)),
                                ("t_end -1", {"z0": [0, 0, 0, 0], "t_end": -1.0}, ("t_end",)),
                                ("dt_out 0", {"z0": [0, 0, 0, 0], "t_end": 1.0, "dt_out": 0.0}, ("dt_out",))]:
         cases.append(Case(f"stern_bearing_ref.simulate {label}",
-                          call=lambda a={**ref, "t_end": 1.0, **over}: stern_bearing_ref.simulate(**a), names=names))
-    kb = stern_bearing.params_args(p, kbm_averaging.kbm_amplitudes, k_nl=0.0)
+                          call=lambda a={"t_end": 1.0, **over}: stern_bearing_ref.simulate(p, **a), names=names))
     # tolerances, iteration caps and t_end of the iterative routines: issue 7 item 4 (not here)
     for label, over, names in [("dx0 nan", {"dx0": math.nan}, ("dx0",)),
                                ("variant", {"variant": "bogus"}, ("variant",))]:
-        cases.append(Case(f"kbm_amplitudes {label}", call=lambda a={**kb, **over}: kbm_averaging.kbm_amplitudes(**a),
+        cases.append(Case(f"kbm_amplitudes {label}", call=lambda a=over: kbm_averaging.kbm_amplitudes(p, **a),
                           names=names))
     return cases
 

@@ -106,17 +106,16 @@ def test_a_duration_between_sample_times_ends_on_the_last_sample():
 
 
 def test_iterative_routines_end():
-    args = sb.params_args(sb.paper_parameters(), sb.critical_mu, k_nl=0.0)
+    args = {**sb.paper_parameters(), "k_nl": 0.0}
     t0 = time.process_time()
-    assert sb.critical_mu(**args, tol=1e-300) == pytest.approx(1.0202, abs=1e-4)   # below float resolution
+    assert sb.critical_mu(args, tol=1e-300) == pytest.approx(1.0202, abs=1e-4)   # below float resolution
     assert time.process_time() - t0 < 5.0
     for bad in ({"tol": 0.0}, {"tol": math.nan}, {"mu_max": math.inf}, {"n_scan": 1}):
         with pytest.raises(ParameterError, match=f"parameter .{next(iter(bad))}. of critical_mu .*allowed range"):
-            sb.critical_mu(**args, **bad)
-    kbm = sb.params_args(sb.paper_parameters(), kbm_amplitudes)
+            sb.critical_mu(args, **bad)
     for bad in ({"t_end": math.nan}, {"t_end": -1.0}, {"dx0": math.inf}):
         with pytest.raises(ParameterError, match=f"kbm_amplitudes: {next(iter(bad))} = "):
-            kbm_amplitudes(**kbm, **bad)
+            kbm_amplitudes(sb.paper_parameters(), **bad)
 
 
 def test_a_lab_stand_case_runs_past_the_sample_drift():

@@ -17,7 +17,7 @@ FIG12 = basin.basin_parameters()  # k_nl = 10, F = 35 N
 @pytest.mark.parametrize("dx0, verdict", [(0.3, "cycle"), (0.01, "decays")])
 def test_subcritical_point_below_mu_c_the_release_decides(dx0, verdict):
     """F = 35 N, mu = 0.6 (0.76 mu_c: linearly stable): 0.3 m grows into stick-slip, 0.01 m decays."""
-    assert sb.critical_mu(**sb.params_args(FIG12, sb.critical_mu)) > 0.79
+    assert sb.critical_mu(FIG12) > 0.79
     out = basin.basin_point({"F": 35.0, "mu": 0.6, "k_nl": 10.0, "dx0": dx0}, FIG12, 30.0)
     assert out["verdict"] == verdict
     if verdict == "cycle":  # stick, not contact loss, limits the large cycle
@@ -39,7 +39,7 @@ def test_a_non_finite_measure_is_a_failed_point_never_stable():
 
 @pytest.mark.parametrize("F, onset", [(8.0, "supercritical"), (35.0, "subcritical")])
 def test_lyapunov_sign_gives_the_onset_type(F, onset):
-    h = hopf_point(**sb.params_args(FIG12, hopf_point, F=F))
+    h = hopf_point({**FIG12, "F": F})
     assert h.onset == onset
     # the normal form's three terms add up; without the second harmonic (first-order KBM)
     # the coefficient keeps its sign at these two F
@@ -49,7 +49,7 @@ def test_lyapunov_sign_gives_the_onset_type(F, onset):
 
 def test_normal_form_gives_the_first_order_kbm_ratio_at_onset():
     """Amplitude-study set: first-order averaging gives 0.776 of the true amplitude at mu_c."""
-    h = hopf_point(**sb.params_args(sb.amplitude_parameters(), hopf_point))
+    h = hopf_point(sb.amplitude_parameters())
     assert h.onset == "supercritical" and h.kbm_ratio == pytest.approx(0.776, abs=0.001)
     assert h.amplitude_x(0.31, first_order=True) / h.amplitude_x(0.31) == pytest.approx(h.kbm_ratio)
 
@@ -64,7 +64,7 @@ def pure_slip_rig():
 def test_harmonic_balance_converges_to_the_rig(pure_slip_rig):
     p, amp = pure_slip_rig
     assert amp["stick_fraction"] == 0.0
-    orders = harmonic_balance_orders(**sb.params_args(p, harmonic_balance_orders), n_max=8)
+    orders = harmonic_balance_orders(p, n_max=8)
     err = [abs(r.amp_x - amp["x"]) / amp["x"] for r in orders]
     assert err[0] > 0.2  # one harmonic: what first-order KBM computes, 24 % low
     assert err[1] < err[0] and err[3] < err[1]  # shrinking with N
@@ -74,7 +74,7 @@ def test_harmonic_balance_converges_to_the_rig(pure_slip_rig):
 
 def test_harmonic_balance_says_when_its_cycle_is_not_pure_slip():
     p = sb.amplitude_parameters().updated(mu=0.43)  # the rig sticks 31 % of the time here
-    r = harmonic_balance(**sb.params_args(p, harmonic_balance), n_harmonics=4)
+    r = harmonic_balance(p, n_harmonics=4)
     assert not r.pure_slip and r.max_vx > p["v_b"]
     with pytest.raises(ValueError, match="integer >= 1"):
-        harmonic_balance(**sb.params_args(p, harmonic_balance), n_harmonics=2.5)
+        harmonic_balance(p, n_harmonics=2.5)

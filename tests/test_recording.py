@@ -201,7 +201,7 @@ def test_stability_map_and_curves_on_their_axes(tmp_path):
     assert {"mu [-]", "F [N]"} <= set(_labels(store, "/map/k_nl_5/axes/titles"))
     # each white dot marks Re lambda = 0 between two grid points: within a step of the critical mu
     dots = _data(plots._map_chart(mu, F), _column(store, "/map/k_nl_5/critical", "Points2D:positions")[1][0])
-    mc = sb.critical_mu(**sb.params_args(p, sb.critical_mu, F=dots[:, 1], k_nl=5.0))
+    mc = sb.critical_mu({**p, "F": dots[:, 1], "k_nl": 5.0})
     assert len(dots) == len(F) and np.all(np.abs(dots[:, 0] - mc) < mu[1] - mu[0])
     axis, x, curves = fams["fig6_mu_F_knl"]
     label, mc = next(iter(curves.items()))

@@ -24,9 +24,8 @@ QUIET = dict(progress=lambda f, m: None)
 
 
 def released_reference(p, t_end, dx0=0.01):
-    eq = sb.equilibrium(**sb.params_args(p, sb.equilibrium))
-    return reference(**sb.params_args(p, reference), z0=[float(eq.x) + dx0, float(eq.y), 0.0, 0.0],
-                     t_end=t_end, dt_out=0.01)
+    eq = sb.equilibrium(p)
+    return reference(p, z0=[float(eq.x) + dx0, float(eq.y), 0.0, 0.0], t_end=t_end, dt_out=0.01)
 
 
 @pytest.fixture(scope="module")
@@ -37,7 +36,7 @@ def stick_slip_runs():
 
 
 def test_rig_starts_at_perturbed_equilibrium():
-    eq = sb.equilibrium(1.0, 12.0, 20.0, 10.0, 45.0, 15.0, 5.0, 0.43)
+    eq = sb.equilibrium(dict(m=1.0, k=12.0, k1=20.0, k2=10.0, theta_deg=45.0, F=15.0, k_nl=5.0, mu=0.43))
     run = rig_sb.simulate(STICK_SLIP.updated(sample_period=1e-3), duration=0.1, release=(0.01, 0.0))
     assert run["x_m"][0] == pytest.approx(float(eq.x) + 0.01, abs=1e-12)
     assert run["y_m"][0] == pytest.approx(float(eq.y), abs=1e-12)
@@ -87,7 +86,7 @@ def test_contact_loss_gives_zero_normal_force():
 def test_stable_equilibrium_decays_at_the_linear_rate():
     p = STICK_SLIP.updated(mu=0.2)
     rig = rig_sb.simulate(p, duration=60.0)
-    sigma = sb.max_real_part(**sb.params_args(p, sb.max_real_part))
+    sigma = sb.max_real_part(p)
     assert sigma < 0
     t, y = rig.time_s, rig["y_m"]
     early = np.ptp(y[(t >= 30) & (t < 40)])  # the faster mode has died out
@@ -143,7 +142,7 @@ def test_kbm_against_simulation_where_valid(mu, variant, tol):
     p = STICK_SLIP.updated(mu=mu)
     ref = released_reference(p, 300.0)
     late = ref.t > 260
-    kbm = kbm_amplitudes(**sb.params_args(p, kbm_amplitudes), variant=variant, t_end=300.0)
+    kbm = kbm_amplitudes(p, variant=variant, t_end=300.0)
     for got, want in ((kbm.amp_x, np.ptp(ref.x[late]) / 2), (kbm.amp_y, np.ptp(ref.y[late]) / 2)):
         assert abs(got - want) < tol * want
 
@@ -151,7 +150,7 @@ def test_kbm_against_simulation_where_valid(mu, variant, tol):
 def test_pure_slip_kbm_fails_in_stick_slip():
     p = STICK_SLIP.updated(mu=0.43)
     ref = released_reference(p, 300.0)
-    kbm = kbm_amplitudes(**sb.params_args(p, kbm_amplitudes), variant="slip", t_end=300.0)
+    kbm = kbm_amplitudes(p, variant="slip", t_end=300.0)
     assert kbm.amp_x > 5 * np.ptp(ref.x[ref.t > 260]) / 2  # numerical amplitude 0.041 m
 
 
@@ -160,7 +159,7 @@ def test_second_harmonic_correction_closes_the_pure_slip_gap():
     p = STICK_SLIP.updated(mu=0.31)
     ref = released_reference(p, 300.0)
     late = ref.t > 260
-    kbm = kbm_amplitudes(**sb.params_args(p, kbm_amplitudes), variant="slip", t_end=300.0,
+    kbm = kbm_amplitudes(p, variant="slip", t_end=300.0,
                          second_harmonic=True)
     assert kbm.amp_x == pytest.approx(np.ptp(ref.x[late]) / 2, rel=0.02)
     assert kbm.amp_y == pytest.approx(np.ptp(ref.y[late]) / 2, rel=0.02)

@@ -35,7 +35,7 @@ def map_min(study, k_nl: str) -> tuple[float, float]:
 def undamped_mu_c(study) -> float:
     """Closed-form critical mu for k_nl = 0 without damping (c1 = c2 = 0), with the study's values."""
     p = study.parameters
-    return sb.critical_mu_closed_form(p["m"], p["k"], p["k1"], p["k2"], p["theta_deg"], c=0.0)
+    return sb.critical_mu_closed_form({**p, "c1": 0.0, "c2": 0.0})
 
 
 def facts(study, family: str) -> dict:
@@ -66,7 +66,7 @@ def at_c1_span(study) -> str:
 def F_span_unstable(study, mu: float, k_nl: float) -> str:
     """The preloads F (N, of 0.25-50 on the study's grid) where ``mu`` exceeds mu_c at ``k_nl``."""
     F = np.linspace(0.25, 50.0, int(study.points_per_curve))
-    mc = sb.critical_mu(**sb.params_args(dict(study.parameters), sb.critical_mu, F=F, k_nl=k_nl))
+    mc = sb.critical_mu({**study.parameters, "F": F, "k_nl": k_nl})
     inside = F[mc < mu]
     return span(inside, ".0f") if inside.size else "none"
 
@@ -79,7 +79,7 @@ def c1_step(study) -> float:
 def mu_c_span_over_c1(study, k_nl: float, F: float) -> str:
     """Smallest and largest critical mu over c1 = 0-1 at (k_nl, F), as ``a–b``."""
     c1 = np.linspace(0.0, 1.0, int(study.points_per_curve))
-    mu = sb.critical_mu(**sb.params_args(dict(study.parameters), sb.critical_mu, c1=c1, F=F, k_nl=k_nl))
+    mu = sb.critical_mu({**study.parameters, "c1": c1, "F": F, "k_nl": k_nl})
     return span(mu[np.isfinite(mu)], ".2f")
 
 

@@ -100,7 +100,7 @@ def basin_point(point: dict, base: ParameterSet, duration: float) -> dict:
     out = {k: float(v) for k, v in steady_amplitudes(run, 0.8 * duration).items()}
     out["growth_ratio"] = out["x"] / dx0
     out["envelope_slope_1_s"] = envelope_slope(run.time_s, run["x_m"], duration)
-    out["linear_rate_1_s"] = float(sb.max_real_part(**sb.params_args(p, sb.max_real_part)))
+    out["linear_rate_1_s"] = float(sb.max_real_part(p))
     out["verdict"] = verdict(out, out["linear_rate_1_s"])
     out["sim_wall_s"] = run.stats.wall_s
     return out
@@ -193,14 +193,14 @@ def search(lines: list[Line], fractions, rounds: int, sweep: _Sweeper) -> None:
 
 
 def _mu_c(p: ParameterSet, F: float, k_nl: float) -> float:
-    return float(sb.critical_mu(**sb.params_args(p, sb.critical_mu, F=F, k_nl=k_nl)))
+    return float(sb.critical_mu({**p, "F": F, "k_nl": k_nl}))
 
 
 def onset_types(p: ParameterSet, F_values, k_nl: float) -> dict:
     """Per F: mu_c, the first Lyapunov coefficient (Hopf normal form) and the onset it predicts."""
     out = {}
     for F in F_values:
-        h = hopf_point(**sb.params_args(p, hopf_point, F=float(F), k_nl=k_nl))
+        h = hopf_point({**p, "F": float(F), "k_nl": k_nl})
         out[f"{F:g}"] = {"mu_c": h.mu_c, "l1": h.l1, "l1_first_order_kbm": h.l1_first_order,
                          "onset": h.onset,
                          "onset_first_order_kbm": "supercritical" if h.l1_first_order < 0 else "subcritical"}
@@ -232,14 +232,14 @@ def basin_study(req: RunRequest) -> StudyResult:
                 "red_dot": {"F": F0, "mu": p["mu"], "k_nl": k0, "linear_mu_c": _mu_c(p, F0, k0),
                             "verdict_by_release": {f"{d:g}": v for d, v in dot.items()}},
                 "supercritical_F_ranges_by_k_nl": {
-                    f"{k:g}": supercritical_ranges(**sb.params_args(p, supercritical_ranges, k_nl=k), F_values=SCAN_F)
+                    f"{k:g}": supercritical_ranges({**p, "k_nl": k}, F_values=SCAN_F)
                     for k in sorted({ln.k_nl for ln in lines})},
                 "failed_points": sweep.failed,
                 "timing": {"points_computed": sweep.points, "wall_time_s": sweep.wall_s, "workers": sweep.workers,
                            "run_wall_time_summed_s": float(sum(r["sim_wall_s"] for r in sweep.rows))}}
     measured["onset_check"] = onset_check(measured)
     F_fine = np.linspace(2.0, 50.0, 97)
-    mc_lin = sb.critical_mu(**sb.params_args(p, sb.critical_mu, F=F_fine))
+    mc_lin = sb.critical_mu({**p, "F": F_fine})
     tables = {"points": _arrow(sweep.rows + sweep.failed)}
     figures = {"fig12_basin": partial(onset_plots.fig12_basin_figure, measured, F_fine, mc_lin, p),
                "basin_map": partial(onset_plots.basin_map_figure, measured, p)}

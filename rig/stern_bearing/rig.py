@@ -90,7 +90,7 @@ def _check(params) -> None:
     if not isinstance(params, ParameterSet):
         raise ParameterError(f"params must be a ParameterSet (rig.stern_bearing.parameters()), "
                              f"got {type(params).__name__}")
-    sb.check_physical(**sb.params_args(params, sb.check_physical))
+    sb.check_physical(params)
     h, period = params["h"], params["sample_period"]
     ratio = period / h
     if period < h or abs(ratio - round(ratio)) > 1e-9 * ratio:
@@ -131,7 +131,7 @@ def build(params: ParameterSet, options: Options | None, state0) -> Model:
     from rig.engine import ESYM, install_symbolic, install_symbolic_generic_ode2_force, new_system
 
     _check(params)
-    p = sb.params_args(params, sb.check_physical)
+    p = params
     st = sb.stiffness(p["k"], p["k1"], p["theta_deg"])
     th = np.deg2rad(p["theta_deg"])
     e = (float(np.cos(th)), float(np.sin(th)))
@@ -237,7 +237,7 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     _check(params)
     check_duration(duration, minimum=params["sample_period"], why="one sensor period, sample_period")
     options = default_options() if options is None else options
-    eq = sb.equilibrium(**sb.params_args(params, sb.equilibrium))
+    eq = sb.equilibrium(params)
     xe, ye = float(eq.x), float(eq.y)
     if start is not None:
         z0 = tuple(check_value("start", start, unit="m, m/s"))
@@ -269,7 +269,7 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     t, pos = samples(model.mbs, model.sensors["pos"], period, float(duration), h)
     vel, nf = (samples(model.mbs, model.sensors[k], period, float(duration), h)[1] for k in ("vel", "normal"))
     x, y, vx, vy = pos[:, 0], pos[:, 1], vel[:, 0], vel[:, 1]
-    p = sb.params_args(params, sb.switch_friction)
+    p = {k: params[k] for k in ("c1", "k2", "k_nl", "mu", "v_b", "m")}
     fr, stick = sb.switch_friction(x, y, vx, k11=st.k11, kc=st.kc, **p, eta=model.stick_band_m_s,
                                    tau=model.relax_time_s)
     signals = {"x_m": x, "y_m": y, "vx_m_s": vx, "vy_m_s": vy, "normal_force_N": np.abs(nf[:, 0]),

@@ -131,8 +131,7 @@ def sweep_point(point: dict, base: ParameterSet, duration: float, kbm_duration: 
     out["unstable"] = bool(out["growth_ratio"] > 1.5 or out["envelope_slope_1_s"] > 0.0)
     out["sim_wall_s"] = run.stats.wall_s
     for variant in VARIANTS if kbm_duration else ():
-        r = kbm_amplitudes(**sb.params_args(p, kbm_amplitudes), variant=variant, dx0=p["dx0"],
-                           t_end=kbm_duration)
+        r = kbm_amplitudes(p, variant=variant, dx0=p["dx0"], t_end=kbm_duration)
         out[f"kbm_{variant}"] = {"x": r.amp_x, "y": r.amp_y, "vx": r.amp_vx, "vy": r.amp_vy}
     return out
 
@@ -191,7 +190,7 @@ def shaft_run(req: RunRequest) -> Run:
     amp = steady_amplitudes(run, t_steady)
     w = run.window(t_steady)
     f_dom = dominant_frequency(w.time_s, w["y_m"], 0.05, 5.0) if np.ptp(w["y_m"]) > 0 else float("nan")
-    run.measured = {"critical_mu_linear": sb.critical_mu(**sb.params_args(p, sb.critical_mu)),
+    run.measured = {"critical_mu_linear": sb.critical_mu(p),
                     "steady_amplitudes": amp, "dominant_frequency_hz": f_dom, "regime": regime(amp)}
     run.context["steady_from_s"] = t_steady
     return run
@@ -202,7 +201,7 @@ def shaft_run(req: RunRequest) -> Run:
 def eigen_map(p: ParameterSet, mu, F, k_nl):
     """Eigenvalues (nF, nmu, 4) over the grid (1/s) and the time it took (s)."""
     t0 = time.perf_counter()
-    lam = sb.eigenvalues(**sb.params_args(p, sb.eigenvalues, F=F[:, None], k_nl=k_nl, mu=mu[None, :]))
+    lam = sb.eigenvalues({**p, "F": F[:, None], "k_nl": k_nl, "mu": mu[None, :]})
     return lam, time.perf_counter() - t0
 
 
@@ -216,13 +215,12 @@ def stability_map(req: RunRequest) -> StudyResult:
     for i, k_nl in enumerate((0.0, 5.0)):
         req.progress(i / 2, f"eigenvalues on {n} x {n} grid, k_nl = {k_nl:g}")
         maps[k_nl], dt = eigen_map(p, mu, F, k_nl)
-        mc = sb.critical_mu(**sb.params_args(p, sb.critical_mu, F=F_c, k_nl=k_nl))
+        mc = sb.critical_mu({**p, "F": F_c, "k_nl": k_nl})
         measured[f"k_nl_{k_nl:g}"] = {"map_time_s": dt,
                                       "critical_mu_over_F": {f"{f:.2f}": m for f, m in zip(F_c, mc)},
                                       "critical_mu_min": float(np.nanmin(mc)),
                                       "critical_mu_max": float(np.nanmax(mc))}
-    closed = sb.critical_mu_closed_form(p["m"], p["k"], p["k1"], p["k2"], p["theta_deg"], p["c1"]) \
-        if p["c1"] == p["c2"] else None
+    closed = sb.critical_mu_closed_form(p) if p["c1"] == p["c2"] else None
     measured["closed_form_mu_c_knl0"] = closed
     figures = {f"stability_map_knl{k:g}": partial(views.stability_map_figure, mu, F, lam, k, p["c1"])
                for k, lam in maps.items()}
@@ -242,7 +240,7 @@ F_VALUES = (2.0, 5.0, 10.0, 20.0, 40.0)
 def critical_curves(p: ParameterSet, n_F: int = 120, n_c1: int = 120) -> dict:
     """The four families of critical curves of Figs. 6-9: name -> (axis name, axis, {label: mu_c})."""
     def mu_c(**kw):
-        return sb.critical_mu(**sb.params_args(p, sb.critical_mu, **kw))
+        return sb.critical_mu({**p, **kw})
 
     F, c1 = np.linspace(0.25, 50.0, n_F), np.linspace(0.0, 1.0, n_c1)
     return {"fig6_mu_F_knl": ("F", F, {f"k_nl = {v:g}": mu_c(F=F, k_nl=v) for v in KNL_VALUES}),
@@ -302,25 +300,24 @@ def kbm_study(req: RunRequest) -> StudyResult:
         amp = steady_amplitudes(run, t_end - min(50.0, 0.2 * t_end))
         case, kbms = {"numerical": amp, "regime": regime(amp)}, {}
         for variant in VARIANTS:
-            kbms[variant] = kbm_amplitudes(**sb.params_args(p, kbm_amplitudes), variant=variant,
-                                           dx0=p["dx0"], t_end=kbm_t)
+            kbms[variant] = kbm_amplitudes(p, variant=variant, dx0=p["dx0"], t_end=kbm_t)
             case[f"kbm_{variant}"] = {**_errors(kbms[variant], amp), "frequency_rad_s": kbms[variant].frequency}
         case["harmonic_balance"] = _harmonic_balance(p, amp, case["kbm_slip"]["x"]["kbm"])
         if case["regime"] == "pure slip":
             figures[f"harmonic_balance_mu{mu:g}"] = partial(
                 onset_plots.harmonic_balance_figure, case["harmonic_balance"]["by_N"], amp["x"],
                 case["kbm_slip"]["x"]["kbm"], case["harmonic_balance"]["normal_form"], mu)
-            kbms["second"] = kbm_amplitudes(**sb.params_args(p, kbm_amplitudes), variant="slip",
-                                            dx0=p["dx0"], t_end=kbm_t, second_harmonic=True)
+            kbms["second"] = kbm_amplitudes(p, variant="slip", dx0=p["dx0"], t_end=kbm_t,
+                                            second_harmonic=True)
             case["kbm_slip_second_harmonic"] = _errors(kbms["second"], amp)
         run.measured = case
         run.context["steady_from_s"] = t_end - views.SHOWN_S
         cases[f"mu={mu:g}"] = case
         runs[f"mu{mu:g}"] = run
         figures[f"kbm_vs_numerical_mu{mu:g}"] = partial(views.kbm_figure, run, kbms, fig_no)
-    hopf = hopf_point(**sb.params_args(base, hopf_point))
+    hopf = hopf_point(base)
     measured = {"duration_s": t_end, "cases": cases,
-                "critical_mu_linear": sb.critical_mu(**sb.params_args(base, sb.critical_mu)),
+                "critical_mu_linear": sb.critical_mu(base),
                 "onset": {"type": hopf.onset, "l1": hopf.l1, "l1_first_order_kbm": hopf.l1_first_order,
                           "l1_terms": hopf.terms, "kbm_over_true_amplitude_at_onset": hopf.kbm_ratio,
                           "frequency_at_onset_rad_s": hopf.omega}}
@@ -337,12 +334,12 @@ def _harmonics(p: ParameterSet) -> int:
 def _harmonic_balance(p: ParameterSet, amp: dict, kbm_x: float) -> dict:
     """Harmonic balance with 1..n_harmonics harmonics (pure slip) against the rig's amplitudes
     ``amp`` and first-order KBM's x amplitude (m); the Hopf normal form's amplitude at mu."""
-    orders = harmonic_balance_orders(**sb.params_args(p, harmonic_balance_orders), n_max=_harmonics(p))
+    orders = harmonic_balance_orders(p, n_max=_harmonics(p))
     rows = [{"n_harmonics": r.n_harmonics, "x": r.amp_x, "y": r.amp_y, "vx": r.amp_vx,
              "frequency_rad_s": r.omega, "pure_slip": r.pure_slip, "max_vx": r.max_vx,
              **{f"relative_error_{k}": (getattr(r, f"amp_{k}") - amp[k]) / amp[k] for k in ("x", "y", "vx")}}
             for r in orders]
-    hopf = hopf_point(**sb.params_args(p, hopf_point))
+    hopf = hopf_point(p)
     return {"by_N": rows, "first_order_kbm_relative_error_x": (kbm_x - amp["x"]) / amp["x"],
             "valid": orders[-1].pure_slip,
             "normal_form": {"amplitude_x": hopf.amplitude_x(p["mu"]),
@@ -377,7 +374,7 @@ def linear_vs_numerical(req: RunRequest) -> StudyResult:
     measured, conflict = _fig12_measures(p, F, mu, grid, unstable, brackets, bisection, dot_amp)
     measured = {"duration_s": t_end, **measured}
     F_fine = np.linspace(1.0, 50.0, 200)
-    mc_lin = sb.critical_mu(**sb.params_args(p, sb.critical_mu, F=F_fine))
+    mc_lin = sb.critical_mu({**p, "F": F_fine})
     rows = [{**row, "round": k + 1} for k, r in enumerate(bisection) for row in r.rows()]
     return _result("shaft-linear-vs-numerical", req, measured,
                    tables={"grid": grid.to_arrow(), **({"bisection": _arrow(rows)} if rows else {})},
@@ -390,9 +387,9 @@ def _fig12_measures(p, F, mu, grid, unstable, brackets, bisection, dot_amp) -> t
     """Fig. 12's figures: boundaries (numerical, bisected, linear), conflicting points, red dot;
     and the (F, mu) mask where the linear and numerical verdicts disagree."""
     def mu_c(**kw):
-        return sb.critical_mu(**sb.params_args(p, sb.critical_mu, **kw))
+        return sb.critical_mu({**p, **kw})
 
-    unstable_lin = sb.max_real_part(**sb.params_args(p, sb.max_real_part, F=F[:, None], mu=mu[None, :])) > 0
+    unstable_lin = sb.max_real_part({**p, "F": F[:, None], "mu": mu[None, :]}) > 0
     conflict = unstable != unstable_lin
     ratio = np.array(grid.column("growth_ratio"), float).reshape(unstable.shape)
     keys = [f"{f:.1f}" for f in F]

@@ -58,7 +58,7 @@ def figure(run, overlays=()):
 
 
 def _critical_mu(run) -> float:
-    return sb.critical_mu(**sb.params_args(run.params, sb.critical_mu))
+    return sb.critical_mu(run.params)
 
 
 def _window_axes(axs, run, overlays) -> None:

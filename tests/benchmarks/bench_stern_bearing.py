@@ -37,10 +37,10 @@ def best_of(n, fn):
 def main():
     mu = np.linspace(0, 2, 200)[None, :]
     F = np.linspace(0.25, 50, 200)[:, None]
-    best, med = best_of(5, lambda: sb.eigenvalues(**BASE, F=F, k_nl=5.0, mu=mu))
+    best, med = best_of(5, lambda: sb.eigenvalues({**BASE, "F": F, "k_nl": 5.0, "mu": mu}))
     print(f"200x200 eigenvalue map (k_nl = 5, equilibrium + eigvals): best {best:.3f} s, median {med:.3f} s "
           "(target < 2 s)")
-    best, med = best_of(3, lambda: sb.critical_mu(**BASE, F=np.linspace(0.25, 50, 120), k_nl=5.0))
+    best, med = best_of(3, lambda: sb.critical_mu({**BASE, "F": np.linspace(0.25, 50, 120), "k_nl": 5.0}))
     print(f"critical curve, 120 F values: best {best:.3f} s, median {med:.3f} s")
 
     from rig.stern_bearing import rig as rig_sb
@@ -48,9 +48,8 @@ def main():
     p = rig_sb.parameters(sample_period=0.01)  # mu = 0.43, F = 15 N, k_nl = 5, v_b = 0.15 m/s
     best, med = best_of(3, lambda: rig_sb.simulate(p, duration=300.0))
     print(f"Exudyn rig, 300 s stick-slip at h = 1e-3 (300k RK4 steps): best {best:.2f} s, median {med:.2f} s")
-    eq = sb.equilibrium(**sb.params_args(p, sb.equilibrium))
-    best, med = best_of(1, lambda: reference(**sb.params_args(p, reference),
-                                             z0=[float(eq.x) + 0.01, float(eq.y), 0, 0], t_end=300.0))
+    eq = sb.equilibrium(p)
+    best, med = best_of(1, lambda: reference(p, z0=[float(eq.x) + 0.01, float(eq.y), 0, 0], t_end=300.0))
     print(f"scipy event-driven reference, same run: {best:.2f} s")
 
     base = studies.linear_vs_numerical_parameters()  # v_b = 0.5 m/s, k_nl = 10
