@@ -104,17 +104,17 @@ def hopf_point(p: Mapping, dmu=1e-6) -> HopfPoint:
         raise ValueError(f"no Hopf point: the equilibrium is stable up to mu = 3 at F = {p['F']:g} N, "
                          f"k_nl = {k_nl:g} N/m^3")
     A, eq = state_matrix({**p, "mu": mu_c})
-    q, p, w = _eigenpair(A)
+    q, p_adj, w = _eigenpair(A)  # p_adj: the left eigenvector, the p of the formula above
     e = np.array([0.0, 0.0, mu_c / m, -1.0 / m])  # where the rubber force enters (x'', y'')
     b = 6.0 * k_nl * float(eq.y)  # B(u, v) = b u_y v_y e,  C(u, v, s) = 6 k_nl u_y v_y s_y e
 
     def B(u, v):
         return b * u[1] * v[1] * e
 
-    pe = np.vdot(p, e)
+    pe = np.vdot(p_adj, e)
     terms = {"cubic": 6.0 * k_nl * q[1] * q[1] * np.conj(q[1]) * pe,
-             "mean_shift": -2.0 * np.vdot(p, B(q, np.linalg.solve(A, B(q, np.conj(q))))),
-             "second_harmonic": np.vdot(p, B(np.conj(q), np.linalg.solve(2j * w * np.eye(4) - A, B(q, q))))}
+             "mean_shift": -2.0 * np.vdot(p_adj, B(q, np.linalg.solve(A, B(q, np.conj(q))))),
+             "second_harmonic": np.vdot(p_adj, B(np.conj(q), np.linalg.solve(2j * w * np.eye(4) - A, B(q, q))))}
     terms = {k_: float(v.real / (2.0 * w)) for k_, v in terms.items()}
 
     def growth(mu):
