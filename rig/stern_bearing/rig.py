@@ -93,7 +93,7 @@ def _check(params) -> None:
     if not isinstance(params, ParameterSet):
         raise ParameterError(f"params must be a ParameterSet (rig.stern_bearing.parameters()), "
                              f"got {type(params).__name__}")
-    sb.check_physical(**sb.params_args(params, sb.check_physical))
+    sb.check_physical(params)
 
 
 # --- building ------------------------------------------------------------------------------------
@@ -101,7 +101,7 @@ def _check(params) -> None:
 def start_state(params: ParameterSet, release=(0.01, 0.0), start=None) -> tuple:
     """``(x, y, x', y')`` (m, m/s) at t = 0: at rest at the equilibrium plus ``release`` (dx, dy
     in m), or the absolute state ``start``; and the equilibrium ``(x_e, y_e)`` (m)."""
-    eq = sb.equilibrium(**sb.params_args(params, sb.equilibrium))
+    eq = sb.equilibrium(params)
     xe, ye = float(eq.x), float(eq.y)
     if start is not None:
         z0 = tuple(float(v) for v in check_value("start", start, unit="m, m/s"))
@@ -129,7 +129,7 @@ def build(params: ParameterSet, options: Options | None = None, release=(0.01, 0
 
     _check(params)
     state0, (xe, ye) = start_state(params, release, start)
-    p = sb.params_args(params, sb.check_physical)
+    p = params
     st = sb.stiffness(p["k"], p["k1"], p["theta_deg"])
     th = np.deg2rad(p["theta_deg"])
     e = (float(np.cos(th)), float(np.sin(th)))
@@ -248,7 +248,7 @@ PARTS = {"k": "springs and rubber contact (the oblique spring k dominates)",
 def stiff_rates(params: ParameterSet, options: Options, **_) -> dict[str, float]:
     """The springs' and the rubber's natural frequency (rad/s), named by the one that dominates,
     and the dampers' rate (c1 + c2) / m (1/s)."""
-    eq = sb.equilibrium(**sb.params_args(params, sb.equilibrium))
+    eq = sb.equilibrium(params)
     st = sb.stiffness(params["k"], params["k1"], params["theta_deg"])
     springs = {"k": float(st.k11 - params["k1"] + st.ks), "k1": params["k1"], "k2": float(eq.k_n)}
     stiffest = max(springs, key=springs.get)
@@ -281,7 +281,7 @@ def signals(model: Model, t, data: dict) -> dict:
     params, st = model.params, model.handles["stiffness"]
     pos, vel, nf = data["pos"], data["vel"], data["normal"]
     x, y, vx, vy = pos[:, 0], pos[:, 1], vel[:, 0], vel[:, 1]
-    p = sb.params_args(params, sb.switch_friction)
+    p = {k: params[k] for k in ("c1", "k2", "k_nl", "mu", "v_b", "m")}
     fr, stick = sb.switch_friction(x, y, vx, k11=st.k11, kc=st.kc, **p, eta=model.handles["stick_band_m_s"],
                                    tau=model.handles["relax_time_s"])
     return {"x_m": x, "y_m": y, "vx_m_s": vx, "vy_m_s": vy, "normal_force_N": np.abs(nf[:, 0]),
