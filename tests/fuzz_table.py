@@ -151,8 +151,11 @@ def cross_cases() -> list[Case]:
     c = [("lugre-run", "Fs=0.01"), ("lugre-transient", "Fs=0.01"), ("lugre-breakaway", "rate_min=1e6"),
          ("lugre-breakaway", "n_rates=2.5"), ("lugre-linings", "Omega_min=100"), ("lugre-linings", "n_speeds=2.5"),
          ("frame-mode-sweep", "mode_min_hz=1900"), ("frame-mode-sweep", "mode_count=2.5"),
-         ("lugre-run", "dt_out=100"), ("case4", "sensor_rate=10.5"), ("case4", "sensor_rate=3000")]
-    return [Case(f"{n} {s} (cross)", ["run", n, "--set", s, "--out", "out"], names=(s.split("=")[0],)) for n, s in c]
+         ("lugre-run", "dt_out=100"), ("case4", "sample_rate=10.5"), ("case4", "sample_rate=3000"),
+         ("case4", "sensor_rate=3000")]
+    alias = {"dt_out": "sample_rate", "sensor_rate": "sample_rate"}   # an alias's error names the parameter
+    return [Case(f"{n} {s} (cross)", ["run", n, "--set", s, "--out", "out"],
+                 names=(alias.get(s.split("=")[0], s.split("=")[0]),)) for n, s in c]
 
 
 def new_command_cases() -> list[Case]:
@@ -410,14 +413,15 @@ def _no_simulation(*a, **k):
 
 @contextlib.contextmanager
 def guard():
-    """Make any start of a simulation raise :class:`Ran` (building the Exudyn system is where
-    every run of the rigs begins; the scipy-based studies are held to :data:`TIMEOUT_S`)."""
+    """Make any start of a simulation raise :class:`Ran` (building the Exudyn system, or the
+    skeleton's solve, is where every run of the rigs begins; the scipy-based studies are held to
+    :data:`TIMEOUT_S`)."""
     import rig.engine
     import rig.lab_stand.rig
-    import rig.lugre.rig
+    import rig.simulate
 
     saved = [(rig.engine, "new_system", rig.engine.new_system),
-             (rig.lugre.rig, "build_model", rig.lugre.rig.build_model),
+             (rig.simulate, "solve", rig.simulate.solve),
              (rig.lab_stand.rig, "new_system", rig.lab_stand.rig.new_system)]
     for mod, name, _ in saved:
         setattr(mod, name, _no_simulation)
