@@ -500,8 +500,9 @@ def bounds(model: Model, duration: float) -> list[Bound]:
         load = (p["m_f"] + p["m_a"] + M) * p["g"] + 2.0 * force
         mount = ("m_f", "k_fx", "k_fy", "c_fx", "c_fy")
         why = "100 x the weight on the mount and twice the largest force on the block, over the mount"
-        out += [Bound("frame x", "m", 100.0 * load / p["k_fx"], frame(0), mount + body, why),
-                Bound("frame y", "m", 100.0 * load / p["k_fy"], frame(1), mount + ("m", "m_s", "m_a", "k_by"), why)]
+        over = lambda k: 100.0 * load / k if k > 0.0 else math.inf   # noqa: E731  (a free frame: no static bound)
+        out += [Bound("frame x", "m", over(p["k_fx"]), frame(0), mount + body, why),
+                Bound("frame y", "m", over(p["k_fy"]), frame(1), mount + ("m", "m_s", "m_a", "k_by"), why)]
         if p["m_a"] > 0.0:
             out.append(Bound("pendulum angle", "rad", math.pi / 2, frame(2), pendulum, "a quarter turn"))
     return out
