@@ -15,6 +15,8 @@ import exudyn as exu
 import numpy as np
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
+from rig.run import RunDiverged, SolverFailed, SolveStats
+
 esym = exu.symbolic
 
 #: Symbolic namespace for the formulas of ``models`` (see ``models.numerics``).
@@ -106,35 +108,6 @@ def install_symbolic_generic_ode1_rhs(mbs, item, function, n: int) -> None:
     """Record the right-hand side ``function(t, q) -> list of n`` of an ``ObjectGenericODE1``
     with ``n`` coordinates symbolically and install it."""
     _install_vector_function(mbs, item, "rhsUserFunction", ("q",), function, n)
-
-
-class RunFailed(RuntimeError):
-    """A run that started could not finish right; the message says when, where and why
-    (``rig`` exits with 3)."""
-
-
-class RunDiverged(RunFailed):
-    """A run left its physical bounds or went non-finite; the message says when, where and
-    the likely cause."""
-
-
-class SolverFailed(RunFailed):
-    """Exudyn's solver gave up (its own error message is quoted), or its output is not what
-    was asked for."""
-
-
-@dataclass(frozen=True)
-class SolveStats:
-    """Cost of one solve: wall time (s), steps, simulated time (s)."""
-
-    wall_s: float
-    steps: int
-    simulated_s: float
-
-    @property
-    def real_time_factor(self) -> float:
-        """Simulated seconds per wall-clock second."""
-        return self.simulated_s / self.wall_s if self.wall_s > 0 else float("inf")
 
 
 #: Sensors are written a hair more often than the sample period, so that float round-off of

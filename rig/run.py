@@ -5,7 +5,9 @@ A :class:`Run` holds the time grid, the signals (names carry their unit: ``block
 and the measured figures. It draws itself (``run.plot()``), writes its four files
 (``run.save(folder)``: ``signals.parquet``, ``figure.png``, ``run.rrd``, ``summary.json``),
 records itself for Rerun (``run.to_rerun(path)``) and reads itself back
-(``Run.load(folder)``).
+(``Run.load(folder)``). The cost of a solve (:class:`SolveStats`) and the errors of a run that
+started but could not finish (:class:`RunFailed`) are here too, without Exudyn, so that what
+reads runs or reports failures (the command line) does not load the engine.
 
 How a run is drawn and recorded depends on its rig: each rig has a *view* module with
 ``figure(run) -> matplotlib Figure``, ``blueprint(run) -> rerun Blueprint`` and
@@ -24,9 +26,37 @@ import numpy as np
 
 from models.options import Options
 from models.parameters import Parameter, ParameterError, ParameterSet
-from rig.engine import SolveStats
 
 RUN_FILES = ("signals.parquet", "figure.png", "run.rrd", "summary.json")
+
+
+class RunFailed(RuntimeError):
+    """A run that started could not finish right; the message says when, where and why
+    (``rig`` exits with 3)."""
+
+
+class RunDiverged(RunFailed):
+    """A run left its physical bounds or went non-finite; the message says when, where and
+    the likely cause."""
+
+
+class SolverFailed(RunFailed):
+    """Exudyn's solver gave up (its own error message is quoted), or its output is not what
+    was asked for."""
+
+
+@dataclass(frozen=True)
+class SolveStats:
+    """Cost of one solve: wall time (s), steps, simulated time (s)."""
+
+    wall_s: float
+    steps: int
+    simulated_s: float
+
+    @property
+    def real_time_factor(self) -> float:
+        """Simulated seconds per wall-clock second."""
+        return self.simulated_s / self.wall_s if self.wall_s > 0 else float("inf")
 
 
 @dataclass

@@ -42,8 +42,8 @@ import numpy as np
 
 from models.options import Options
 from models.parameters import ParameterError, ParameterSet, check_instance
-from rig.engine import RunFailed, choose_step, samples, solve, solve_settings
-from rig.run import Run
+from rig.engine import choose_step, samples, solve, solve_settings
+from rig.run import Run, RunFailed
 from rig.study import check_duration
 
 #: Solvers that take a fixed step h (the others adapt their step and are interpolated onto the grid).
@@ -120,7 +120,7 @@ def simulate(builder: ModuleType, params: ParameterSet, options: Options | None 
     ParameterError
         Bad input, or a step ``h`` set too coarse for a stiff part (the message gives the
         step needed); found before anything is solved.
-    rig.engine.RunFailed
+    rig.run.RunFailed
         The run left its physical range or the solver gave up: when, where and the likely cause.
     """
     name = builder.NAME

@@ -412,7 +412,7 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     viewer's live hook, :class:`rig.viewer.LiveStream`) sends the sensors as they are written.
 
     The step h is checked against the stiff parts (:func:`stiff_rates`); a run that leaves
-    its physical range (:func:`bounds`) stops with :class:`rig.engine.RunDiverged`.
+    its physical range (:func:`bounds`) stops with :class:`rig.run.RunDiverged`.
 
     >>> from models.lab_stand import machine_driven_chain_table1
     >>> run = simulate(machine_driven_chain_table1(), duration=0.5)

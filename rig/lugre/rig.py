@@ -43,9 +43,9 @@ from models.lugre_oscillator import signals as lugre_signals
 from models.options import Option, Options
 from models.parameters import Parameter, ParameterError, ParameterSet, check_value
 from rig import simulate as skeleton
-from rig.engine import Model, SolveStats
+from rig.engine import Model
 from rig.lugre.parameters import RUN_SET
-from rig.run import Run
+from rig.run import Run, SolveStats
 from rig.simulate import Bound
 from rig.study import check_duration
 
@@ -282,7 +282,7 @@ def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
         stiff part of :func:`model_rates` inside RK4's stability region, ``rig.engine.choose_step``
         -- the LuGre z equation relaxes at |v|/g(v), up to 1e5 1/s); an RK44 step ``h`` given too
         coarse is refused with the step needed. A fixed-step run whose bristle deflection leaves
-        :func:`bristle_bound` stops with :class:`rig.engine.RunDiverged`.
+        :func:`bristle_bound` stops with :class:`rig.run.RunDiverged`.
     rtol : float
         Relative tolerance of DOPRI5 (absolute: rtol * 1e-3).
     z0 : float, m

@@ -29,7 +29,7 @@ import numpy as np
 from models import stern_bearing as sb
 from models.hopf import hopf_point, supercritical_ranges
 from models.parameters import ParameterSet
-from rig.engine import RunDiverged
+from rig.run import RunDiverged
 from rig.signals import envelope_slope
 from rig.stern_bearing import onset_plots
 from rig.stern_bearing.measures import steady_amplitudes

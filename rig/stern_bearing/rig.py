@@ -227,7 +227,7 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     ParameterError
         Bad parameters or duration, or a step h too coarse for the springs
         (:func:`rig.engine.choose_step`).
-    rig.engine.RunDiverged
+    rig.run.RunDiverged
         If the state turns non-finite or leaves its range (:func:`bounds`; says when).
     """
     if options is not None and not isinstance(options, Options):

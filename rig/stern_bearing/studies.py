@@ -26,8 +26,7 @@ from models.harmonic_balance import harmonic_balance_orders
 from models.hopf import hopf_point
 from models.kbm_averaging import VARIANTS, kbm_amplitudes
 from models.parameters import Parameter, ParameterError, ParameterSet
-from rig.engine import RunDiverged, RunFailed
-from rig.run import Run
+from rig.run import Run, RunDiverged, RunFailed
 from rig.signals import dominant_frequency, envelope_slope
 from rig.stern_bearing import onset_plots, views
 from rig.stern_bearing.measures import regime, steady_amplitudes
@@ -116,7 +115,7 @@ def sweep_point(point: dict, base: ParameterSet, duration: float, kbm_duration: 
 
     Raises
     ------
-    rig.engine.RunDiverged
+    rig.run.RunDiverged
         If the run, or its amplitudes, are not finite: such a point fails, it is not stable.
     """
     p = base.updated(point, source="sweep point")
