@@ -24,17 +24,19 @@ Examples
 from __future__ import annotations
 
 import argparse
+import importlib
 import sys
 from pathlib import Path
 
-from models.parameter_files import write_parameter_file
-from models.parameters import ParameterError, parse_assignments, plain_table
 from rig import __version__
-from rig.study import LONG_S
+
+# Only the standard library is imported here: every command imports what it uses, so that
+# `rig --version`, `rig list` and `rig show` answer at once.
 
 
 def _cmd_list(args) -> int:
     from rig import experiments
+    from rig.study import LONG_S
 
     for group, items in experiments.by_rig().items():
         print(f"{group}:")
@@ -48,6 +50,8 @@ def _cmd_list(args) -> int:
 
 
 def _cmd_show(args) -> int:
+    from models.parameter_files import write_parameter_file
+    from models.parameters import parse_assignments, plain_table
     from rig import experiments
 
     exp = experiments.get(args.name)
@@ -75,6 +79,7 @@ def _cmd_show(args) -> int:
 
 
 def _chosen(args) -> list:
+    from models.parameters import ParameterError
     from rig import experiments
 
     if args.all:
@@ -101,6 +106,7 @@ def _cmd_run(args) -> int:
     if args.scheduler:  # the studies' sweeps run there (checked before anything runs)
         from rig.sweep import use_scheduler
         use_scheduler(args.scheduler)
+    from models.parameters import ParameterError, parse_assignments
     from rig import experiments
 
     settings = parse_assignments(args.set or [])
@@ -166,6 +172,7 @@ def _cmd_compare(args) -> int:
 
 
 def _cmd_fit(args) -> int:
+    from models.parameters import ParameterError
     from rig.lugre.fit import fit_file
 
     columns = None
@@ -222,8 +229,32 @@ def _add_viewer(p: argparse.ArgumentParser, modes: bool = True) -> None:
                    help="address viewers started here listen on (default 127.0.0.1: this machine only)")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of the ``rig`` command."""
+#: Commands whose arguments are defined by a module of their own (its ``add_arguments(parser)``),
+#: imported only when the command line names the command; their help is here, for ``rig --help``.
+MODULE_COMMANDS = {
+    "calibrate": ("rig.lab_stand.calibration",
+                  "identify parameters of a Table 2 case from measured figures or a recording"),
+    "sweep": ("rig.sweep_cli", "run an experiment over parameter ranges (on Dask, resumable)"),
+}
+
+
+def _module_command(sub, name: str, command: str | None) -> None:
+    module, help_ = MODULE_COMMANDS[name]
+    p = sub.add_parser(name, help=help_)
+    if name == command:
+        importlib.import_module(module).add_arguments(p)
+
+
+def command_of(argv) -> str | None:
+    """The command an argument list names: its first word that is not an option (``rig`` has no
+    option that takes a value before the command)."""
+    return next((a for a in argv if not a.startswith("-")), None)
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser of the ``rig`` command; the arguments of a command of
+    :data:`MODULE_COMMANDS` are added only when it is ``command`` (:func:`command_of` the
+    argument list), so that no other command imports its module."""
     p = argparse.ArgumentParser(prog="rig", description="friction-rig: virtual test rig for "
                                 "friction-induced vibration")
     p.add_argument("--version", action="version", version=f"friction-rig {__version__}")
@@ -257,17 +288,13 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--out", help="output folder (default: a new folder under runs/compare/)")
     _add_viewer(c)
     c.set_defaults(func=_cmd_compare)
-    from rig.lab_stand import calibration  # `rig calibrate`: its own module
-
-    calibration.add_parser(sub)
+    _module_command(sub, "calibrate", command)
     f = sub.add_parser("fit", help="fit the LuGre steady curve eq. (5) to friction-velocity points")
     f.add_argument("file", help="CSV with a header row: velocity (m/s) and friction columns")
     f.add_argument("--columns", help="VELOCITY,FRICTION column names (default: found by name)")
     f.add_argument("--out", help="output folder (default: runs/fit-<file name>)")
     f.set_defaults(func=_cmd_fit)
-    from rig import sweep_cli  # `rig sweep`: its own module
-
-    sweep_cli.add_parser(sub)
+    _module_command(sub, "sweep", command)
     rp = sub.add_parser("report", help="rerun the studies behind docs/findings_*.md and rewrite their numbers")
     rp.add_argument("--quick", action="store_true", help="the quick runs, written to docs/findings/quick/")
     rp.add_argument("--check", action="store_true", help="write nothing; exit 1 if a stored number is stale")
@@ -282,10 +309,12 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     """Entry point of the ``rig`` command: 0 done, 2 bad input (nothing ran), 3 a run that
     started but failed (diverged, solver stopped; the message says when and why), 130 Ctrl-C."""
+    argv = sys.argv[1:] if argv is None else list(argv)
     try:   # Ctrl-C while the libraries load or a run is set up, too
-        from rig.engine import RunFailed
+        args = build_parser(command_of(argv)).parse_args(argv)
+        from models.parameters import ParameterError
+        from rig.run import RunFailed
 
-        args = build_parser().parse_args(argv)
         try:
             return args.func(args)
         except ParameterError as e:

@@ -168,9 +168,8 @@ def resolve_measures(names: list[str], row: dict) -> list[str]:
 
 # --- the command --------------------------------------------------------------------------------------
 
-def add_parser(sub) -> None:
-    """The ``rig sweep`` subcommand (called by :mod:`rig.cli`)."""
-    s = sub.add_parser("sweep", help="run an experiment over parameter ranges (on Dask, resumable)")
+def add_arguments(s) -> None:
+    """The arguments of ``rig sweep`` (its parser made by :mod:`rig.cli`)."""
     s.add_argument("name", help="experiment name (see `rig list`)")
     s.add_argument("--param", action="append", metavar="NAME=RANGE", required=True,
                    help="a swept parameter: NAME=START:STOP:STEP or NAME=V1,V2,... (repeatable)")

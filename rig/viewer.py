@@ -20,6 +20,8 @@ already listening, else a desktop viewer where there is a display, else the web 
 127.0.0.1, printing its address. Nothing binds beyond 127.0.0.1 unless ``bind`` names an
 address. Viewers started here run Rerun's own binary (``rerun_cli``), not its Python
 launcher, so that stopping them stops what listens (docs/engine_notes.md section 10).
+Rerun is imported where a recording is sent, so that the command line reads :data:`MODES`
+without it.
 """
 from __future__ import annotations
 
@@ -37,8 +39,6 @@ from pathlib import Path
 from urllib.parse import quote
 
 import numpy as np
-import rerun as rr
-import rerun.blueprint as rrb
 
 from models.parameters import ParameterError
 
@@ -177,6 +177,7 @@ def send_file(path: str | os.PathLike, url: str, recording_id: str | None = None
     """Send the recording of an ``.rrd`` file, and the layout it opens in, to the viewer at
     ``url``. ``recording_id``: add it to that recording (the live one of a run) instead of
     the file's own. Returns when the data are handed to the viewer."""
+    import rerun as rr
     from rerun.chunk import RrdReader
 
     reader = RrdReader(str(path))
@@ -198,6 +199,7 @@ def _send_blueprint_store(reader, entry, url: str) -> None:
     """Send a file's blueprint as it is stored (rerun-sdk 0.41 has no public call that sends
     blueprint chunks; this is what ``rerun.blueprint.Blueprint.connect_grpc`` does with the
     chunks it builds itself)."""
+    import rerun as rr
     import rerun_bindings as bindings
     from rerun.recording_stream import RecordingStream
 
@@ -223,6 +225,8 @@ class LiveStream:
 
     def __init__(self, url: str, labels: Mapping | None = None, min_interval_s: float = 0.1,
                  max_rate_hz: float = 200.0, application_id: str = APPLICATION_ID):
+        import rerun as rr
+
         self.url, self.labels, self.min_interval_s = url, dict(labels or {}), min_interval_s
         self.max_rate_hz = max_rate_hz
         self.recording_id = str(uuid.uuid4())
@@ -252,10 +256,14 @@ class LiveStream:
         return title, (list(columns) + [f"{name}[{i}]" for i in range(len(columns), n)])[:n]
 
     def _send_layout(self, sensors: Mapping) -> None:
+        import rerun.blueprint as rrb
+
         views = [rrb.TimeSeriesView(origin=f"/live/{n}", name=f"live: {self._names(n, 0)[0]}") for n in sensors]
         self.rec.send_blueprint(rrb.Blueprint(rrb.Grid(*views), collapse_panels=True))
 
     def _send_rows(self, name: str, data: np.ndarray, done: int) -> int:
+        import rerun as rr
+
         if len(data) > 1 and self.max_rate_hz:
             dt = (data[-1, 0] - data[0, 0]) / (len(data) - 1)
             step = max(1, int(np.ceil(1.0 / (self.max_rate_hz * dt)))) if dt > 0 else 1

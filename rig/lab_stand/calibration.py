@@ -330,9 +330,8 @@ def _fmt(v) -> str:
     return "n/a" if v is None or not math.isfinite(float(v)) else f"{float(v):.4g}"
 
 
-def add_parser(sub) -> None:
-    """The ``rig calibrate`` subcommand (its hook in ``rig/cli.py``)."""
-    c = sub.add_parser("calibrate", help="identify parameters of a Table 2 case from measured figures or a recording")
+def add_arguments(c) -> None:
+    """The arguments of ``rig calibrate`` (its parser made by ``rig/cli.py``)."""
     c.add_argument("case", help="a Table 2 case: case1 ... case8")
     c.add_argument("--target", action="append", metavar="NAME=VALUE",
                    help="a measured figure (summary.json names, docs/calibration.md); NAME alone with --recording")
@@ -354,4 +353,4 @@ def add_parser(sub) -> None:
     c.set_defaults(func=command)
 
 
-__all__ = ["FIGURES", "laser_figures", "evaluate", "read_recording", "command", "add_parser", "table_markdown"]
+__all__ = ["FIGURES", "laser_figures", "evaluate", "read_recording", "command", "add_arguments", "table_markdown"]
