@@ -22,7 +22,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import root
 
 from models.hopf import hopf_point
 from models.stern_bearing import check_physical, contact_force, equilibrium, stiffness
@@ -114,6 +113,8 @@ class _Balance:
 
 def _solve(bal: _Balance, coef, w, offset):
     """Newton (MINPACK hybrd) on the scaled unknowns from (coef, w); None if it fails."""
+    from scipy.optimize import root  # imported where it runs
+
     sol = root(bal.equations, bal.pack(coef - offset, w), args=(offset,), method="hybr",
                options={"xtol": 1e-12})
     # hybrd may report "no progress" at a start that already solves the system (N padded)

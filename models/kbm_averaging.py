@@ -28,7 +28,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from models.parameters import ParameterError, check_value
 from models.stern_bearing import check_physical, contact_force, eigenvalues, equilibrium, stiffness
@@ -214,6 +213,8 @@ class SlowFlow:
 
     def integrate(self, X_start, t_end, n_out=2000) -> KBMResult:
         """Integrate the slow flow from the complex amplitudes ``X_start`` (m) to ``t_end`` s."""
+        from scipy.integrate import solve_ivp  # imported where it runs: it costs a second to import
+
         def f(t, u):
             d, _ = self.derivative(u[:2] + 1j * u[2:])
             return np.concatenate([d.real, d.imag])

@@ -39,7 +39,6 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from models.angle_bar import TABLE1_J, angle_bar_inertia, mass_for_inertia
 from models.drive_programs import Constant, LinearSweep, belt_speed_from_pulley
@@ -554,6 +553,8 @@ def solve_reference(p, options: Options | None = None, t_end: float = 10.0, prog
     t : ndarray, s
     states : ndarray (len(t), len(STATE)), SI units in :data:`STATE` order
     """
+    from scipy.integrate import solve_ivp  # only where a reference runs (it costs a second to import)
+
     programs = default_programs(p, options) if programs is None else programs
     s0 = static_state(p, options, programs, reading=reading) if state0 is None else np.asarray(state0, float)
     t_eval = np.arange(0.0, t_end + 0.5 / rate_hz, 1.0 / rate_hz)

@@ -14,7 +14,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from models.numerics import SCALAR
 from models.parameters import ParameterError, check_value
@@ -37,6 +36,8 @@ class RefSolution:
 def simulate(p: Mapping, z0, t_end, dt_out=0.01, rtol=1e-9, atol=1e-11) -> RefSolution:
     """Integrate the parameters ``p`` (every name of ``models.stern_bearing.MODEL_KEYS``) from
     state ``z0 = (x, y, x', y')`` to ``t_end`` s; output every ``dt_out`` s."""
+    from scipy.integrate import solve_ivp  # imported where the reference runs (a second to import)
+
     check_physical(p)
     m, c1, c2, v_b, F, k2, k_nl, mu = (p[n] for n in ("m", "c1", "c2", "v_b", "F", "k2", "k_nl", "mu"))
     t_end = check_value("t_end", t_end, 0.0, low_open=True, unit="s")

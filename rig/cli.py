@@ -31,7 +31,7 @@ from pathlib import Path
 from rig import __version__
 
 # Only the standard library is imported here: every command imports what it uses, so that
-# `rig --version`, `rig list` and `rig show` answer at once.
+# `rig --version`, `rig list` and `rig show` answer at once (tests/test_cli_imports.py).
 
 
 def _cmd_list(args) -> int:

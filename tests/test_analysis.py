@@ -507,3 +507,40 @@ def test_line_level_on_a_falling_spectrum_stays_in_its_window():
     spec = an.Spectrum(f, -130.0 - 0.25 * f - 1e-6 * f**2, "magnitude", 2.5)   # falls, ever so slightly bent
     line = an.line_level_db(spec, 100.0, half_width_hz=3.0, floor_band_hz=40.0)
     assert 97.0 <= line.f_peak <= 103.0 and abs(line.above_floor_db) < 1.0
+
+
+# ------------------------------------------- numpy in place of scipy.signal: the same numbers
+def test_peaks_and_median_are_scipy_signals():
+    """find_peaks (distance, prominence) and median_filter give scipy.signal's indices and values,
+    on random signals with flat tops and ties (small integers) and without."""
+    rng = np.random.default_rng(7)
+    for trial in range(600):
+        n = int(rng.integers(1, 200))
+        x = rng.integers(0, 4, n).astype(float) if trial % 2 else rng.standard_normal(n)
+        kw = {"distance": float(rng.uniform(1, 15))} if trial % 3 else {}
+        kw.update({"prominence": float(rng.uniform(0, 1.5))} if trial % 4 else {})
+        assert np.array_equal(an.find_peaks(x, **kw), ssig.find_peaks(x, **kw)[0]), (trial, kw)
+        k = 2 * int(rng.integers(0, 4)) + 1
+        if n >= k:
+            assert np.array_equal(an.median_filter(x, k), ssig.medfilt(x, k)), (trial, k)
+
+
+def test_windows_detrend_and_spectrogram_are_scipy_signals():
+    rng = np.random.default_rng(8)
+    for n in (1, 2, 7, 200, 4000):
+        assert np.array_equal(an.hann(n), ssig.get_window("hann", n, fftbins=True))
+    from scipy import fft as sfft
+    assert all(an.next_fast_len(n) == sfft.next_fast_len(n, real=True) for n in range(1, 5000))
+    y = rng.standard_normal(3001) + np.linspace(0.0, 5.0, 3001)
+    np.testing.assert_allclose(an.detrend_linear(y), ssig.detrend(y, type="linear"), rtol=0, atol=1e-13)
+    t = grid(6.0)
+    y = 1e-3 * np.sin(2 * np.pi * 3.3 * t) + 1e-6 * rng.standard_normal(t.size)
+    sg = an.spectrogram_db(t, y, f_max=50.0)
+    nseg = int(round(sg.window_s * FS))
+    f, times, mag = ssig.spectrogram(y, fs=FS, window=ssig.get_window("hann", nseg), nperseg=nseg,
+                                     noverlap=int(round(0.75 * nseg)), detrend="constant", scaling="spectrum",
+                                     mode="magnitude")
+    mag[1:] *= 2.0
+    keep = f <= 50.0
+    np.testing.assert_allclose(sg.level_db, 20 * np.log10(mag[keep]), rtol=1e-12)
+    assert np.array_equal(sg.times_s, times) and np.array_equal(sg.freqs_hz, f[keep])

@@ -1,6 +1,7 @@
 """The readings of Table 1's units and the pre-sliding ratio bound (docs/lugre.md)."""
 import math
 import warnings
+from functools import partial
 
 import numpy as np
 import pytest
@@ -18,7 +19,7 @@ from models.lugre_readings import (
 from models.parameters import ParameterError
 from rig.lugre import studies
 from rig.lugre.parameters import PRESLIDING_SET
-from rig.lugre.readings import CLAIMS, readings_table, table_lines, with_readings
+from rig.lugre.readings import CLAIMS, readings_table, study_with_readings, table_lines
 from rig.lugre.rig import simulate_model
 from rig.study import RunRequest, no_options
 
@@ -102,7 +103,7 @@ def test_every_reading_runs_in_the_presliding_table():
 
 
 def test_readings_switch():
-    run = with_readings("lugre-presliding", studies.presliding)
+    run = partial(study_with_readings, "lugre-presliding", studies.presliding)
     with pytest.raises(ParameterError, match="readings = 0.5 must be 0"):
         run(RunRequest(PRESLIDING_SET.updated(readings=0.5), no_options(), quick=True))
     with warnings.catch_warnings():

@@ -7,11 +7,11 @@ from models import stern_bearing as sb
 from models.harmonic_balance import harmonic_balance, harmonic_balance_orders
 from models.hopf import hopf_point
 from rig.engine import RunDiverged
-from rig.stern_bearing import basin
+from rig.stern_bearing import basin, study_sets
 from rig.stern_bearing import rig as rig_sb
 from rig.stern_bearing.measures import steady_amplitudes
 
-FIG12 = basin.basin_parameters()  # k_nl = 10, F = 35 N
+FIG12 = study_sets.basin_parameters()  # k_nl = 10, F = 35 N
 
 
 @pytest.mark.parametrize("dx0, verdict", [(0.3, "cycle"), (0.01, "decays")])

@@ -140,7 +140,7 @@ def test_stern_bearing_recording_holds_its_views(tmp_path):
     from rig.stern_bearing import views as plots
     from rig.stern_bearing.measures import steady_from
     from rig.stern_bearing.rig import simulate
-    from rig.stern_bearing.studies import run_parameters
+    from rig.stern_bearing.study_sets import run_parameters
 
     run = simulate(run_parameters(), None, 30.0, release=(0.01, 0.0))
     store = _store(run.to_rerun(tmp_path / "run.rrd"))
@@ -185,7 +185,8 @@ def test_lugre_recording_draws_the_bristles(tmp_path):
 def test_stability_map_and_curves_on_their_axes(tmp_path):
     from models import stern_bearing as sb
     from rig.stern_bearing import views as plots
-    from rig.stern_bearing.studies import critical_curves, eigen_map, stability_parameters
+    from rig.stern_bearing.studies import critical_curves, eigen_map
+    from rig.stern_bearing.study_sets import stability_parameters
 
     p = stability_parameters()
     mu, F = np.linspace(0.0, 2.0, 21), np.linspace(0.25, 50.0, 11)

@@ -112,7 +112,7 @@ def _ends(client) -> dict:
 
 def test_a_live_run_reaches_the_viewer_while_it_is_solved(headless_viewer, tmp_path):
     from rig.stern_bearing.rig import simulate
-    from rig.stern_bearing.studies import run_parameters
+    from rig.stern_bearing.study_sets import run_parameters
 
     port, client = headless_viewer
     session = Session("live", port=port, say=lambda m: None)

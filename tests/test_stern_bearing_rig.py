@@ -14,7 +14,7 @@ from rig.experiments import get
 from rig.experiments import run as run_experiment
 from rig.run import Run
 from rig.stern_bearing import rig as rig_sb
-from rig.stern_bearing import studies
+from rig.stern_bearing import studies, study_sets
 from rig.stern_bearing.measures import regime, steady_amplitudes
 from rig.sweep import read_store, run_sweep
 from rig.sweep_store import study_store
@@ -169,7 +169,7 @@ def test_second_harmonic_correction_closes_the_pure_slip_gap():
 
 # --- sweeps ----------------------------------------------------------------------------------------
 
-SWEEP_BASE = studies.amplitude_parameters()
+SWEEP_BASE = study_sets.amplitude_parameters()
 
 
 def test_interrupted_sweep_resumes_from_checkpoint(tmp_path):

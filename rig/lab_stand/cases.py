@@ -17,8 +17,7 @@ from dataclasses import dataclass
 from models import lab_stand as ls
 from models.options import Options
 from models.parameters import ParameterError, ParameterSet
-from rig.lab_stand.measures import OBSERVED, measure
-from rig.lab_stand.rig import simulate
+from rig.lab_stand.measures import OBSERVED
 from rig.run import Run
 from rig.study import Experiment, RunRequest
 
@@ -77,6 +76,9 @@ class Table2Case:
 
     def measured_run(self, req: RunRequest) -> Run:
         """Simulate the case with the request's parameters and options; measure it."""
+        from rig.lab_stand.measures import measure
+        from rig.lab_stand.rig import simulate  # Exudyn: imported by a run, not by `rig list`
+
         p, options = req.params, req.options
         if self.observed == "pendulum" and p["m_a"] == 0.0:
             raise ParameterError(f"{self.name} observes the pendulum: m_a must be > 0")

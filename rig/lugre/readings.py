@@ -1,6 +1,6 @@
 """Each sec. 5 study under every reading of Table 1's units (:mod:`models.lugre_readings`).
 
-:func:`with_readings` wraps a study: it runs the study as asked, then once per reading (the
+:func:`study_with_readings` runs a study as asked, then once per reading (the
 reading's ``Fn``, ``sigma1`` and, for a shaft load, ``m`` put onto the request's parameters)
 and adds to the result the table ``measured["readings"]``: for each statement of the paper
 the paper's value, the rig's value under each reading and the readings that match it (by the
@@ -200,18 +200,16 @@ def readings_figure(table: dict, title: str):
     return fig
 
 
-def with_readings(name: str, study):
-    """The study ``name`` followed by its readings table (see module doc)."""
-    def study_with_readings(req: RunRequest) -> StudyResult:
-        if req.params["readings"] not in (0.0, 1.0):
-            raise ParameterError(f"readings = {req.params['readings']:g} must be 0 (off) or 1 (on)")
-        result = study(req)
-        if req.params["readings"] == 0:
-            return result
-        table = readings_table(name, study, req, result.measured)
-        result.measured["readings"] = table
-        result.figures["readings"] = lambda: readings_figure(table, result.title)
-        result.notes.extend(table_lines(table))
+def study_with_readings(name: str, study, req: RunRequest) -> StudyResult:
+    """The study ``name`` (the function ``study``) run as ``req`` asks, followed by its readings
+    table (see module doc) unless the parameter ``readings`` is 0."""
+    if req.params["readings"] not in (0.0, 1.0):
+        raise ParameterError(f"readings = {req.params['readings']:g} must be 0 (off) or 1 (on)")
+    result = study(req)
+    if req.params["readings"] == 0:
         return result
-    study_with_readings.__doc__ = study.__doc__
-    return study_with_readings
+    table = readings_table(name, study, req, result.measured)
+    result.measured["readings"] = table
+    result.figures["readings"] = lambda: readings_figure(table, result.title)
+    result.notes.extend(table_lines(table))
+    return result

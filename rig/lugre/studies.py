@@ -12,7 +12,6 @@ import math
 import warnings
 
 import numpy as np
-from scipy import signal
 
 from models.friction_materials import TABLE1, lugre_from_set, material_set
 from models.lugre import PassivityWarning, StaticStribeck, critical_pull_rate, unstable_speeds
@@ -20,24 +19,12 @@ from models.lugre_oscillator import Drive, Oscillator
 from models.parameters import ParameterError, ParameterSet
 from rig import signals as analysis
 from rig.lugre import views
+from rig.lugre.experiments import TITLES
 from rig.lugre.measures import cycle_stats, forcing_section, loop_measures, loop_width_v, measure, stick_fraction
 from rig.lugre.parameters import ALPHAS, RPMS, SPEEDS
 from rig.lugre.rig import simulate, simulate_model
 from rig.run import Run
 from rig.study import RunRequest, StudyResult
-
-#: Experiment name -> title (what it reproduces).
-TITLES = {
-    "lugre-stribeck-curves": "002 Fig. 5: g(v) and friction coefficient, 4 linings",
-    "lugre-transient": "002 Fig. 6: friction transient at v = 0.1, 0.2, 0.3 m/s",
-    "lugre-presliding": "002 Fig. 7: pre-sliding loops, alpha x rpm",
-    "lugre-hysteresis": "002 Fig. 8: friction-velocity hysteresis",
-    "lugre-breakaway": "002 Fig. 9: break-away force against force rate",
-    "lugre-dynamic-response": "002 Fig. 10: response at 100/200/300 rpm, PSD",
-    "lugre-vs-stribeck": "002 sec. 4: LuGre against the static Stribeck law, shaft",
-    "lugre-linings": "The four linings of Table 1 on the same shaft: stick-slip vs speed",
-    "lugre-run": "LuGre rig (mass or shaft), any drive and parameter set",
-}
 
 
 # --- shared ---------------------------------------------------------------------------
@@ -216,7 +203,7 @@ def _ramp_run(model, m, rate, quick):
     r = simulate_model(model, Oscillator(m, 0.0, 0.0), Drive("force", u_rate=rate), duration,
                        dt_out=dt, h=min(dt, 2e-4))
     F = r["friction_force_N"]
-    peaks, _ = signal.find_peaks(F, prominence=0.01 * model.Fs)
+    peaks = analysis.find_peaks(F, prominence=0.01 * model.Fs)
     i = int(peaks[0]) if peaks.size else int(np.argmax(F))
     return {"rate_N_per_s": rate, "breakaway_force_N": float(F[i]),
             "applied_force_at_breakaway_N": float(r["applied_force_N"][i]),
@@ -235,7 +222,7 @@ def _pull_run(model, ps, v_d, rate, quick):
     t, v, F, spring = r.time_s, r["sliding_velocity_m_s"], r["friction_force_N"], r["spring_force_N"]
     late = t >= 0.75 * duration
     stick = stick_fraction(t[late], v[late], v_d, tol=0.05)
-    peaks, _ = signal.find_peaks(spring[late])
+    peaks = analysis.find_peaks(spring[late])
     first_slip = max(1, int(np.argmax(v > 0.5 * v_d)))
     return {"rate_N_per_s": rate, "k_N_per_m": k, "duration_s": duration,
             "first_peak_spring_force_N": float(spring[:first_slip].max()),

@@ -6,10 +6,10 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import signal as ssig
 
 from rig.signals._checks import sampling_rate, validate_signal
 from rig.signals.lines import dominant_frequency
+from rig.signals.peaks import find_peaks
 
 
 @dataclass(frozen=True)
@@ -133,8 +133,7 @@ def amplitude_range(t, y, period_s=None, f_min=None, f_max=None,
         raise ValueError(f"period_s must be > 0 s, got {period_s}")
     lo_p, hi_p = np.percentile(y, [0.5, 99.5])
     distance = max(int(min_separation * period_s * fs), 1)
-    minima, _ = ssig.find_peaks(-y, distance=distance,
-                                prominence=float(min_prominence) * (hi_p - lo_p))
+    minima = find_peaks(-y, distance=distance, prominence=float(min_prominence) * (hi_p - lo_p))
     amps = np.array([0.5 * (np.max(y[a:b + 1]) - np.min(y[a:b + 1]))
                      for a, b in zip(minima[:-1], minima[1:])])
     n = int(amps.size)

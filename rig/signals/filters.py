@@ -4,7 +4,6 @@ slow motion, say) and drops the rest.
 from __future__ import annotations
 
 import numpy as np
-from scipy import signal as ssig
 
 from rig.signals._checks import _check_band, sampling_rate, validate_signal
 
@@ -47,5 +46,7 @@ def band_pass(t, y, f_low, f_high, order: int = 4) -> np.ndarray:
         raise ValueError(f"f_high = {f_high:g} Hz must lie below the Nyquist frequency {fs / 2:g} Hz")
     if int(order) < 1:
         raise ValueError(f"order must be >= 1, got {order}")
-    sos = ssig.butter(int(order), [f_low, f_high], btype="bandpass", fs=fs, output="sos")
-    return ssig.sosfiltfilt(sos, y)
+    from scipy import signal  # the measures' one filter design and IIR run: imported where it runs
+
+    sos = signal.butter(int(order), [f_low, f_high], btype="bandpass", fs=fs, output="sos")
+    return signal.sosfiltfilt(sos, y)

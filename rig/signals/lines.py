@@ -7,10 +7,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal as ssig
 
 from rig.signals._checks import _band_mask, _check_band, _full_chunks, sampling_rate, validate_signal
 from rig.signals.filters import band_pass
+from rig.signals.peaks import find_peaks, median_filter
 from rig.signals.spectra import Spectrogram, Spectrum, magnitude_spectrum_db
 
 
@@ -209,7 +209,7 @@ def frequency_steps(times, freqs, tol_hz: float = 0.5, min_duration_s: float = 1
     f = freqs.copy()
     if smooth_points > 1 and f.size >= smooth_points:
         finite = np.isfinite(f)
-        f = np.where(finite, ssig.medfilt(np.where(finite, f, 0.0), int(smooth_points)), np.nan)
+        f = np.where(finite, median_filter(np.where(finite, f, 0.0), int(smooth_points)), np.nan)
     runs: list[tuple[int, int]] = []
     i = 0
     while i < f.size:
@@ -261,7 +261,7 @@ def spectral_peaks(spectrum: Spectrum, f_min, f_max, n: int = 5,
     f, level = spectrum.freqs_hz, spectrum.level_db
     mask = _band_mask(f, float(f_min), float(f_max))
     idx = np.flatnonzero(mask)
-    peaks, _ = ssig.find_peaks(level[idx], prominence=float(min_prominence_db))
+    peaks = find_peaks(level[idx], prominence=float(min_prominence_db))
     order = np.argsort(level[idx][peaks])[::-1][: int(n)]
     found = [_refine_peak(f, level, int(idx[p])) for p in peaks[order]]
     return np.array([x[0] for x in found]), np.array([x[1] for x in found])

@@ -13,6 +13,10 @@ Level conventions
 The paper's figures (Figs. 7-14 of ``001``) show each sensor signal in a high band
 (0-1000 Hz) and a low band (0-50 Hz); :func:`spectrogram_db` picks a window for each band
 (``100 / f_max`` seconds: 0.1 s for 1000 Hz, 2 s and 0.5 Hz bins for 50 Hz).
+
+The transforms are numpy's (the same pocketfft as ``scipy.fft``, the same numbers), the Hann
+window and the detrending computed as ``scipy.signal`` computes them; only :func:`psd` imports
+``scipy.signal`` (its ``welch``), so that the measures of a run do not pay for it.
 """
 from __future__ import annotations
 
@@ -20,8 +24,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import fft as sfft
-from scipy import signal as ssig
 
 from rig.signals._checks import _check_band, _segment_length, sampling_rate, validate_signal
 
@@ -94,6 +96,39 @@ class PaperSpectra:
     low_hz: float
 
 
+def hann(n: int) -> np.ndarray:
+    """The periodic Hann window of ``n`` points, for spectra (``scipy.signal.get_window("hann", n)``,
+    computed as it does: ``0.5 + 0.5 cos`` on ``n + 1`` points from -pi to pi, the last dropped)."""
+    if n <= 1:
+        return np.ones(n)
+    return (0.5 + 0.5 * np.cos(np.linspace(-np.pi, np.pi, n + 1)))[:-1]
+
+
+def next_fast_len(n: int) -> int:
+    """The smallest ``2**a 3**b 5**c >= n``: a length whose real FFT is fast
+    (``scipy.fft.next_fast_len(n, real=True)``)."""
+    best, p5 = 1 << max(int(n) - 1, 0).bit_length(), 1
+    while p5 < best:
+        p35 = p5
+        while p35 < best:
+            m = p35
+            while m < n:
+                m *= 2
+            best, p35 = min(best, m), 3 * p35
+        p5 *= 5
+    return best
+
+
+def detrend_linear(y: np.ndarray) -> np.ndarray:
+    """``y`` less its least-squares line (``scipy.signal.detrend(y, type="linear")``: the line
+    fitted on ``(k / n, 1)``, k = 1..n, by LAPACK's least squares, as it does)."""
+    n = y.size
+    a = np.ones((n, 2))
+    a[:, 0] = np.arange(1, n + 1, dtype=float) / n
+    column = y.reshape(n, 1)
+    return (column - a @ np.linalg.lstsq(a, column, rcond=None)[0])[:, 0]
+
+
 def _enbw_hz(window: np.ndarray, fs: float) -> float:
     return float(fs * np.sum(window ** 2) / np.sum(window) ** 2)
 
@@ -138,19 +173,19 @@ def magnitude_spectrum_db(t, y, f_max=None, segment_s=None, zero_pad: int = 1) -
     if int(zero_pad) < 1:
         raise ValueError(f"zero_pad must be an integer >= 1, got {zero_pad}")
     nseg = y.size if segment_s is None else _segment_length(fs, y.size, segment_s, "segment_s")
-    window = ssig.get_window("hann", nseg, fftbins=True)
-    n_fft = sfft.next_fast_len(nseg * int(zero_pad), real=True)
+    window = hann(nseg)
+    n_fft = next_fast_len(nseg * int(zero_pad))
     step = max(nseg // 2, 1)
     starts = range(0, y.size - nseg + 1, step)
     power = np.zeros(n_fft // 2 + 1)
     for i0 in starts:
-        seg = ssig.detrend(y[i0:i0 + nseg], type="linear")
-        power += np.abs(sfft.rfft(seg * window, n=n_fft)) ** 2
+        seg = detrend_linear(y[i0:i0 + nseg])
+        power += np.abs(np.fft.rfft(seg * window, n=n_fft)) ** 2
     amp = np.sqrt(power / len(starts)) * (2.0 / np.sum(window))
     amp[0] /= 2.0
     if n_fft % 2 == 0:
         amp[-1] /= 2.0
-    freqs = sfft.rfftfreq(n_fft, 1.0 / fs)
+    freqs = np.fft.rfftfreq(n_fft, 1.0 / fs)
     keep = freqs <= f_max * (1 + 1e-12)
     return Spectrum(freqs[keep], _to_db(amp[keep], 20.0), "magnitude", _enbw_hz(window, fs))
 
@@ -183,9 +218,11 @@ def psd(t, y, f_max=None, segment_s=None) -> Spectrum:
             raise ValueError(f"y needs at least 4 samples for a PSD, got {y.size}")
     else:
         nseg = _segment_length(fs, y.size, segment_s, "segment_s")
-    window = ssig.get_window("hann", nseg, fftbins=True)
-    freqs, pxx = ssig.welch(y, fs=fs, window=window, nperseg=nseg, noverlap=nseg // 2,
-                            detrend="linear", scaling="density")
+    from scipy import signal  # welch: imported where a PSD is asked for
+
+    window = hann(nseg)
+    freqs, pxx = signal.welch(y, fs=fs, window=window, nperseg=nseg, noverlap=nseg // 2,
+                              detrend="linear", scaling="density")
     keep = freqs <= f_max * (1 + 1e-12)
     return Spectrum(freqs[keep], _to_db(pxx[keep], 10.0), "psd", _enbw_hz(window, fs))
 
@@ -229,12 +266,16 @@ def spectrogram_db(t, y, f_max, window_s=None, overlap: float = 0.75) -> Spectro
         window_s = min(default_window_s(f_max), y.size / fs / 4.0)
         window_s = max(window_s, 8.0 / fs)
     nseg = _segment_length(fs, y.size, window_s, "window_s")
-    window = ssig.get_window("hann", nseg, fftbins=True)
-    noverlap = min(int(round(overlap * nseg)), nseg - 1)
-    freqs, times, mag = ssig.spectrogram(y, fs=fs, window=window, nperseg=nseg,
-                                         noverlap=noverlap, detrend="constant",
-                                         scaling="spectrum", mode="magnitude")
-    mag[1:] *= 2.0  # one-sided amplitude: scipy leaves the magnitude mode unfolded
+    window = hann(nseg)
+    step = nseg - min(int(round(overlap * nseg)), nseg - 1)
+    # as scipy.signal.spectrogram(mode="magnitude", scaling="spectrum", detrend="constant"):
+    # each segment less its mean, windowed, transformed, scaled by 1 / sum(window)
+    segments = np.lib.stride_tricks.sliding_window_view(y, nseg)[::step]
+    segments = segments - np.mean(segments, axis=-1, keepdims=True)
+    mag = np.abs(np.fft.rfft(window * segments, n=nseg) * np.sqrt(1.0 / np.sum(window) ** 2)).T
+    times = np.arange(nseg / 2, y.size - nseg / 2 + 1, step) / float(fs)
+    freqs = np.fft.rfftfreq(nseg, 1 / fs)
+    mag[1:] *= 2.0  # one-sided amplitude
     if nseg % 2 == 0:
         mag[-1] /= 2.0
     keep = freqs <= f_max * (1 + 1e-12)

@@ -32,14 +32,14 @@ from models.parameters import ParameterSet
 from rig.run import RunDiverged
 from rig.signals import envelope_slope
 from rig.stern_bearing import onset_plots
+from rig.stern_bearing.experiments import TITLES
 from rig.stern_bearing.measures import steady_amplitudes
-from rig.stern_bearing.rig import parameters, simulate
+from rig.stern_bearing.rig import simulate
 from rig.study import RunRequest, StudyResult
 from rig.sweep import run_sweep
 from rig.sweep_store import study_store
 
 NAME = "shaft-basin"
-TITLE = "Stern bearing Fig. 12: basin of the stick-slip cycle over (mu, F) and release, k_nl = 10"
 WORKERS = 2
 #: The version of a stored point (:func:`basin_point`), part of its store's key (rig.sweep_store).
 STORE_VERSION = 1
@@ -55,15 +55,6 @@ KNL_LINES = ((5.0, (0.3,)), (20.0, (0.3,)))
 SCAN_F = list(np.arange(1.0, 50.001, 0.25))
 QUICK = {"F": (8.0, 35.0), "releases": (0.01, 0.3), "map_releases": (0.01, 0.3), "knl": (),
          "fractions": (0.75, 1.02)}
-
-
-def basin_parameters() -> ParameterSet:
-    """The Fig. 12 set (k_nl = 10; F = 35 N, mu = 0.87: the red dot and the map's preload) and
-    the rig's controls (runs sampled at 10 ms)."""
-    base = sb.paper_parameters()
-    fig12 = {"k_nl": (10.0, "paper, Fig. 12"), "F": (35.0, "paper, Fig. 12 red dot; the (mu, release) map"),
-             "mu": (0.87, "paper, Fig. 12 red dot")}
-    return parameters(sb.with_values(base, "SternBearing2023_Fig12", fig12, base.note), sample_rate=100.0)
 
 
 # --- one point ------------------------------------------------------------------------------------
@@ -245,7 +236,7 @@ def basin_study(req: RunRequest) -> StudyResult:
     tables = {"points": _arrow(sweep.rows + sweep.failed)}
     figures = {"fig12_basin": partial(onset_plots.fig12_basin_figure, measured, F_fine, mc_lin, p),
                "basin_map": partial(onset_plots.basin_map_figure, measured, p)}
-    return StudyResult(NAME, TITLE, p, req.options, measured, tables=tables, figures=figures,
+    return StudyResult(NAME, TITLES[NAME], p, req.options, measured, tables=tables, figures=figures,
                        record=partial(onset_plots.record_basin, measured=measured, F_fine=F_fine, mu_c=mc_lin),
                        blueprint=onset_plots.basin_blueprint)
 

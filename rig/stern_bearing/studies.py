@@ -25,12 +25,13 @@ from models import stern_bearing as sb
 from models.harmonic_balance import harmonic_balance_orders
 from models.hopf import hopf_point
 from models.kbm_averaging import VARIANTS, kbm_amplitudes
-from models.parameters import Parameter, ParameterError, ParameterSet
+from models.parameters import ParameterError, ParameterSet
 from rig.run import Run, RunDiverged, RunFailed
 from rig.signals import dominant_frequency, envelope_slope
 from rig.stern_bearing import onset_plots, views
+from rig.stern_bearing.experiments import TITLES
 from rig.stern_bearing.measures import regime, steady_amplitudes
-from rig.stern_bearing.rig import parameters, simulate
+from rig.stern_bearing.rig import simulate
 from rig.study import RunRequest, StudyResult
 from rig.sweep import run_sweep
 from rig.sweep_store import study_store
@@ -41,58 +42,8 @@ STORE_VERSION = 1
 #: Sensor period of the Fig. 12 red-dot run (s), finer than the grid's for its figure.
 RED_DOT_SAMPLE_PERIOD = 5e-3
 
-TITLES = {
-    "shaft-run": "Stern bearing: one rig run (trajectories, phase portrait, spectrum)",
-    "shaft-stability-map": "Stern bearing Figs. 4-5: eigenvalues over (mu, F), k_nl = 0 and 5",
-    "shaft-critical-curves": "Stern bearing Figs. 6-9: critical mu over F and c1",
-    "shaft-kbm-amplitudes": "Stern bearing Figs. 10-11: KBM against the rig, mu = 0.31 and 0.43",
-    "shaft-linear-vs-numerical": "Stern bearing Fig. 12: linear vs numerical stability, k_nl = 10",
-    "shaft-amplitudes": "Stern bearing Figs. 13-16: amplitudes over mu, c1, F, k_nl",
-}
-
-
 class SweepFailed(RunFailed):
     """Points of a sweep failed; the others are kept in its checkpoint for the next run."""
-
-
-# --- parameters ---------------------------------------------------------------------------------
-
-def _release() -> Parameter:
-    return Parameter("dx0", 0.01, "m", "chosen: the paper's 'slightly perturbed' equilibrium",
-                     low=0.0, low_open=True, description="initial horizontal offset from equilibrium")
-
-
-def run_parameters() -> ParameterSet:
-    """The amplitude-study set, the release dx0 and the rig's controls (runs sampled at 5 ms)."""
-    return parameters(sb.amplitude_parameters(), _release())
-
-
-def kbm_parameters() -> ParameterSet:
-    """:func:`run_parameters` and the number of harmonics of the harmonic balance."""
-    n = Parameter("n_harmonics", 8, "-", "chosen: the amplitude converges to 1e-6 by N = 5",
-                  low=1, high=32, description="harmonics of the harmonic balance (1: what first-order KBM keeps)")
-    p = run_parameters()
-    return ParameterSet(p.name, [p.parameter(k) for k in p] + [n], p.note)
-
-
-def stability_parameters() -> ParameterSet:
-    """The paper's stability-study set (eigenvalues only: no release, no rig controls)."""
-    return sb.paper_parameters()
-
-
-def linear_vs_numerical_parameters() -> ParameterSet:
-    """Fig. 12: the stability set at k_nl = 10 (the paper's red dot F = 35 N, mu = 0.87); the
-    grid runs are sampled at 10 ms (the red dot at :data:`RED_DOT_SAMPLE_PERIOD`)."""
-    base = sb.paper_parameters()
-    fig12 = {"k_nl": (10.0, "paper, Fig. 12"), "F": (35.0, "paper, Fig. 12 red dot"),
-             "mu": (0.87, "paper, Fig. 12 red dot")}
-    return parameters(sb.with_values(base, "SternBearing2023_Fig12", fig12, base.note), _release(),
-                      sample_rate=100.0)
-
-
-def amplitude_parameters() -> ParameterSet:
-    """The amplitude-study set, the release dx0 and the controls (sweep runs sampled at 10 ms)."""
-    return parameters(sb.amplitude_parameters(), _release(), sample_rate=100.0)
 
 
 def _released(p: ParameterSet, duration: float, stream=None) -> Run:

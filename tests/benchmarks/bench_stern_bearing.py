@@ -44,7 +44,7 @@ def main():
     print(f"critical curve, 120 F values: best {best:.3f} s, median {med:.3f} s")
 
     from rig.stern_bearing import rig as rig_sb
-    from rig.stern_bearing import studies
+    from rig.stern_bearing import studies, study_sets
     p = rig_sb.parameters(sample_rate=100.0)  # mu = 0.43, F = 15 N, k_nl = 5, v_b = 0.15 m/s
     best, med = best_of(3, lambda: rig_sb.simulate(p, duration=300.0))
     print(f"Exudyn rig, 300 s stick-slip at h = 1e-3 (300k RK4 steps): best {best:.2f} s, median {med:.2f} s")
@@ -52,7 +52,7 @@ def main():
     best, med = best_of(1, lambda: reference(p, z0=[float(eq.x) + 0.01, float(eq.y), 0, 0], t_end=300.0))
     print(f"scipy event-driven reference, same run: {best:.2f} s")
 
-    base = studies.linear_vs_numerical_parameters()  # v_b = 0.5 m/s, k_nl = 10
+    base = study_sets.linear_vs_numerical_parameters()  # v_b = 0.5 m/s, k_nl = 10
     points = [{"F": f, "mu": m} for f in (5.0, 15.0, 30.0, 45.0) for m in (0.3, 0.6, 0.9, 1.2)]
     with tempfile.TemporaryDirectory() as d:
         res = run_sweep(studies.sweep_point_for(base, 250.0), points, Path(d) / "cache.jsonl",
