@@ -9,9 +9,10 @@ sensor signals (``rig.lab_stand.bifurcation.section_point``): the acceleration i
 difference of the sampled velocity (one-sided at the last sample, as ``numpy.gradient``),
 a crossing between two samples after ``t_transient`` is interpolated linearly.
 
-numba caches the compiled kernel on disk; its cache is keyed by the source of this module
-AND of the modules whose functions it compiles (:class:`_SourcesLocator`), so an edited law
-is never run from a stale cache.
+numba caches the compiled kernel on disk, in the user's cache folder (numba's own,
+``~/.cache/numba`` on Linux; never the source tree); its cache is keyed by the source of this
+module AND of the modules whose functions it compiles (:class:`_SourcesLocator`), so an edited
+law is never run from a stale cache.
 """
 from __future__ import annotations
 
@@ -32,9 +33,10 @@ from models.lab_stand_equations import RATE_CONSTANTS, reduced_rates
 _DEPENDENCIES = (Path(__file__), Path(friction.__file__), Path(lab_stand_equations.__file__))
 
 
-class _SourcesLocator(caching.InTreeCacheLocator):
-    """numba's in-tree cache for this module, stamped with the digest of every source the
-    kernel is compiled from (numba's own stamp is this file's mtime alone)."""
+class _SourcesLocator(caching.UserWideCacheLocator):
+    """numba's user-wide cache for this module (a folder per source folder, so trees do not
+    share it), stamped with the digest of every source the kernel is compiled from (numba's own
+    stamp is this file's alone)."""
 
     def get_source_stamp(self):
         return hashlib.sha256(b"".join(p.read_bytes() for p in _DEPENDENCIES)).hexdigest()
