@@ -57,6 +57,14 @@ def kills_its_worker_once(point):
     return {"y": point["a"] ** 2, "pid": os.getpid()}
 
 
+def imports_once(point):
+    """Which worker ran the point, and whether it imported ``rig.signals`` for it (no earlier
+    task of this worker had): the stand-in for the rig a real point imports."""
+    fresh = "rig.signals" not in sys.modules
+    import rig.signals  # noqa: F401
+    return {"pid": os.getpid(), "fresh": fresh}
+
+
 def test_grid_order_and_plain_values():
     pts = grid(model=[0, 1], k1=np.linspace(83.0, 84.0, 3))
     assert len(pts) == 6
@@ -82,6 +90,16 @@ def test_local_cluster_matches_serial(tmp_path):
     # the rows read back from the store (what a resumed sweep returns) are the same
     again = run_sweep(damped_peak, pts, tmp_path / "par", workers=2, progress=None)
     assert again.resumed == len(pts) and again.computed == 0 and again.results == serial.results
+
+
+def test_workers_keep_their_imports(tmp_path):
+    """A worker imports what a point needs once, for its first point, not for every point (the
+    workers live as long as the process's cluster)."""
+    res = run_sweep(imports_once, grid(a=list(range(8))), tmp_path / "store", workers=2, progress=None)
+    rows = res.rows()
+    assert len({r["pid"] for r in rows}) <= 2 and all(r["pid"] != os.getpid() for r in rows)
+    for pid in {r["pid"] for r in rows}:
+        assert sum(r["fresh"] for r in rows if r["pid"] == pid) <= 1, rows
 
 
 def test_interrupted_sweep_resumes_without_redoing_points(tmp_path):

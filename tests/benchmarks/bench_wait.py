@@ -123,12 +123,13 @@ def command_figures(trees, repeat: int) -> None:
     print("commands (fresh interpreter; median wall s / CPU s):")
     bare = trees[-1].timed([sys.executable, "-c", "pass"], repeat)
     line("python -c pass (the floor)", f"{bare[0]:.2f} / {bare[1]:.2f}")
+    limit = TARGETS["command_cpu_s"]
     for args in (["--version"], ["list"], ["show", "case4"]):
-        res = paired(trees, lambda t: t.timed(t.rig(*args), 1), repeat)
+        res = paired(trees, lambda t, a=tuple(args): t.timed(t.rig(*a), 1), repeat)
         now = res[trees[-1].name]
         against = "; ".join(f"{n}: {w:.2f} / {c:.2f}" for n, (w, c) in res.items() if n != trees[-1].name)
         line(f"rig {' '.join(args)}", f"{now[0]:.2f} / {now[1]:.2f}", against,
-             f"target CPU <= {TARGETS['command_cpu_s']} s: {'met' if now[1] <= TARGETS['command_cpu_s'] else 'NOT met'}")
+             f"target CPU <= {limit} s: {'met' if now[1] <= limit else 'NOT met'}")
 
 
 MODULES_PROBE = """
@@ -277,10 +278,10 @@ def main(argv=None) -> int:
     ap.add_argument("--tests", action="store_true", help="also time the default test command (minutes)")
     ap.add_argument("--skip", action="append", default=[], choices=("step", "commands", "imports", "whole", "dask"))
     args = ap.parse_args(argv)
-    load0 = os.getloadavg()
+    load0, nobytecode = os.getloadavg(), os.environ.get("PYTHONDONTWRITEBYTECODE", "")
     print(f"bench_wait: {os.cpu_count()} cores, load average {load0[0]:.1f} / {load0[1]:.1f} / {load0[2]:.1f} "
-          f"(1/5/15 min); PYTHONDONTWRITEBYTECODE={os.environ.get('PYTHONDONTWRITEBYTECODE', '')!r} "
-          f"({'every process compiles the project' if os.environ.get('PYTHONDONTWRITEBYTECODE') else 'bytecode cached'})")
+          f"(1/5/15 min); PYTHONDONTWRITEBYTECODE={nobytecode!r} "
+          f"({'every process compiles the project' if nobytecode else 'bytecode cached'})")
     print(f"  filed on main (quiet machine): whole run {FILED['whole_s']} s (solve {FILED['solve_s']} s), imports "
           f"{FILED['imports_cpu_s']} CPU s, rig --version {FILED['version_s']} s, rig list {FILED['list_s']} s, "
           f"figure {FILED['figure_s']} s, tests {FILED['tests_s']:.0f} s")
