@@ -1,4 +1,5 @@
-"""Shared command line of the scenario scripts: ``--out DIR``, ``--quick``, ``--set NAME=VALUE``."""
+"""Shared command line of the scenario scripts: ``--out DIR``, ``--quick``, ``--set NAME=VALUE``,
+``--duration S`` (as ``rig run``)."""
 import argparse
 import sys
 from pathlib import Path
@@ -18,8 +19,10 @@ def main(experiment, settings: dict, report) -> dict:
     ap.add_argument("--out", default="runs")
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
+    ap.add_argument("--duration", type=float, metavar="S", help="simulated time in s (time simulations only)")
     args = ap.parse_args()
-    outcome = run(exp, {**settings, **parse_assignments(args.set)}, out=Path(args.out), quick=args.quick)
+    outcome = run(exp, {**settings, **parse_assignments(args.set)}, duration=args.duration, out=Path(args.out),
+                  quick=args.quick)
     print(report(outcome.summary))
     print(f"wrote {outcome.folder}/ in {outcome.summary['wall_time_s']:.1f} s")
     return outcome.summary

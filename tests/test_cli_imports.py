@@ -44,7 +44,6 @@ def test_a_command_that_answers_at_once_imports_nothing_heavy(args, allowed, tmp
 def test_a_run_imports_only_what_it_uses(tmp_path):
     """A case without the exciter: the engine, the figure, the recording and the table, and of
     scipy only the optimizer of its start state; no sweep, no numba, no scipy.signal."""
-    run = ["run", "case3", "--duration", "0.3", "--out", str(tmp_path)]
-    assert loaded(run, tmp_path) == {"exudyn", "matplotlib", "rerun", "pyarrow", "scipy"}
-    assert loaded(run, tmp_path, ("scipy.signal", "scipy.integrate", "scipy.stats", "scipy.optimize")) == {
-        "scipy.optimize"}
+    scipy_parts = ("scipy.signal", "scipy.integrate", "scipy.stats", "scipy.optimize")
+    got = loaded(["run", "case3", "--duration", "0.3", "--out", str(tmp_path)], tmp_path, HEAVY + scipy_parts)
+    assert got == {"exudyn", "matplotlib", "rerun", "pyarrow", "scipy", "scipy.optimize"}

@@ -11,17 +11,22 @@ import sys
 from pathlib import Path
 
 import pytest
+from test_lugre_rig import QUICK_CHECKS as lugre_checks
+from test_lugre_rig import QUICK_DURATIONS as lugre_durations
+from test_lugre_rig import QUICK_SETTINGS as lugre_settings
 from test_stern_bearing_rig import QUICK_CHECKS as stern_checks
 
 from models.parameters import ParameterError
 from rig import cli, experiments
 
 EXPERIMENTS = list(experiments.all_experiments())
-# quick forms that are still sweeps: fewer points here (their own tests cover the rest)
-SETTINGS = {"fig4-bifurcation": {"k1_count": 2}, "lugre-breakaway": {"rate_min": 30}}
-# the LuGre sec. 5 studies without their table of readings (tests/test_lugre_readings.py runs one)
-SETTINGS.update({n: {**SETTINGS.get(n, {}), "readings": 0} for n in (
-    "lugre-transient", "lugre-presliding", "lugre-hysteresis", "lugre-breakaway", "lugre-dynamic-response")})
+# quick forms that are still sweeps: fewer points here (their own tests cover the rest); the
+# LuGre studies as their checks need them (tests/test_lugre_rig.py: the sec. 5 studies without
+# their table of readings, which tests/test_lugre_readings.py runs once)
+SETTINGS = {"fig4-bifurcation": {"k1_count": 2}, **lugre_settings}
+# shorter runs than the quick forms' own where a check here needs no more (--duration): the
+# basin's quick form is checked here for its machinery only (tests/test_onset.py checks results)
+DURATIONS = {**lugre_durations, "shaft-basin": 15.0}
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 # the script that runs each experiment (``main("NAME", ...)``); the others run it directly
 SCRIPT = {m.group(1): p for p in sorted(SCENARIOS.glob("*.py"))
@@ -29,7 +34,7 @@ SCRIPT = {m.group(1): p for p in sorted(SCENARIOS.glob("*.py"))
 # sweeps whose worker processes import the script: run as a subprocess, as a user runs it
 SUBPROCESS = {"shaft-linear-vs-numerical"}
 # a rig's own checks of an experiment's quick run (the run is made once, here)
-QUICK_CHECKS = {**stern_checks}
+QUICK_CHECKS = {**stern_checks, **lugre_checks}
 
 
 def _leaves(x, path=""):
@@ -43,9 +48,14 @@ def _leaves(x, path=""):
         yield path, x
 
 
-def _run_script(script: Path, settings: dict, out: Path, monkeypatch, capsys):
-    """The scenario as a user runs it: ``python SCRIPT --quick --out DIR [--set ...]``."""
-    sets = [a for k, v in settings.items() for a in ("--set", f"{k}={v}")]
+def _arguments(settings: dict, duration: float | None) -> list[str]:
+    return ([a for k, v in settings.items() for a in ("--set", f"{k}={v}")]
+            + ([] if duration is None else ["--duration", f"{duration:g}"]))
+
+
+def _run_script(script: Path, settings: dict, out: Path, monkeypatch, capsys, duration: float | None = None):
+    """The scenario as a user runs it: ``python SCRIPT --quick --out DIR [--set ...] [--duration S]``."""
+    sets = _arguments(settings, duration)
     monkeypatch.syspath_prepend(str(SCENARIOS))
     monkeypatch.setattr(sys, "argv", [script.name, "--quick", "--out", str(out), *sets])
     runpy.run_path(str(script), run_name="__main__")
@@ -56,20 +66,20 @@ def _run_script(script: Path, settings: dict, out: Path, monkeypatch, capsys):
 
 @pytest.mark.parametrize("name", EXPERIMENTS)
 def test_quick_run_writes_a_complete_folder(name, tmp_path, monkeypatch, capsys):
-    settings = SETTINGS.get(name, {})
+    settings, duration = SETTINGS.get(name, {}), DURATIONS.get(name)
     if name in SUBPROCESS:
-        sets = [a for k, v in settings.items() for a in ("--set", f"{k}={v}")]
+        sets = _arguments(settings, duration)
         done = subprocess.run([sys.executable, str(SCRIPT[name]), "--quick", "--out", str(tmp_path), *sets],
                               capture_output=True, text=True, timeout=600, check=False)
         assert done.returncode == 0, done.stderr[-2000:]
         printed = done.stdout.splitlines()
         out = experiments.Outcome((tmp_path / name / "latest").resolve(), {}, None)
     elif name in SCRIPT:
-        printed = _run_script(SCRIPT[name], settings, tmp_path, monkeypatch, capsys)
+        printed = _run_script(SCRIPT[name], settings, tmp_path, monkeypatch, capsys, duration)
         out = experiments.Outcome((tmp_path / name / "latest").resolve(), {}, None)
     else:
         printed = []
-        out = experiments.run(name, settings, out=tmp_path, quick=True, progress=None)
+        out = experiments.run(name, settings, duration=duration, out=tmp_path, quick=True, progress=None)
     files = {str(p.relative_to(out.folder)) for p in out.folder.rglob("*") if p.is_file()}
     assert "summary.json" in files and any(f.endswith(".rrd") for f in files) and any(f.endswith(".png") for f in files)
     assert (tmp_path / name / "latest").resolve() == out.folder.resolve()

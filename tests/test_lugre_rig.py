@@ -2,6 +2,7 @@
 and its experiments."""
 import json
 import math
+from functools import partial
 
 import numpy as np
 import pytest
@@ -161,7 +162,9 @@ def test_bad_settings_leave_no_output(tmp_path, capsys):
     assert not any(tmp_path.iterdir())
 
 
-# Every experiment in a short form: what it writes, and a measured figure that must hold.
+# Every experiment in a short form: what it writes, and a measured figure that must hold. The
+# runs are made once, by tests/test_experiments.py (with these settings and durations), which
+# calls the check of each here (QUICK_CHECKS).
 STUDIES = [
     ("lugre-stribeck-curves", {}, None, "stribeck_curves",
      lambda m: m["largest_g"] == "NBR" and m["fastest_g_drop"] == ["NU", "NBR"]),
@@ -182,23 +185,24 @@ STUDIES = [
     ("lugre-linings", {}, 6.0, "linings",
      lambda m: m["linings"]["UHMWPE"]["unstable_sliding_speeds_m_s"] is None),
 ]
+QUICK_SETTINGS = {name: settings for name, settings, _, _, _ in STUDIES}
+QUICK_DURATIONS = {name: duration for name, _, duration, _, _ in STUDIES if duration is not None}
 
 
-@pytest.mark.parametrize("name,settings,duration,figure,holds", STUDIES, ids=[s[0] for s in STUDIES])
-def test_studies_run_quick(tmp_path, name, settings, duration, figure, holds):
-    out = run_experiment(get(name), settings, duration=duration, out=tmp_path, quick=True,
-                         progress=lambda *a: None)
-    folder = out.folder
+def _check_quick(name, figure, holds, folder, summary, printed):
+    """A quick run of study ``name`` (its folder and summary.json): its figure, recording and
+    signals, marked quick, and its measured figure that must hold."""
     assert (folder / f"{figure}.png").stat().st_size > 10000
     assert (folder / "run.rrd").stat().st_size > 1000
     assert name == "lugre-stribeck-curves" or (folder / "signals.parquet").stat().st_size > 1000
-    assert out.summary["quick"] and "[quick" in out.summary["title"]
-    assert holds(out.summary["measured"]), out.summary["measured"]
+    assert summary["quick"] and "[quick" in summary["title"]
+    assert holds(summary["measured"]), summary["measured"]
     from rerun.chunk import RrdReader
     entities = RrdReader(str(folder / "run.rrd")).store().schema().entity_paths()
     assert "/notes" in entities and "/parameters" in entities and len(entities) >= 4
 
 
+QUICK_CHECKS = {name: partial(_check_quick, name, figure, holds) for name, _, _, figure, holds in STUDIES}
 
 
 def test_implicit_step_converges_to_a_tight_reference():
