@@ -5,10 +5,12 @@
     python tests/benchmarks/compare_summaries.py /tmp/before /tmp/after
 
 For each experiment it reads ``<out>/<experiment>/latest/summary.json`` and compares every
-number, list and text; times of the solve and of the run (``wall_s``, ``real_time_factor``,
-``wall_time_s``, the folder) are left out. It prints, per experiment, "equal to the last digit",
-"equal within round-off" (relative 1e-12) or the keys that differ with their largest relative
-difference, and exits 1 if any number differs by more than ``--rtol``.
+number, list and text; times of the solve, the run and the studies' sweeps (:data:`SKIP`:
+``wall_s``, ``real_time_factor``, ``wall_time_s``, ``points_per_s``, ...) and the folder are
+left out, and each output folder's path reads ``<out>`` in texts (a note names a study's
+checkpoint there). It prints, per experiment, "equal to the last digit", "equal within
+round-off" (relative 1e-12) or the keys that differ with their largest relative difference, and
+exits 1 if any number differs by more than ``--rtol``.
 """
 from __future__ import annotations
 
@@ -18,7 +20,9 @@ import math
 import sys
 from pathlib import Path
 
-SKIP = {"wall_s", "real_time_factor", "wall_time_s", "folder", "solve_s", "elapsed_s"}
+#: Keys of times (of the machine, not of the model) and of where a run was written.
+SKIP = {"wall_s", "real_time_factor", "wall_time_s", "folder", "solve_s", "elapsed_s", "sweep_wall_s", "points_per_s",
+        "mean_solve_wall_s", "cpu_time_in_points_s", "run_wall_time_summed_s", "computation_time_s", "map_time_s"}
 
 
 def _walk(a, b, path: str, out: list) -> None:
@@ -57,7 +61,8 @@ def compare(before: Path, after: Path, rtol: float) -> int:
             bad += 1
             continue
         diffs: list = []
-        _walk(json.loads(b_file.read_text()), json.loads(a_file.read_text()), "", diffs)
+        _walk(json.loads(b_file.read_text().replace(str(before.resolve()), "<out>")),
+              json.loads(a_file.read_text().replace(str(after.resolve()), "<out>")), "", diffs)
         numeric = [d for _, d in diffs if isinstance(d, float)]
         other = [(p, d) for p, d in diffs if not isinstance(d, float)]
         worst = max(numeric, default=0.0)
