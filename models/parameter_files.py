@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from models.options import Options
-from models.parameters import ParameterError, ParameterSet
+from models.parameters import ALIASES, ParameterError, ParameterSet
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -54,6 +54,8 @@ class ParameterFile:
     values : dict of str to (float, str)
         Parameter name to (value, source).
     options : dict of str to str
+    units : dict of str to str
+        The unit a value is given in, where the file gives one (converted by :meth:`apply`).
     """
 
     path: Path
@@ -62,6 +64,7 @@ class ParameterFile:
     values: dict = field(default_factory=dict)
     options: dict = field(default_factory=dict)
     note: str = ""
+    units: dict = field(default_factory=dict)
 
     def apply(self, params: ParameterSet, options: Options) -> tuple[ParameterSet, Options]:
         """``params`` and ``options`` with the file's values; every name and value validated."""
@@ -69,8 +72,19 @@ class ParameterFile:
         if unknown:
             raise ParameterError(f"{self.path}: {', '.join(map(repr, unknown))} not in {params.name} "
                                  f"(known: {', '.join(params)})")
+        from models.units import convert
+
         for name, (value, source) in self.values.items():
+            unit = self.units.get(name)
             try:
+                if unit is not None:
+                    own = params.parameter(name).unit if name in params else None
+                    if own is None:   # an alias (sensor_rate, dt_out): only in its own unit
+                        own = ALIASES[name][1]
+                    converted = convert(value, unit, own, name)
+                    if converted != value or unit.strip() != own:
+                        source = f"{source} (given as {value!r} {unit})"
+                    value = converted
                 params = params.updated({name: value}, source=source)
             except ParameterError as e:
                 raise ParameterError(f"{self.path}: {e}") from None
@@ -91,37 +105,77 @@ def named_parameter_files() -> dict[str, Path]:
     return {f.stem: f for f in sorted(NAMED_SETS.glob("*.toml"))}
 
 
+#: The largest parameter file read (bytes) and the most entries it may hold.
+MAX_FILE_BYTES = 1 << 20
+MAX_ENTRIES = 1000
+_TOP = {"set": str, "experiment": str, "note": str, "parameters": dict, "options": dict}
+_ENTRY = ("value", "unit", "source")
+
+
 def read_parameter_file(path: str | os.PathLike) -> ParameterFile:
     """Read a parameter file, or the named set ``path`` (:func:`named_parameter_files`) where
-    no such file exists; a missing, unreadable or malformed file raises :class:`ParameterError`."""
+    no such file exists.
+
+    The file is read by :func:`models.input_files.read_input` (a regular file of at most
+    :data:`MAX_FILE_BYTES`) and its structure checked before any value is used: the top-level
+    keys and their types, each parameter a number or a table ``{value, unit, source}`` whose
+    value is a number (not a boolean, not text), each option text. A value with a unit other
+    than the parameter's own is converted when the file is applied (:meth:`ParameterFile.apply`,
+    :func:`models.units.convert`). Anything else raises :class:`ParameterError` naming the file.
+    """
+    from models.input_files import read_input
+
     path = Path(path)
     named = named_parameter_files()
-    if not path.exists() and str(path) in named:
+    if not path.exists() and not path.is_symlink() and str(path) in named:
         path = named[str(path)]
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
+    elif not path.exists() and not path.is_symlink():
         names = f" (named sets: {', '.join(named)})" if named else ""
-        raise ParameterError(f"parameter file {path} does not exist{names}") from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise ParameterError(f"parameter file {path} cannot be read: {e}") from None
-    except tomllib.TOMLDecodeError as e:
-        raise ParameterError(f"parameter file {path} is not valid TOML: {e}") from None
-    extra = set(data) - {"set", "experiment", "note", "parameters", "options"}
+        raise ParameterError(f"parameter file {path} does not exist{names}")
+    data = read_input(path, "parameter file", MAX_FILE_BYTES, lambda b: tomllib.loads(b.decode("utf-8")), "TOML")
+    return _parsed(path, data)
+
+
+def _parsed(path: Path, data: dict) -> ParameterFile:
+    """The :class:`ParameterFile` of the decoded TOML ``data``, its structure checked."""
+    where = f"parameter file {path}"
+    extra = set(data) - set(_TOP)
     if extra:
-        raise ParameterError(f"parameter file {path}: unknown keys {sorted(extra)} (allowed: set, "
-                             "experiment, note, [parameters], [options])")
-    values = {}
-    for name, entry in data.get("parameters", {}).items():
+        raise ParameterError(f"{where}: unknown keys {sorted(extra)} (allowed: set, experiment, note, "
+                             "[parameters], [options])")
+    for key, kind in _TOP.items():
+        if key in data and not isinstance(data[key], kind):
+            shape = "a table [" + key + "]" if kind is dict else "text"
+            raise ParameterError(f"{where}: '{key}' must be {shape}, got {type(data[key]).__name__} "
+                                 f"{data[key]!r}"[:300])
+    params, options = data.get("parameters", {}), data.get("options", {})
+    if len(params) + len(options) > MAX_ENTRIES:
+        raise ParameterError(f"{where}: {len(params) + len(options)} entries; at most {MAX_ENTRIES}")
+    values, units = {}, {}
+    for name, entry in params.items():
         if isinstance(entry, dict):
+            other = sorted(set(entry) - set(_ENTRY))
+            if other:
+                raise ParameterError(f"{where}: '{name}' has unknown keys {other} (allowed: {', '.join(_ENTRY)})")
             if "value" not in entry:
-                raise ParameterError(f"parameter file {path}: '{name}' has no value")
-            values[name] = (entry["value"], str(entry.get("source", f"from {path.name}")))
+                raise ParameterError(f"{where}: '{name}' has no value")
+            for key in ("unit", "source"):
+                if key in entry and not isinstance(entry[key], str):
+                    raise ParameterError(f"{where}: the {key} of '{name}' must be text, got {entry[key]!r}"[:300])
+            value, unit, source = entry["value"], entry.get("unit"), entry.get("source", f"from {path.name}")
         else:
-            values[name] = (entry, f"from {path.name}")
-    options = {str(k): str(v) for k, v in data.get("options", {}).items()}
-    return ParameterFile(path, str(data.get("set", "")), str(data.get("experiment", "")), values, options,
-                         str(data.get("note", "")))
+            value, unit, source = entry, None, f"from {path.name}"
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ParameterError(f"{where}: '{name}' must be a number, got {type(value).__name__} {value!r}"[:300])
+        values[name] = (value, source)
+        if unit is not None:
+            units[name] = unit
+    for name, value in options.items():
+        if not isinstance(value, str):
+            raise ParameterError(f"{where}: option '{name}' must be text (one of its choices), got "
+                                 f"{type(value).__name__} {value!r}"[:300])
+    return ParameterFile(path, data.get("set", ""), data.get("experiment", ""), values, dict(options),
+                         data.get("note", ""), units)
 
 
 def _toml_value(v) -> str:

@@ -104,7 +104,7 @@ def check_value(name: str, value, low: float = -math.inf, high: float = math.inf
     rng = Parameter(name, 0.0, unit, "", low, high, low_open, high_open).range_text()
     u = f" {unit}" if unit else ""
     try:
-        if value is None:
+        if value is None or isinstance(value, (bool, np.bool_)):   # True is no number, though numpy takes it for 1
             raise TypeError
         arr = np.asarray(float(value) if isinstance(value, (str, bytes)) else value, dtype=float)
     except (TypeError, ValueError, OverflowError):
@@ -295,10 +295,12 @@ def parse_assignments(items: Iterable[str]) -> dict[str, str]:
     >>> parse_assignments(["k1=85", "mu0 = 0.4"])
     {'k1': '85', 'mu0': '0.4'}
     """
-    out = {}
+    out: dict[str, str] = {}
     for item in items:
         if "=" not in item:
             raise ParameterError(f"--set expects NAME=VALUE, got {item!r}")
-        k, v = item.split("=", 1)
-        out[k.strip()] = v.strip()
+        k, v = (s.strip() for s in item.split("=", 1))
+        if k in out:
+            raise ParameterError(f"--set {k} is given twice ({k}={out[k]}, {k}={v}): keep one")
+        out[k] = v
     return out

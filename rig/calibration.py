@@ -114,6 +114,8 @@ def parse_targets(items: Sequence[str], known: Sequence[str]) -> dict[str, float
     for item in items:
         name, sep, text = item.partition("=")
         name = name.strip()
+        if name in out:
+            raise ParameterError(f"--target {name} is given twice: keep one")
         if name not in known:
             import difflib
             close = difflib.get_close_matches(name, list(known), n=3, cutoff=0.5)

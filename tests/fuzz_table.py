@@ -414,10 +414,9 @@ def guard():
     every run of the rigs begins; the scipy-based studies are held to :data:`TIMEOUT_S`)."""
     import rig.engine
     import rig.lab_stand.rig
-    import rig.lugre.rig
 
+    # the LuGre and stern-bearing builders import new_system from rig.engine when they build
     saved = [(rig.engine, "new_system", rig.engine.new_system),
-             (rig.lugre.rig, "build_model", rig.lugre.rig.build_model),
              (rig.lab_stand.rig, "new_system", rig.lab_stand.rig.new_system)]
     for mod, name, _ in saved:
         setattr(mod, name, _no_simulation)
