@@ -188,3 +188,34 @@ def fit_stribeck(v, F, robust: bool = True, p0=None, max_iter: int = 50,
     ci = {k: (float(x - h), float(x + h)) for k, x, h in zip(NAMES, p, half)}
     return FitResult(params, ci, r, w, robust, iterations, float(np.sqrt(np.mean(r ** 2))),
                      int(v.size), notes)
+
+
+def check_fit(result: FitResult, v, F) -> None:
+    """Raise :class:`FitError` unless ``result`` (a fit of the points ``v``, ``F``) is finite,
+    physical and determined by the data: every parameter and interval finite; Fc, Fs and vs
+    positive (friction opposes the sliding, vs is a speed); no interval wider than ten times
+    the data's own scale (max |F| for Fc and Fs, max |v| for vs, their ratio for sigma2), nor
+    of zero width where the fit leaves residuals (a parameter the data do not move)."""
+    v, F = np.asarray(v, float), np.asarray(F, float)
+    p, ci = result.params, result.ci95
+    bad = [k for k in NAMES if not np.isfinite(p[k])]
+    if bad:
+        raise FitError(f"the fitted {', '.join(bad)} is not finite: the data do not determine eq. (5)")
+    open_ = [k for k in NAMES if not all(np.isfinite(ci[k]))]
+    if open_:
+        raise FitError(f"the 95 % intervals of {', '.join(open_)} are not finite (a singular Jacobian): the data do "
+                       "not determine eq. (5); they need speeds on both sides of the Stribeck drop")
+    unphysical = [f"{k} = {p[k]:.4g}" for k in ("Fc", "Fs", "vs") if not p[k] > 0]
+    if unphysical:
+        raise FitError(f"the fit is not physical ({', '.join(unphysical)}; Fc, Fs and vs must be > 0): the data do "
+                       "not follow eq. (5)")
+    f_scale, v_scale = float(np.max(np.abs(F))), float(np.max(np.abs(v)))
+    scale = {"Fc": f_scale, "Fs": f_scale, "vs": v_scale, "sigma2": f_scale / v_scale}
+    for k in NAMES:
+        half = (ci[k][1] - ci[k][0]) / 2
+        if half > 10.0 * scale[k]:
+            raise FitError(f"{k} is not determined by the data: its 95 % interval [{ci[k][0]:.4g}, {ci[k][1]:.4g}] "
+                           f"is wider than ten times the data's scale ({scale[k]:.4g})")
+        if half == 0 and result.rmse > 0:
+            raise FitError(f"{k} is not determined by the data: its 95 % interval has zero width while the fit "
+                           f"leaves residuals (rmse {result.rmse:.4g})")

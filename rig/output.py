@@ -55,7 +55,17 @@ def check_target(target: str | os.PathLike, inputs: Iterable[str | os.PathLike] 
     for folder in {existing, existing.parent if existing == target else existing}:
         if not os.access(folder, os.W_OK | os.X_OK):
             raise OutputError(f"output {target}: {folder} is not writable")
+    _probe(existing.parent if existing == target else existing, target)   # where the stage goes
     return target
+
+
+def _probe(folder: Path, target: Path) -> None:
+    """Make and remove a folder in ``folder``: root passes every access check, and /proc or a
+    read-only mount refuse only the real thing."""
+    try:
+        os.rmdir(tempfile.mkdtemp(prefix=".probe-", dir=folder))
+    except OSError as e:
+        raise OutputError(f"output {target}: cannot write in {folder} ({e.strerror or e})") from None
 
 
 def _name_max() -> int:

@@ -28,6 +28,7 @@ from pathlib import Path
 
 from models.parameters import ParameterError, parse_assignments
 from rig import experiments
+from rig.output import check_target
 from rig.sweep import SweepResult, check_scheduler, run_sweep
 from rig.sweep_store import store_path
 
@@ -82,6 +83,26 @@ def parse_param(text: str) -> tuple[str, list]:
     if count > HARD_MAX_POINTS:
         raise ParameterError(f"--param {name}={spec}: {count} values; at most {HARD_MAX_POINTS} (is the step right?)")
     return name, [float(start + i * step) for i in range(count)]
+
+
+def point_count(axes: dict[str, list], zipped: bool = False) -> int:
+    """How many points the axes make (the product of their lengths, or with ``zipped`` their
+    common length), from the arithmetic alone: nothing is built."""
+    lengths = {n: len(v) for n, v in axes.items()}
+    if zipped:
+        if len(set(lengths.values())) > 1:
+            raise ParameterError(f"--zip needs parameters with as many values each, got {lengths}")
+        return next(iter(lengths.values()), 0)
+    return math.prod(lengths.values())
+
+
+def check_point_count(count: int, yes: bool) -> None:
+    """Refuse more than :data:`HARD_MAX_POINTS` points, and more than :data:`MAX_POINTS`
+    without ``--yes``, before any point is built."""
+    if count > HARD_MAX_POINTS:
+        raise ParameterError(f"{count:.4g} points; a sweep has at most {HARD_MAX_POINTS} (is a step right?)")
+    if count > MAX_POINTS and not yes:
+        raise ParameterError(f"{count} points (more than {MAX_POINTS}); add --yes to run them all")
 
 
 def sweep_points(axes: dict[str, list], zipped: bool = False) -> list[dict]:
@@ -204,10 +225,10 @@ def plan(args) -> dict:
         raise ParameterError(f"--workers must be >= 1, got {args.workers}")
     if args.scheduler:
         check_scheduler(args.scheduler)
-    points = sweep_points(axes, zipped=args.zip)
-    if len(points) > MAX_POINTS and not args.yes:
-        raise ParameterError(f"{len(points)} points (more than {MAX_POINTS}); add --yes to run them all")
+    check_point_count(point_count(axes, zipped=args.zip), args.yes)
+    parent = check_target(Path(args.out) / f"sweep-{exp.name}")   # before any work, as rig run's
     base = exp.setup(settings, args.params, args.duration)
+    points = sweep_points(axes, zipped=args.zip)
     params = []
     for p in points:  # every point's values in their ranges, before any runs
         try:
@@ -217,7 +238,6 @@ def plan(args) -> dict:
     spec = {"experiment": exp.name, "settings": settings, "params_file": args.params, "duration": args.duration}
     context = {"experiment": exp.name, "duration": args.duration, "params": base.params.as_dict(),
                "options": base.options.as_dict()}
-    parent = Path(args.out) / f"sweep-{exp.name}"
     return {"exp": exp, "axes": axes, "points": points, "params": params, "spec": spec, "context": context,
             "store": store_path(parent / ".store", exp.name, context, STORE_VERSION), "parent": parent}
 

@@ -22,6 +22,7 @@ evaluation). docs/calibration.md has the shipped sets and the commands that made
 """
 from __future__ import annotations
 
+import contextlib
 import functools
 import math
 import sys
@@ -37,7 +38,7 @@ from rig import calibration as cal
 from rig import signals as an
 from rig.lab_stand.cases import CASES, experiment
 from rig.lab_stand.measures import OBSERVED, SWEEP_WINDOW_S, settle_time
-from rig.output import write_json
+from rig.output import RunFolder, check_replaceable, check_target, run_folder, staged_folder, write_json
 from rig.study import RunRequest, check_duration, split_settings
 from rig.sweep_store import store_path
 
@@ -116,29 +117,50 @@ def evaluate(spec: dict, point: dict) -> dict:
 # --- recordings -----------------------------------------------------------------------------
 
 _SCALE = {"_m": 1.0, "_mm": 1e-3, "_um": 1e-6}
+#: The largest recording read (bytes): some ten million rows of CSV (1.4 h of a laser at 2 kHz).
+MAX_RECORDING_BYTES = 256 << 20
+#: What the laser figures need of a recording (:func:`laser_figures`): a rate that holds their
+#: band (0.5-50 Hz: at least 100 Hz), and a record that, after the settling time left out,
+#: still resolves the band's lowest frequency (2 s: one bin at 0.5 Hz).
+MIN_RECORDING_RATE_HZ = 100.0
+MIN_ANALYSED_S = 2.0
+
+
+def _decode_recording(data: bytes, suffix: str) -> dict:
+    """The columns (name -> float array) of a recording's bytes: Parquet, or CSV with a header."""
+    import io
+
+    if suffix == ".parquet":
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+        table = pq.read_table(pa.BufferReader(data))
+        return {n: np.asarray(table.column(n).to_numpy(), dtype=float) for n in table.column_names}
+    text = data.decode("utf-8")
+    arr = np.genfromtxt(io.StringIO(text), delimiter=",", names=True, dtype=float)
+    if arr.dtype.names is None:
+        raise ValueError("no header row of column names")
+    return {n: np.atleast_1d(np.asarray(arr[n], dtype=float)) for n in arr.dtype.names}
 
 
 def read_recording(path, observed: str) -> tuple[np.ndarray, np.ndarray, str]:
     """Time (s) and laser signal (m) of a measured recording, and the column read.
 
-    The file is CSV (a header row) or Parquet. Time: the column ``time_s`` (or ``t``, or the
-    first); signal: the case's laser column (``laser_block_m`` / ``laser_arm_m``) if present,
-    else the only other column. A name ending in ``_mm`` or ``_um`` is scaled to m.
+    The file is CSV (a header row) or Parquet, read by :func:`models.input_files.read_input`.
+    Time: the column ``time_s`` (or ``t``, or the first); signal: the case's laser column
+    (``laser_block_m`` / ``laser_arm_m``) if present, else the only other column. A name ending
+    in ``_mm`` or ``_um`` is scaled to m. A recording the laser figures cannot use is refused
+    with the reason: not uniform, a rate below :data:`MIN_RECORDING_RATE_HZ`, a record shorter
+    than :data:`MIN_ANALYSED_S` after the settling time, a constant signal.
     """
+    from models.input_files import read_input
+
     path = Path(path)
-    if not path.is_file():
-        raise ParameterError(f"--recording {path}: no such file")
-    try:
-        if path.suffix.lower() == ".parquet":
-            import pyarrow.parquet as pq
-            table = pq.read_table(path)
-            cols = {n: np.asarray(table.column(n).to_numpy(), dtype=float) for n in table.column_names}
-        else:
-            data = np.genfromtxt(path, delimiter=",", names=True, dtype=float, encoding="utf-8")
-            cols = {n: np.asarray(data[n], dtype=float) for n in data.dtype.names}
-    except Exception as e:  # any reader's complaint, said once with the file
-        raise ParameterError(f"--recording {path}: cannot be read as {path.suffix or 'CSV'} ({e})") from None
+    suffix = path.suffix.lower()
+    cols = read_input(path, "--recording", MAX_RECORDING_BYTES, lambda b: _decode_recording(b, suffix),
+                      "Parquet" if suffix == ".parquet" else "CSV")
     names = list(cols)
+    if len(names) < 2:
+        raise ParameterError(f"--recording {path}: {len(names)} column(s); it needs a time and a signal column")
     t_name = next((n for n in ("time_s", "t") if n in cols), names[0])
     want = OBSERVED[observed][0]
     others = [n for n in names if n != t_name]
@@ -156,7 +178,28 @@ def read_recording(path, observed: str) -> tuple[np.ndarray, np.ndarray, str]:
         an.sampling_rate(t)
     except ValueError as e:
         raise ParameterError(f"--recording {path}: {e}") from None
+    check_recording(t, y, f"--recording {path}")
     return t, y, y_name
+
+
+def check_recording(t, y, what: str) -> None:
+    """Refuse a recording (uniform, finite) that :func:`laser_figures` cannot read: the reason
+    in one line, starting with ``what``."""
+    rate, span = an.sampling_rate(t), float(t[-1] - t[0])
+    if rate < MIN_RECORDING_RATE_HZ:
+        raise ParameterError(f"{what}: {rate:.4g} Hz is too coarse: the laser figures (0.5-50 Hz) need at least "
+                             f"{MIN_RECORDING_RATE_HZ:g} Hz")
+    analysed = span - settle_time(span)
+    if analysed < MIN_ANALYSED_S:
+        need = MIN_ANALYSED_S + min(2.0, MIN_ANALYSED_S / 4)
+        raise ParameterError(f"{what}: {span:.4g} s ({len(t)} rows at {rate:.4g} Hz) is too short: the laser "
+                             f"figures are read after {settle_time(span):.3g} s of settling on at least "
+                             f"{MIN_ANALYSED_S:g} s (a 0.5 Hz bin): give at least {need:g} s")
+    from rig.lab_stand.rig import LASER_REPEATABILITY
+
+    if not np.ptp(y) > 2 * LASER_REPEATABILITY:
+        raise ParameterError(f"{what}: the signal spans {np.ptp(y):.3g} m, within twice the laser's repeatability "
+                             f"({LASER_REPEATABILITY:g} m): constant, it holds no vibration to measure")
 
 
 # --- the command ------------------------------------------------------------------------------
@@ -189,6 +232,10 @@ def calibration_job(args) -> dict:
         missing = [k for k in asked if k not in measured]
         if missing:
             raise ParameterError(f"--target {missing[0]}: the recording gives only {', '.join(measured)}")
+        unmeasured = [k for k in asked if not math.isfinite(measured[k])]
+        if unmeasured:
+            raise ParameterError(f"--recording {args.recording}: {unmeasured[0]} cannot be measured on it (no "
+                                 "clear oscillation in 0.5-50 Hz); nothing to calibrate to")
         targets.update({k: float(measured[k]) for k in asked})
         recording = {"file": str(args.recording), "column": column, "rate_hz": an.sampling_rate(t),
                      "duration_s": float(t[-1] - t[0]), "figures": measured}
@@ -219,35 +266,79 @@ def _targets_text(targets: dict, recording) -> str:
     return f"recording {Path(recording['file']).name} ({text})" if recording else text
 
 
+#: What a calibration writes (an --out folder holding only these is refused: it holds a calibration).
+FILES = ("calibrated.toml", "calibration.json", "table.md", "evaluations.csv", "evaluations.parquet")
+
+
+class _NothingFinished(Exception):
+    """No evaluation finished: nothing is committed."""
+
+
+@contextlib.contextmanager
+def calibration_folder(out: str | None, case_name: str):
+    """The folder of a calibration, staged as a run's is (``rig.output``): yields a
+    :class:`rig.output.RunFolder` whose ``stage`` is written during the search and becomes the
+    folder only when the calibration ends (``path``). ``out``: that folder (new or empty), else
+    ``runs/calibrate/<case>/<time>/`` with ``latest`` beside it. A kill -9 leaves a hidden,
+    unlocked stage that the next calibration there removes; the rerun resumes from the store."""
+    if out is None:
+        with run_folder(Path("runs") / "calibrate" / case_name, time.strftime("%Y%m%d-%H%M%S")) as rf:
+            yield rf
+        return
+    target = Path(out)
+    if (target / "calibration.json").exists():
+        raise ParameterError(f"--out {target}: holds a calibration already; name another folder")
+    rf = RunFolder(Path())
+    with staged_folder(target) as stage:
+        rf.stage = stage
+        yield rf
+    rf.path = target
+
+
+def _check_out(out: str | None, case_name: str) -> Path:
+    """The --out folder (or the default's parent) checked before any work, as rig run's."""
+    if out is None:
+        return check_target(Path("runs") / "calibrate" / case_name)
+    if (Path(out) / "calibration.json").exists():
+        raise ParameterError(f"--out {out}: holds a calibration already; name another folder")
+    return check_replaceable(out)
+
+
 def command(args) -> int:
     """``rig calibrate``: the job, the search, the outputs; 0 done, 130 interrupted (the best so
     far written)."""
     job = calibration_job(args)
     case, free, targets, spec = job["case"], job["free"], job["targets"], job["spec"]
-    out = Path(args.out) if args.out else Path("runs") / "calibrate" / case.name / time.strftime("%Y%m%d-%H%M%S")
-    if (out / "calibration.json").exists():
-        raise ParameterError(f"--out {out}: holds a calibration already; name another folder")
+    where = _check_out(args.out, case.name)
     context = {"spec": spec, "targets": targets}
-    store = store_path(out.parent / ".cache", f"calibrate-{case.name}", context, STORE_VERSION)
+    store = store_path((where.parent if args.out else where) / ".cache", f"calibrate-{case.name}", context,
+                       STORE_VERSION)
     budget, n_init = job["budget"], job["n_init"]
-    log = cal.EvaluationLog(out / "evaluations.csv", free, targets)
     table1 = job["exp"].parameters()   # the case's defaults, with the calibration's options
     baseline = {f.name: table1[f.name] for f in free}
-    print(f"calibrating {case.name} ({spec['duration']:g} s per run{'' if spec['simulate'] else ', no simulation'}): "
-          f"free {', '.join(f'{f.name} in [{f.low:g}, {f.high:g}] {f.unit}' for f in free)}; "
-          f"targets {_targets_text(targets, job['recording'])}; evaluations in {out}/evaluations.csv", flush=True)
     try:
-        result = cal.search(functools.partial(evaluate, spec), free, targets, job["start"], log, store,
-                            budget=budget, n_initial=n_init, workers=args.workers, context=context,
-                            baseline=baseline, progress=cal.progress_in_place(f"calibrate {case.name}"),
-                            method=args.method)
-    finally:
-        log.close()
-    print(flush=True)
-    if not result.best:
-        print("error: no evaluation finished; nothing to write", file=sys.stderr)
-        return 130 if result.interrupted else 3
-    write_outputs(out, job, result, log, args.note or "")
+        with calibration_folder(args.out, case.name) as folder:
+            print(f"calibrating {case.name} ({spec['duration']:g} s per run"
+                  f"{'' if spec['simulate'] else ', no simulation'}): "
+                  f"free {', '.join(f'{f.name} in [{f.low:g}, {f.high:g}] {f.unit}' for f in free)}; "
+                  f"targets {_targets_text(targets, job['recording'])}; evaluations as they come in "
+                  f"{folder.stage}/evaluations.csv", flush=True)
+            log = cal.EvaluationLog(folder.stage / "evaluations.csv", free, targets)
+            try:
+                result = cal.search(functools.partial(evaluate, spec), free, targets, job["start"], log, store,
+                                    budget=budget, n_initial=n_init, workers=args.workers, context=context,
+                                    baseline=baseline, progress=cal.progress_in_place(f"calibrate {case.name}"),
+                                    method=args.method)
+            finally:
+                log.close()
+            print(flush=True)
+            if not result.best:
+                raise _NothingFinished(result.interrupted)
+            write_outputs(folder.stage, job, result, log, args.note or "")
+    except _NothingFinished as e:
+        print("error: no evaluation finished; nothing written", file=sys.stderr)
+        return 130 if e.args[0] else 3
+    out = folder.path
     best = result.best
     print(f"{result.message}\nbest of {result.evaluations} evaluations: "
           + ", ".join(f"{f.name} = {best[f.name]:.6g} {f.unit}" for f in free))

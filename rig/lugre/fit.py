@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from models.friction_fit import FitError, FitResult, fit_stribeck
+from models.friction_fit import FitError, FitResult, check_fit, fit_stribeck
 from models.friction_materials import material_set
 from models.lugre import steady_friction
 from models.parameters import ParameterError
@@ -25,6 +25,8 @@ from rig.output import atomic_write_bytes, check_replaceable, save_figure, stage
 #: What a fit writes: an output folder holding only these is an earlier fit (replaced).
 FILES = ("fit.json", "fit.png", "residuals.csv")
 V_NAMES = ("v", "velocity", "v_m_s", "velocity_m_s", "speed", "sliding_velocity")
+#: The largest points file read (bytes).
+MAX_BYTES = 64 << 20
 F_NAMES = ("f", "friction", "force", "f_n", "friction_force", "mu", "friction_coefficient", "cof")
 
 
@@ -39,10 +41,13 @@ def read_points(path: str | os.PathLike, columns: tuple[str, str] | None = None)
     -------
     v, F : arrays; names : (velocity column, friction column)
     """
+    from models.input_files import read_input
+
     path = Path(path)
-    if not path.is_file():
-        raise FitFileError(f"{path}: no such file")
-    text = path.read_text(encoding="utf-8-sig", errors="replace")
+    try:
+        text = read_input(path, "points file", MAX_BYTES, lambda b: b.decode("utf-8-sig"), "UTF-8 text")
+    except ParameterError as e:
+        raise FitFileError(str(e)) from None
     rows = [r for r in csv.reader(io.StringIO(text)) if any(c.strip() for c in r)]
     if not rows:
         raise FitFileError(f"{path}: the file is empty")
@@ -78,6 +83,13 @@ def read_points(path: str | os.PathLike, columns: tuple[str, str] | None = None)
     if v.size < 5:
         raise FitFileError(f"{path}: {v.size} data row(s); fitting Fc, Fs, vs, sigma2 needs at "
                            f"least 5")
+    speeds = np.unique(np.abs(v[v != 0]))
+    if speeds.size < 5:
+        raise FitFileError(f"{path}: the points lie at {speeds.size} distinct speed(s) |v|; fitting Fc, Fs, vs, "
+                           "sigma2 needs at least 5")
+    if not np.ptp(F) > 0:
+        raise FitFileError(f"{path}: the friction column '{header[iF]}' is constant ({F[0]:g}): it shows no "
+                           "Stribeck drop and no viscous slope to fit")
     return v, F, (header[iv], header[iF])
 
 
@@ -142,6 +154,7 @@ def fit_file(path: str | os.PathLike, out: str | os.PathLike,
     v, F, names = read_points(path, columns)
     try:
         robust = fit_stribeck(v, F, robust=True)
+        check_fit(robust, v, F)
         plain = fit_stribeck(v, F, robust=False)
     except FitError as e:
         raise FitFileError(f"{path}: {e}") from None
