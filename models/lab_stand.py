@@ -373,10 +373,31 @@ def pendulum_inertia(p) -> float:
 
 
 def check_pendulum(p) -> None:
-    """A detached pendulum (m_a = 0) requires k2 = k3 = 0 (a massless arm with springs is ill-posed)."""
+    """The pendulum a run can take, refused before the run otherwise (ParameterError naming the
+    parameters): a detached one (m_a = 0) requires k2 = k3 = 0 (a massless arm with springs is
+    ill-posed); the angle bar needs 0 < b < a and a finite inertia (sec. 2.2); an attached one's
+    springs must hold its torque Q and its weight within a quarter turn, the angle at which a run
+    is stopped (``rig.lab_stand.rig.bounds``): (k2 + k3) r^2 pi/2 > |Q| + m_a g l."""
     if p["m_a"] == 0.0 and (p["k2"] != 0.0 or p["k3"] != 0.0):
         raise ParameterError("m_a = 0 detaches the pendulum: then k2 and k3 must be 0 too "
                              f"(got k2={p['k2']:g} N/m, k3={p['k3']:g} N/m)")
+    a, b = p["a"], p["b"]
+    try:
+        bar = angle_bar_inertia(a, b, p["m_a"])
+        finite = math.isfinite(bar.J) and math.isfinite(bar.l)
+    except (ValueError, OverflowError):
+        finite = False
+    if not (0.0 < b < a) or not finite:
+        raise ParameterError(f"the angle bar of a = {a:g} m, b = {b:g} m has no finite inertia (sec. 2.2 needs "
+                             "0 < b < a, and lengths of a pendulum)")
+    if p["m_a"] > 0.0:
+        hold = (p["k2"] + p["k3"]) * p["r"] * p["r"] * math.pi / 2   # r * r: inf, not OverflowError
+        load = abs(p["Q"]) + p["m_a"] * p["g"] * bar.l
+        if not hold > load:
+            raise ParameterError(f"the pendulum's springs cannot hold it: (k2 + k3) r^2 pi/2 = {hold:.3g} N m at a "
+                                 f"quarter turn (k2 = {p['k2']:g}, k3 = {p['k3']:g} N/m, r = {p['r']:g} m) against "
+                                 f"|Q| + m_a g l = {load:.3g} N m (Q = {p['Q']:g} N m, m_a = {p['m_a']:g} kg, a = "
+                                 f"{a:g} m): a run would turn it past its bound")
 
 
 @dataclass(frozen=True)

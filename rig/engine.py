@@ -260,10 +260,17 @@ def solve(mbs, ss, solver="RK44", *, sample_period: float | None = None, check=N
     ti.solverType = getattr(exu.DynamicSolverType, name)
     s = exu.MainSolverImplicitSecondOrder() if implicit else exu.MainSolverExplicit()
     t0 = time.perf_counter()
-    s.InitializeSolver(mbs, ss)
+    try:
+        s.InitializeSolver(mbs, ss)
+    except exu.ExudynError as e:
+        raise SolverFailed(f"Exudyn's {name} solver did not start: {_words(e)}") from None
     for t_stop in _chunk_ends(t_end, n_steps, sample_period, chunks):
         s.it.endTime = t_stop
-        ok = _solve_steps(s, mbs, ss)
+        try:
+            ok = _solve_steps(s, mbs, ss)
+        except exu.ExudynError as e:   # the solver's own error (a singular Jacobian, ...): a failed run
+            raise SolverFailed(f"Exudyn's {name} solver stopped at t = {float(s.it.currentTime):.6g} s: "
+                               f"{_words(e)}") from None
         t = float(s.it.currentTime)
         if not ok:
             raise SolverFailed(f"Exudyn's {name} solver stopped at t = {t:.6g} s: "
@@ -276,6 +283,11 @@ def solve(mbs, ss, solver="RK44", *, sample_period: float | None = None, check=N
             on_chunk(t)
     s.FinalizeSolver(mbs, ss)
     return SolveStats(time.perf_counter() - t0, n_steps, t_end)
+
+
+def _words(e: BaseException) -> str:
+    """An Exudyn error's own words on one line."""
+    return " ".join(str(e).split())[:300] or type(e).__name__
 
 
 def _solve_steps(solver, mbs, ss) -> bool:

@@ -23,11 +23,14 @@ A rig is a module (its *builder*, named in :mod:`rig.rigs`) that holds only what
 
 and, where it needs them, ``prepare(params, options, duration, **extra) -> (params, notes)``
 (its own input checks and derived settings, before the step check), ``solver(options) -> str``
-(default ``"RK44"``) and ``DEFAULT_DURATION`` (s). ``extra`` are the rig's own keywords of
+(default ``"RK44"``), ``implicit_limits(params, options, **extra) -> {name: (value, limit,
+what)}`` (where an implicit step stops converging, for :func:`check_work`) and
+``DEFAULT_DURATION`` (s). ``extra`` are the rig's own keywords of
 ``simulate`` (the lab stand's speed programs, the stern bearing's release, ...).
 
 :func:`simulate` does the rest, the same way for every rig: input checks, the step check
-against ``stiff_rates`` (:func:`rig.engine.choose_step`), ``build``, the solve in checked
+against ``stiff_rates`` (:func:`rig.engine.choose_step`), the run's size and an implicit or adaptive
+solver's limits (:func:`check_work`), ``build``, the solve in checked
 chunks with the rig's bounds, progress and live streaming, sampling on the one grid
 ``k / sample_rate`` and the :class:`rig.run.Run`.
 """
@@ -42,12 +45,14 @@ import numpy as np
 
 from models.options import Options
 from models.parameters import ParameterError, ParameterSet, check_instance
-from rig.engine import RunFailed, choose_step, samples, solve, solve_settings
+from rig.engine import ADAPTIVE, RunFailed, choose_step, samples, solve, solve_settings
 from rig.run import Run
 from rig.study import check_duration
 
 #: Solvers that take a fixed step h (the others adapt their step and are interpolated onto the grid).
 FIXED_STEP = ("RK44", "GeneralizedAlpha", "TrapezoidalIndex2")
+#: The implicit ones among them: not limited by stability, but by where Newton converges.
+IMPLICIT = ("GeneralizedAlpha", "TrapezoidalIndex2")
 #: The controls every rig's parameter set holds: the step (s) and the sample rate (Hz).
 CONTROLS = ("h", "sample_rate")
 #: The smallest RK44 step (s) any rig takes: a part that needs less is far from physics (a 20 s
@@ -124,6 +129,8 @@ def simulate(builder: ModuleType, params: ParameterSet, options: Options | None 
         The run left its physical range or the solver gave up: when, where and the likely cause.
     """
     name = builder.NAME
+    from rig.limits import aka
+
     check_instance("params", params, ParameterSet, f"the {name} rig's parameters()")
     missing = [k for k in CONTROLS if k not in params]
     if missing:
@@ -132,7 +139,8 @@ def simulate(builder: ModuleType, params: ParameterSet, options: Options | None 
     options = builder.options() if options is None else check_instance("options", options, Options,
                                                                     f"the {name} rig's options()")
     duration = float(getattr(builder, "DEFAULT_DURATION", 10.0) if duration is None else _duration(duration))
-    check_duration(duration, minimum=sample_period(params), why="one sample period, 1 / sample_rate")
+    check_duration(duration, minimum=sample_period(params),
+                   why=f"one sample period, 1 / sample_rate{aka('sample_rate')}")
     notes: list[str] = []
     if hasattr(builder, "prepare"):
         params, notes = builder.prepare(params, options, duration, **extra)
@@ -140,6 +148,7 @@ def simulate(builder: ModuleType, params: ParameterSet, options: Options | None 
     if solver in FIXED_STEP:
         params, note = checked_step(builder, params, options, solver, **extra)
         notes = notes + ([note] if note else [])
+    check_work(builder, params, options, solver, duration, **extra)
     model = builder.build(params, options, **extra)
     on_chunk = (lambda t: progress(t / duration)) if progress else None
     on_chunk = stream(model.mbs, model.sensors, on_chunk) if stream else on_chunk
@@ -166,18 +175,73 @@ def checked_step(builder: ModuleType, params: ParameterSet, options: Options, so
     A step the user set that fails is refused with the step needed; the default step is
     replaced by the largest that passes, and the note (also the new source of ``h``) says so.
     """
+    from rig.limits import aka
+
     h, period = params["h"], sample_period(params)
     steps = period / h
     if abs(steps - round(steps)) > 1e-9 * steps or round(steps) < 1:
-        raise ParameterError(f"h = {h:g} s must divide the sample period 1/sample_rate = {period:g} s "
-                             f"(e.g. h = {period / max(1, math.ceil(steps - 1e-9)):g} s)")
+        raise ParameterError(f"h = {h:g} s must divide the sample period 1/sample_rate{aka('sample_rate')} = "
+                             f"{period:g} s (e.g. h = {period / max(1, math.ceil(steps - 1e-9)):g} s)")
     if solver != "RK44":   # an implicit step is not limited by stability (its accuracy is the rig's concern)
         return params, ""
     default = builder.parameters().parameter("h")
     is_default = params.parameter("h").source == default.source
-    h_new, note = choose_step(builder.stiff_rates(params, options, **extra), h, period, is_default, builder.PARTS,
-                              h_min=max(params.parameter("h").low, H_MIN))
+    try:
+        rates = builder.stiff_rates(params, options, **extra)
+    except (OverflowError, ZeroDivisionError):
+        rates = {"": math.inf}
+    for name, rate in rates.items():
+        if not math.isfinite(rate):
+            part = f"the {builder.PARTS.get(name, name)} (set by '{name}')" if name else "a stiff part"
+            raise ParameterError(f"{part} has no finite rate: a parameter is far outside its physical range "
+                                 f"({changed_from_defaults(builder, params)})")
+    try:
+        h_new, note = choose_step(rates, h, period, is_default, builder.PARTS,
+                                  h_min=max(params.parameter("h").low, H_MIN))
+    except ParameterError as e:
+        raise ParameterError(f"{e} ({changed_from_defaults(builder, params)})") from None
     return (params.updated(h=h_new, source=note) if note else params), note
+
+
+#: DOPRI5's stability boundary on the negative real axis: its adaptive step keeps rate x h below
+#: about this, so a stiff part of rate r takes some duration * r / 3.3 steps (measured on the LuGre
+#: rig: 2 s at a bristle rate of 5.9e6 1/s took 37 s of wall time, ten times the 3.8 s at 5.9e5).
+DOPRI5_RATE_STEP = 3.3
+
+
+def check_work(builder: ModuleType, params: ParameterSet, options: Options, solver: str, duration: float,
+               **extra) -> None:
+    """Before the build: the run's samples and steps within :mod:`rig.limits` (an adaptive
+    solver's steps estimated from the fastest rate of ``builder.stiff_rates``), and an implicit
+    step within the limits the rig states (``builder.implicit_limits(params, options, **extra)
+    -> {parameter: (value, limit, what)}``, measured where Exudyn's Newton iteration fails)."""
+    from rig.limits import check_run_size, check_steps
+
+    check_run_size(params["sample_rate"], duration, params["h"] if solver in FIXED_STEP else None)
+    if solver in ADAPTIVE:
+        rates = builder.stiff_rates(params, options, **extra)
+        name, rate = max(rates.items(), key=lambda kv: kv[1])
+        part = builder.PARTS.get(name, name)
+        check_steps(duration * rate / DOPRI5_RATE_STEP, f"the {part} (rate {rate:.3g} 1/s, set by '{name}') "
+                    f"over {duration:g} s with the adaptive {solver} (steps, about rate x duration / "
+                    f"{DOPRI5_RATE_STEP:g})", "use an implicit or fixed-step solver, or shorten the run")
+    if solver in IMPLICIT and hasattr(builder, "implicit_limits"):
+        for name, (value, limit, what) in builder.implicit_limits(params, options, **extra).items():
+            if not value <= limit:
+                given = f" = {params[name]:g} {params.parameter(name).unit}" if name in params else ""
+                raise ParameterError(f"parameter '{name}'{given}: {what} "
+                                     f"is {value:.3g}, beyond the {limit:g} at which Exudyn's implicit {solver} "
+                                     f"step h = {params['h']:g} s stops converging (measured); lower h by "
+                                     f"{value / limit:.3g} times or more, or choose solver = RK44")
+
+
+def changed_from_defaults(builder: ModuleType, params: ParameterSet) -> str:
+    """``"changed from the defaults: r = 1e-09 m, ..."`` (the likely cause of a refusal), or
+    that none was changed."""
+    defaults = builder.parameters()
+    changed = [f"{k} = {params[k]:g} {params.parameter(k).unit}" for k in params
+               if k in defaults and params[k] != defaults[k] and k not in CONTROLS]
+    return f"changed from the defaults: {', '.join(changed)}" if changed else "no parameter changed from the defaults"
 
 
 def health_check(builder: ModuleType, model, duration: float) -> Callable[[float], str | None]:

@@ -124,6 +124,11 @@ class Experiment:
     min_duration : float
         The shortest ``--duration`` (s) its measures can be taken on; a shorter one is
         refused before anything runs, with ``min_duration_why``.
+    min_sample_rate : float
+        The lowest ``sample_rate`` (Hz) its measures can be taken at (the top of the band its
+        frequencies are read in, times two); a lower one is refused before anything runs,
+        with ``min_sample_rate_why``. Measures beyond a rate the run has are reported as not
+        available (``measured["not_available"]``), with why.
     wall_s : float
         Typical wall time of a full (not ``--quick``) run on 2 cores, s: ``rig list`` marks
         experiments of more than :data:`LONG_S` as long.
@@ -139,6 +144,8 @@ class Experiment:
     wall_s: float = 1.0
     min_duration: float = 0.0
     min_duration_why: str = ""
+    min_sample_rate: float = 0.0
+    min_sample_rate_why: str = ""
 
     @property
     def long(self) -> bool:
@@ -167,7 +174,22 @@ class Experiment:
         if params_file is not None:
             params, options = read_parameter_file(params_file).apply(params, options)
         p_changes, o_changes = split_settings(settings or {}, params, options)
-        return Setup(self, params.updated(p_changes), options.updated(o_changes), duration)
+        setup = Setup(self, params.updated(p_changes), options.updated(o_changes), duration)
+        self._check_sampling(setup.params, duration or self.default_duration)
+        return setup
+
+    def _check_sampling(self, params: ParameterSet, duration: float | None) -> None:
+        """The sample rate its measures need, and a run size within :mod:`rig.limits`."""
+        if "sample_rate" not in params:
+            return
+        from rig.limits import aka, check_run_size
+
+        rate = params["sample_rate"]
+        if rate < self.min_sample_rate:
+            raise ParameterError(f"parameter 'sample_rate' = {rate:g} Hz{aka('sample_rate')} is too low: its "
+                                 f"measures need at least {self.min_sample_rate:g} Hz ({self.min_sample_rate_why})")
+        if duration:
+            check_run_size(rate, float(duration))
 
 
 @dataclass(frozen=True)

@@ -29,6 +29,7 @@ from models import lab_stand as ls
 from models.drive_programs import belt_speed_from_pulley
 from models.options import Option, Options
 from models.parameters import Parameter, ParameterError, ParameterSet
+from rig.lab_stand.cases import MIN_SAMPLE_RATE, MIN_SAMPLE_RATE_WHY
 from rig.lab_stand.fig4_points import MODELS, k1_values, stand_parameters, take_sections
 from rig.signals import longest_run, map_multiplier
 from rig.study import Experiment, RunRequest, StudyResult, check_duration
@@ -426,4 +427,5 @@ def bifurcation_study(req: RunRequest) -> StudyResult:
 
 EXPERIMENT = Experiment(
     "fig4-bifurcation", "Fig. 4: bifurcation diagrams over k1 = 83-88 N/m, simplified vs full model",
-    "lab-stand", bifurcation_study, fig4_parameters, study_options, default_duration=FIG4_DURATION_S, wall_s=300.0)
+    "lab-stand", bifurcation_study, fig4_parameters, study_options, default_duration=FIG4_DURATION_S, wall_s=300.0,
+    min_sample_rate=MIN_SAMPLE_RATE, min_sample_rate_why=MIN_SAMPLE_RATE_WHY)

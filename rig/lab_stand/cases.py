@@ -29,6 +29,10 @@ QUICK_DURATION = 3.0     # s, for --quick smoke runs (about ten stick-slip cycle
 #: analysed last 80 % in at least four spectrum segments of 0.05 s (rig.lab_stand.measures).
 MIN_DURATION = 0.25
 MIN_DURATION_WHY = "the 100/200 Hz line levels need four 0.05 s spectrum segments in the analysed last 80 %"
+#: The lowest sample rate a case is measured at (Hz): the stick-slip frequency is read in 0.5-50 Hz
+#: (the lines at 100 and 200 Hz need more; below it they are reported as not available).
+MIN_SAMPLE_RATE = 100.0
+MIN_SAMPLE_RATE_WHY = "the stick-slip frequency is read in 0.5-50 Hz"
 
 
 @dataclass(frozen=True)
@@ -92,6 +96,11 @@ class Table2Case:
         modes = ls.linearized_modes(p)
         run.measured = {**measure(run), "linearized_eigenfrequencies_hz": {
             "rig": modes.frequencies_hz, "paper": PAPER_EIGENFREQUENCIES_HZ}}
+        reasons: dict = {}
+        for k, why in run.measured.get("not_available", {}).items():
+            reasons.setdefault(why, []).append(k)
+        run.notes += [f"not measured at {p['sample_rate']:g} Hz: {', '.join(ks)} ({why})"
+                      for why, ks in reasons.items()]
         return run
 
 
@@ -106,7 +115,8 @@ def experiment(case: Table2Case) -> Experiment:
     """The runnable experiment of ``case`` (``rig run case4``)."""
     return Experiment(case.name, case.title, "lab-stand", case.measured_run, case.parameters, case.options,
                       case.default_duration, wall_s=2.0 * case.default_duration / 10.0,
-                      min_duration=MIN_DURATION, min_duration_why=MIN_DURATION_WHY)
+                      min_duration=MIN_DURATION, min_duration_why=MIN_DURATION_WHY,
+                      min_sample_rate=MIN_SAMPLE_RATE, min_sample_rate_why=MIN_SAMPLE_RATE_WHY)
 
 
 

@@ -34,6 +34,11 @@ def stick_threshold(p) -> float:
 CLEAN = {"laser_block_m": "block_x_m", "laser_arm_m": "arm_x_m"}
 
 
+#: The sample rate (Hz) the exciter's lines need: the 200 Hz line with its +-40 Hz floor band
+#: (a spectrum to 243 Hz) and the synchronous amplitudes' band-pass to sqrt(2) x 200 = 283 Hz.
+LINE_SAMPLE_RATE = 600.0
+LINE_SAMPLE_RATE_WHY = "the exciter's 200 Hz line is read with a floor band to 243 Hz and a band-pass to 283 Hz"
+
 #: Spectrum segments for the line levels are whole multiples of this (s): their bins (20/k Hz)
 #: then fall on 100 and 200 Hz for a record of any length from 4 segments (0.2 s) on.
 LINE_SEGMENT_S = 0.05
@@ -83,6 +88,17 @@ def _swept(run: Run) -> bool:
             and np.ptp(belt) > 0.2 * max(abs(belt).max(), 1e-12))
 
 
+def _unless_unavailable(out: dict, names: list, compute) -> None:
+    """``compute()`` (a dict of measures) into ``out``; where its analysis cannot be done on this
+    run (a line above the Nyquist frequency of its sample rate, a record too short: the analysis
+    says so), ``names`` go into ``out["not_available"]`` with that reason instead."""
+    try:
+        out.update(compute())
+    except ValueError as e:
+        out.update(dict.fromkeys(names))
+        out.setdefault("not_available", {}).update(dict.fromkeys(names, str(e)))
+
+
 def measure(run: Run) -> dict:
     """The paper's figures of merit, measured on the settled part of ``run``.
 
@@ -93,7 +109,9 @@ def measure(run: Run) -> dict:
     floor in the observed laser signal and in the noise-free signal behind it, the amplitude
     of the motion synchronous with the rotor (band-passed, ``*_synchronous_amplitude_um``),
     and (for belt-speed sweeps, option ``belt = sweep``) the plateaus of the block's
-    frequency track, which ends where stick-slip ends.
+    frequency track, which ends where stick-slip ends. The stick-slip figures need a sample rate
+    of 100 Hz (``rig.lab_stand.cases.MIN_SAMPLE_RATE``); the lines and the synchronous amplitudes
+    that a lower rate cannot resolve are listed in ``not_available`` with the reason.
     """
     p, t = run.params, run.time_s
     t0 = settle_time(t[-1])
@@ -118,12 +136,14 @@ def measure(run: Run) -> dict:
     f_rot = float(np.mean(run["rotor_speed_rad_s"][keep])) / (2 * math.pi)
     clean = run[CLEAN[sig_name]][keep]
     for reading, y in (("laser", obs), ("clean", clean)):
-        out.update(_lines(tk, y, reading, f_rot))
+        _unless_unavailable(out, [f"{reading}_line_{f}hz_above_floor_db" for f in (100, 200)],
+                            lambda y=y, reading=reading: _lines(tk, y, reading, f_rot))
     theta = run["rotor_angle_rad"][keep]
     for name in ("block_x_m", "block_y_m", "arm_x_m", "frame_x_m", "frame_y_m"):
         if name in run.signals and f_rot > 1.0:
-            out[f"{name[:-2]}_synchronous_amplitude_um"] = 1e6 * synchronous_amplitude(tk, run[name][keep], theta,
-                                                                                        f_rot)
+            key = f"{name[:-2]}_synchronous_amplitude_um"
+            _unless_unavailable(out, [key], lambda name=name, key=key: {
+                key: 1e6 * synchronous_amplitude(tk, run[name][keep], theta, f_rot)})
     out["rotor_frequency_hz"] = f_rot
     out["normal_force_range_N"] = [float(run["normal_force_N"][keep].min()), float(run["normal_force_N"][keep].max())]
     out["contact_lost_fraction"] = float(np.mean(run["normal_force_N"][keep] <= 0.0))

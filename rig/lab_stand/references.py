@@ -14,7 +14,7 @@ import numpy as np
 from models import lab_stand as ls
 from models.drive_programs import belt_speed_from_pulley
 from rig import signals as an
-from rig.lab_stand.cases import CASES
+from rig.lab_stand.cases import CASES, MIN_SAMPLE_RATE, MIN_SAMPLE_RATE_WHY
 from rig.lab_stand.measures import settle_time, stick_threshold
 from rig.study import Experiment, RunRequest, StudyResult, check_duration
 
@@ -118,4 +118,5 @@ def _record(traces: dict, m: dict, rec) -> None:
 EXPERIMENT = Experiment(
     "reference-readings", "The reduced equations (7)-(8) in the project's reading and as printed, and the rig "
     "(case 3 set-up)", "lab-stand", reference_readings_study, CASES[3].parameters, ls.lab_stand_options,
-    default_duration=CASES[3].default_duration, wall_s=15.0)
+    default_duration=CASES[3].default_duration, wall_s=15.0,
+    min_sample_rate=MIN_SAMPLE_RATE, min_sample_rate_why=MIN_SAMPLE_RATE_WHY)

@@ -424,7 +424,9 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
 
 
 def prepare(params: ParameterSet, options: Options, duration: float, programs=None, **_) -> tuple:
-    """The stand's own input checks: the speed programs over the run (``models.lab_stand.check_programs``)."""
+    """The stand's own input checks: the pendulum and its geometry (``models.lab_stand.check_pendulum``),
+    the speed programs over the run (``models.lab_stand.check_programs``)."""
+    ls.check_pendulum(params)
     if programs is not None:
         ls.check_programs(programs, duration)
     return params, []

@@ -25,7 +25,7 @@ from models import lab_stand as ls
 from models.parameters import Parameter, ParameterError, ParameterSet
 from rig import signals as an
 from rig.lab_stand.cases import CASES
-from rig.lab_stand.measures import measure, settle_time
+from rig.lab_stand.measures import LINE_SAMPLE_RATE, LINE_SAMPLE_RATE_WHY, measure, settle_time
 from rig.run import Run
 from rig.study import Experiment, RunRequest, StudyResult, check_duration
 from rig.sweep import grid, run_sweep
@@ -218,7 +218,8 @@ def _log_over(rec, entity: str, x, series: dict) -> None:
 SWEEP = Experiment(
     "frame-mode-sweep", "The exciter's 200 Hz line in the pendulum laser against the frame's mount mode "
     "(cases 2 and 1 on frames of 100-400 Hz)", "lab-stand", run_sweep_study, sweep_parameters,
-    CASES[2].options, default_duration=CASES[2].default_duration, wall_s=60.0)
+    CASES[2].options, default_duration=CASES[2].default_duration, wall_s=60.0,
+    min_sample_rate=LINE_SAMPLE_RATE, min_sample_rate_why=LINE_SAMPLE_RATE_WHY)
 
 
 # --- line-100hz ------------------------------------------------------------------------------
@@ -329,4 +330,5 @@ def _record_mechanisms(m: dict, rec) -> None:
 MECHANISMS = Experiment(
     "line-100hz", "Mechanisms tried for Fig. 8's 100 Hz line: near rotor speeds, normal-force modulation, "
     "motor torque ripple, a 100 Hz frame mode (case 2)", "lab-stand", run_mechanisms, lambda: _case(2)[0],
-    CASES[2].options, default_duration=CASES[2].default_duration, wall_s=20.0)
+    CASES[2].options, default_duration=CASES[2].default_duration, wall_s=20.0,
+    min_sample_rate=LINE_SAMPLE_RATE, min_sample_rate_why=LINE_SAMPLE_RATE_WHY)

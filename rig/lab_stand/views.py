@@ -24,11 +24,22 @@ ANIMATION_GAIN = 10.0  # motion drawn x10 about its mean, so that mm show on a 1
 
 # --- the view: figure, blueprint, recording -------------------------------------------------
 
+#: The paper's bands (Hz) of the spectrograms and spectra (Figs. 7-14): each at most the run's
+#: Nyquist frequency (a run sampled below 2000 Hz shows what its samples hold).
+HIGH_HZ, LOW_HZ = 1000.0, 50.0
+
+
+def bands(run: Run) -> tuple[float, float]:
+    """The high and low band of ``run``'s spectra (Hz): the paper's, cut at its Nyquist frequency."""
+    nyquist = 0.5 * run.params["sample_rate"] if "sample_rate" in run.params else HIGH_HZ
+    return min(HIGH_HZ, nyquist), min(LOW_HZ, nyquist)
+
+
 def _observed_mm(run: Run):
     """The observed laser signal in mm, its label, and its spectra (as drawn and recorded)."""
     sig_name, label = OBSERVED[observed(run)]
     y_mm = 1e3 * run[sig_name]
-    return y_mm, label, an.paper_spectra(run.time_s, y_mm)
+    return y_mm, label, an.paper_spectra(run.time_s, y_mm, *bands(run))
 
 
 def figure(run: Run):
@@ -61,7 +72,7 @@ def _spectrum_views(run: Run) -> list:
     """The two spectrograms, each beside the spectrum at the time cursor."""
     t_range = (float(run.time_s[0]), float(run.time_s[-1]))
     views = []
-    for band, f_max in (("high", 1000.0), ("low", 50.0)):
+    for band, f_max in zip(("high", "low"), bands(run)):
         views.append(rec_.spectrogram_chart(t_range, f_max, **SPECTROGRAM).view(
             f"/spectrogram/{band}", f"spectrogram 0-{f_max:g} Hz (dB re 1 mm)"))
         views.append(rec_.spectrum_chart(f_max, **SPECTRUM).view(
@@ -89,7 +100,7 @@ def spectrum(run: Run):
     whose noise would hide the exciter's lines: ``(freqs_hz, level_db, unit, what)``."""
     sig_name, label = OBSERVED[observed(run)]
     t = run.time_s
-    spec = an.magnitude_spectrum_db(t, 1e3 * run[CLEAN[sig_name]], f_max=1000.0,
+    spec = an.magnitude_spectrum_db(t, 1e3 * run[CLEAN[sig_name]], f_max=bands(run)[0],
                                     segment_s=min(1.0, (t[-1] - t[0]) / 4))
     return spec.freqs_hz, spec.level_db, "mm", f"{label} (noise-free), 1 s segments"
 

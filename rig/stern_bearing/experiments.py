@@ -10,15 +10,17 @@ from rig.study import Experiment
 GROUP = "stern-bearing"
 
 
-def _exp(name, run, parameters, default_duration, wall_s, min_duration=0.0, why="") -> Experiment:
+def _exp(name, run, parameters, default_duration, wall_s, min_duration=0.0, why="", min_rate=0.0,
+         rate_why="") -> Experiment:
     title = basin.TITLE if name == basin.NAME else s.TITLES[name]
     return Experiment(name, title, GROUP, run, parameters, default_options, default_duration, wall_s,
-                      min_duration, why)
+                      min_duration, why, min_rate, rate_why)
 
 
 EXPERIMENTS = [
     _exp("shaft-run", s.shaft_run, s.run_parameters, 300.0, 3.0, 1.0,
-         "the dominant frequency (0.05-5 Hz) is read on the last 20 %, which needs 5 Hz bins"),
+         "the dominant frequency (0.05-5 Hz) is read on the last 20 %, which needs 5 Hz bins", 10.0,
+         "the dominant frequency is read in 0.05-5 Hz"),
     _exp("shaft-stability-map", s.stability_map, s.stability_parameters, None, 2.0),
     _exp("shaft-critical-curves", s.critical_curves_study, s.stability_parameters, None, 4.0),
     _exp("shaft-kbm-amplitudes", s.kbm_study, s.kbm_parameters, 305.0, 8.0),
