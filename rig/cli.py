@@ -101,6 +101,9 @@ def _cmd_run(args) -> int:
     if args.scheduler:  # the studies' sweeps run there (checked before anything runs)
         from rig.sweep import use_scheduler
         use_scheduler(args.scheduler)
+    if args.yes:
+        from rig.limits import allow_large
+        allow_large()
     from rig import experiments
 
     settings = parse_assignments(args.set or [])
@@ -243,6 +246,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--duration", type=float, help="simulated time in s (time simulations only)")
     r.add_argument("--out", default="runs", help="output directory (default: runs)")
     r.add_argument("--quick", action="store_true", help="reduced resolution, for smoke tests")
+    r.add_argument("--yes", action="store_true", help="allow large runs (up to 20x the samples and steps of "
+                   "rig.limits)")
     r.add_argument("--scheduler", metavar="ADDR", help="run the studies' sweeps (Fig. 4, the stern-bearing maps, ...) "
                    "on the Dask scheduler at tcp://HOST:PORT instead of a local cluster")
     _add_viewer(r)

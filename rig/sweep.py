@@ -376,10 +376,37 @@ def check_scheduler(address: str) -> str:
     return address
 
 
+PROBE_TIMEOUT_S = 3.0  # how long the probe before the first point waits for a scheduler's port
+
+
+def probe_scheduler(address: str) -> str:
+    """``address`` (:func:`check_scheduler`) if a Dask scheduler answers there, else
+    :class:`ParameterError` naming it: asked before the first point, not after it.
+
+    A scheduler speaks first (its handshake, as soon as it accepts a connection): a ``tcp://``
+    address where something accepts but says nothing is refused too (Dask's own client would
+    wait for that handshake forever). A ``tls://`` address is only connected to."""
+    import socket
+
+    scheme, rest = check_scheduler(address).split("://", 1)
+    host, port = rest.rsplit(":", 1)
+    try:
+        with socket.create_connection((host, int(port)), timeout=PROBE_TIMEOUT_S) as conn:
+            if scheme == "tcp" and not conn.recv(1):
+                raise ParameterError(f"scheduler {address} closed the connection at once: not a Dask scheduler")
+            return address
+    except socket.timeout:
+        raise ParameterError(f"scheduler {address}: something accepts there but sent no Dask handshake within "
+                             f"{PROBE_TIMEOUT_S:g} s: not a Dask scheduler") from None
+    except OSError as e:
+        raise ParameterError(f"scheduler {address}: nothing answers there within {PROBE_TIMEOUT_S:g} s "
+                             f"({e.strerror or e}); start it, or leave out --scheduler to run here") from None
+
+
 def use_scheduler(address: str | None) -> None:
     """Run every later sweep of this process, the studies' own included, on the Dask
-    scheduler at ``address`` (``tcp://HOST:PORT``); None: back to the local cluster."""
-    _SCHEDULER["address"] = None if address is None else check_scheduler(address)
+    scheduler at ``address`` (``tcp://HOST:PORT``, probed now); None: back to the local cluster."""
+    _SCHEDULER["address"] = None if address is None else probe_scheduler(address)
 
 
 def _in_worker() -> bool:

@@ -29,7 +29,7 @@ from pathlib import Path
 from models.parameters import ParameterError, parse_assignments
 from rig import experiments
 from rig.output import check_target
-from rig.sweep import SweepResult, check_scheduler, run_sweep
+from rig.sweep import SweepResult, probe_scheduler, run_sweep
 from rig.sweep_store import store_path
 
 MAX_POINTS = 1000            # points a sweep may have without --yes
@@ -163,7 +163,9 @@ def experiment_point(spec: dict, point: dict) -> dict:
     """Run the experiment of ``spec`` (name, settings, params_file, duration) changed by
     ``point``; its summary flattened (``measured.x``, ``solve.wall_s``). Raises what the run
     raises (``RunFailed``: a diverged run fails its point)."""
+    from rig.limits import allow_large
     from rig.study import RunRequest
+    allow_large(spec.get("yes", False))   # in a worker too
     exp = experiments.get(spec["experiment"])
     setup = exp.setup({**spec["settings"], **point}, spec["params_file"], spec["duration"])
     result = exp.run(RunRequest(setup.params, setup.options, setup.duration, False, _quiet, None, None))
@@ -206,7 +208,8 @@ def add_parser(sub) -> None:
     s.add_argument("--workers", type=int, help="local worker processes (default: all cores; 1: in this process)")
     s.add_argument("--scheduler", metavar="ADDR", help="a running Dask scheduler, tcp://HOST:PORT")
     s.add_argument("--out", default="runs", help="output directory (default: runs)")
-    s.add_argument("--yes", action="store_true", help=f"allow more than {MAX_POINTS} points")
+    s.add_argument("--yes", action="store_true", help=f"allow more than {MAX_POINTS} points, and large runs "
+                   "(rig.limits)")
     s.set_defaults(func=main)
 
 
@@ -224,8 +227,11 @@ def plan(args) -> dict:
     if args.workers is not None and args.workers < 1:
         raise ParameterError(f"--workers must be >= 1, got {args.workers}")
     if args.scheduler:
-        check_scheduler(args.scheduler)
+        probe_scheduler(args.scheduler)
     check_point_count(point_count(axes, zipped=args.zip), args.yes)
+    if args.yes:
+        from rig.limits import allow_large
+        allow_large()   # the points' set-ups are checked with it
     parent = check_target(Path(args.out) / f"sweep-{exp.name}")   # before any work, as rig run's
     base = exp.setup(settings, args.params, args.duration)
     points = sweep_points(axes, zipped=args.zip)
@@ -235,7 +241,8 @@ def plan(args) -> dict:
             params.append(exp.setup({**settings, **p}, args.params, args.duration).params.as_dict())
         except ParameterError as e:
             raise ParameterError(f"point {p}: {e}") from None
-    spec = {"experiment": exp.name, "settings": settings, "params_file": args.params, "duration": args.duration}
+    spec = {"experiment": exp.name, "settings": settings, "params_file": args.params, "duration": args.duration,
+            "yes": bool(args.yes)}
     context = {"experiment": exp.name, "duration": args.duration, "params": base.params.as_dict(),
                "options": base.options.as_dict()}
     return {"exp": exp, "axes": axes, "points": points, "params": params, "spec": spec, "context": context,

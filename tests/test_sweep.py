@@ -277,7 +277,13 @@ def test_remote_scheduler_matches_serial(tmp_path):
                       dashboard_address=None, scheduler_kwargs=LOOPBACK_HTTP) as cluster:
         assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
         remote = run_sweep(damped_peak, pts, tmp_path / "remote", progress=None, scheduler=cluster.scheduler_address)
-    assert remote.computed == len(pts) and remote.results == serial.results
+        from rig import sweep
+        sweep.use_scheduler(cluster.scheduler_address)   # probed (it answers), then used by every later sweep
+        try:
+            later = run_sweep(damped_peak, pts, tmp_path / "later", progress=None)
+        finally:
+            sweep.use_scheduler(None)
+    assert remote.computed == len(pts) and remote.results == serial.results == later.results
 
 
 def test_a_scheduler_address_is_checked_and_used_by_every_later_sweep(tmp_path, monkeypatch):
@@ -287,11 +293,14 @@ def test_a_scheduler_address_is_checked_and_used_by_every_later_sweep(tmp_path, 
     for bad in ("localhost:8786", "tcp://host", "tcp://h:0", "tcp://h:99999", "http://h:1"):
         with pytest.raises(ParameterError, match="scheduler"):
             sweep.use_scheduler(bad)
-    monkeypatch.setattr(sweep, "CONNECT_TIMEOUT_S", 1.0)
-    sweep.use_scheduler("tcp://127.0.0.1:9")  # nothing listens on the discard port
-    try:
-        with pytest.raises(ParameterError, match="no Dask scheduler answered"):
-            run_sweep(plain_square, [{"x": 1.0}, {"x": 2.0}], tmp_path / "s", progress=None)
-    finally:
-        sweep.use_scheduler(None)
+    with pytest.raises(ParameterError, match="nothing answers there"):   # probed at once, before any point
+        sweep.use_scheduler("tcp://127.0.0.1:9")  # nothing listens on the discard port
+    assert sweep._SCHEDULER["address"] is None
+    import socket
+    monkeypatch.setattr(sweep, "PROBE_TIMEOUT_S", 0.5)
+    with socket.socket() as listener:   # a port that accepts but says nothing: Dask's client would wait forever
+        listener.bind(("127.0.0.1", 0))
+        listener.listen()
+        with pytest.raises(ParameterError, match="no Dask handshake"):
+            sweep.use_scheduler(f"tcp://127.0.0.1:{listener.getsockname()[1]}")
     assert sweep._SCHEDULER["address"] is None
