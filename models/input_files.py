@@ -45,8 +45,8 @@ def check_input_file(path: str | os.PathLike, what: str, limit: int) -> Path:
     return path
 
 
-def read_input(path: str | os.PathLike, what: str, limit: int, decode: Callable[[bytes], Any] | None = None,
-               kind: str = "") -> Any:
+def read_input(path: str | os.PathLike, what: str, limit: int, decode: Callable[[Any], Any] | None = None,
+               kind: str = "", as_path: bool = False) -> Any:
     """The bytes of the input file ``path`` (:func:`check_input_file`), or ``decode(bytes)``.
 
     Parameters
@@ -61,8 +61,13 @@ def read_input(path: str | os.PathLike, what: str, limit: int, decode: Callable[
         a RecursionError of a nesting too deep, ...) becomes the one-line refusal.
     kind : str
         The format, for the message ("TOML", "CSV", "Parquet").
+    as_path : bool
+        Hand ``decode`` the checked path instead of the bytes (a library that reads the file
+        itself, a large Parquet table); its errors are turned into the refusal all the same.
     """
     path = check_input_file(path, what, limit)
+    if as_path:
+        return _decoded(decode, path, path, what, kind) if decode is not None else path
     try:
         fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)   # never blocks, should it turn into a pipe
         try:
@@ -78,6 +83,11 @@ def read_input(path: str | os.PathLike, what: str, limit: int, decode: Callable[
         raise ParameterError(f"{what} {path} is larger than {limit / MIB:.3g} MiB, the most that is read")
     if decode is None:
         return data
+    return _decoded(decode, data, path, what, kind)
+
+
+def _decoded(decode: Callable[[Any], Any], data: Any, path: Path, what: str, kind: str) -> Any:
+    """``decode(data)``, any failure the one-line refusal naming ``path``."""
     try:
         return decode(data)
     except ParameterError as e:

@@ -146,27 +146,60 @@ class Run:
 
     @classmethod
     def load(cls, folder: str | os.PathLike) -> "Run":
-        """A run read back from a folder written by :meth:`save`."""
-        import pyarrow.parquet as pq
+        """A run read back from a folder written by :meth:`save`; a folder that is not one, or
+        whose ``summary.json`` or ``signals.parquet`` is damaged, raises :class:`ParameterError`
+        naming the folder and the file (both read by :func:`models.input_files.read_input`)."""
+        from models.input_files import read_input
+
         folder = Path(folder)
+        if not folder.is_dir():
+            state = "does not exist" if not folder.exists() else "is a file"
+            raise ParameterError(f"{folder} {state}, not a run folder")
+        for name in ("summary.json", "signals.parquet"):
+            if not (folder / name).exists():
+                raise ParameterError(f"{folder} is not a run folder: {name} is missing")
+        s = read_input(folder / "summary.json", "the summary", MAX_SUMMARY_BYTES, lambda b: json.loads(b.decode()),
+                       "JSON")
         try:
-            s = json.loads((folder / "summary.json").read_text())
-            table = pq.read_table(folder / "signals.parquet")
-        except FileNotFoundError as e:
-            raise ParameterError(f"{folder} is not a run folder: {Path(e.filename).name} is missing") from None
-        if "rig" not in s or "parameters" not in s:
-            raise ParameterError(f"{folder}/summary.json is not the summary of a run")
-        cols = {name: table.column(name).to_numpy() for name in table.column_names}
+            params, options, stats = _setup_of(s)
+        except (KeyError, TypeError, ValueError, AttributeError, IndexError) as e:
+            raise ParameterError(f"{folder}/summary.json is not the summary of a run ({type(e).__name__}: {e}; "
+                                 "a run's has its rig, parameters and options)"[:400]) from None
+        cols = read_input(folder / "signals.parquet", "the signals", MAX_SIGNALS_BYTES, _columns, "Parquet",
+                          as_path=True)
+        if "time_s" not in cols:
+            raise ParameterError(f"{folder}/signals.parquet has no time_s column (columns: {', '.join(cols)})"[:300])
         time_s = cols.pop("time_s")
-        params = ParameterSet(s.get("parameter_set", "loaded"), [_parameter(r) for r in s["parameters"]])
-        from models.options import Option
-        options = Options(params.name, [Option(r["name"], tuple(r["choices"]), r["default"], r["description"])
-                                        for r in s.get("options", [])],
-                          {r["name"]: r["value"] for r in s.get("options", [])})
-        sv = s.get("solve", {})
-        stats = SolveStats(sv.get("wall_s", 0.0), sv.get("steps", 0), sv.get("simulated_s", 0.0))
-        return cls(s["rig"], time_s, cols, params, options, stats, s.get("title", ""),
-                   s.get("measured", {}), s.get("context", {}), s.get("notes", []))
+        return cls(s["rig"], time_s, cols, params, options, stats, str(s.get("title", "")),
+                   dict(s.get("measured") or {}), dict(s.get("context") or {}), list(s.get("notes") or []))
+
+
+#: The largest summary.json and signals.parquet :meth:`Run.load` reads (bytes).
+MAX_SUMMARY_BYTES = 64 << 20
+MAX_SIGNALS_BYTES = 8 << 30
+
+
+def _columns(path: Path) -> dict:
+    """The columns of a run's signals table as float arrays (one length: a Parquet table's)."""
+    import pyarrow.parquet as pq
+
+    table = pq.read_table(path)
+    return {name: np.asarray(table.column(name).to_numpy(), dtype=float) for name in table.column_names}
+
+
+def _setup_of(s: dict) -> tuple[ParameterSet, Options, SolveStats]:
+    """The parameters, options and solve cost recorded in a run's summary."""
+    from models.options import Option
+
+    if not isinstance(s, dict) or not isinstance(s["rig"], str):
+        raise TypeError("no rig named")
+    params = ParameterSet(str(s.get("parameter_set", "loaded")), [_parameter(r) for r in s["parameters"]])
+    records = s.get("options") or []
+    options = Options(params.name, [Option(r["name"], tuple(r["choices"]), r["default"], r.get("description", ""))
+                                    for r in records], {r["name"]: r["value"] for r in records})
+    sv = s.get("solve") or {}
+    return params, options, SolveStats(float(sv.get("wall_s") or 0.0), int(sv.get("steps") or 0),
+                                       float(sv.get("simulated_s") or 0.0))
 
 
 def _parameter(r: dict) -> Parameter:

@@ -100,13 +100,28 @@ class ViewerProcess:
         import tempfile
 
         self.host, self.port, self.what, self.keep = host, port, what, keep
-        fd, self.log = tempfile.mkstemp(prefix="rig-viewer-", suffix=".log")
-        with os.fdopen(fd, "w") as log:
+        # the viewer's output goes to a file removed at once: it writes on, this process reads it
+        # (last_words), and nothing is left behind however either ends
+        fd, log = tempfile.mkstemp(prefix="rig-viewer-", suffix=".log")
+        self._log = os.open(log, os.O_RDONLY)
+        try:
             self.proc = subprocess.Popen([rerun_executable(), *args], stdin=subprocess.DEVNULL,
-                                         stdout=log, stderr=log, start_new_session=True,
+                                         stdout=fd, stderr=fd, start_new_session=True,
                                          preexec_fn=None if keep else _die_with_parent)
+        finally:
+            os.close(fd)
+            os.unlink(log)
         if not keep:
             atexit.register(self.stop)
+
+    def last_words(self) -> str:
+        """The last line the viewer wrote (to say why it did not come up), or ""."""
+        try:
+            os.lseek(self._log, 0, os.SEEK_SET)
+            lines = os.read(self._log, 1 << 20).decode("utf-8", "replace").strip().splitlines()
+        except OSError:
+            return ""
+        return " ".join(lines[-1].split())[:200] if lines else ""
 
     def wait_listening(self, timeout_s: float = 15.0, settle_s: float = 0.0, also: tuple[int, ...] = ()) -> bool:
         """Wait until the process listens on its port (and on the ports ``also``, which it may
@@ -123,8 +138,11 @@ class ViewerProcess:
         return False
 
     def stop(self) -> None:
-        """Stop the process and everything it started."""
-        if self.proc.poll() is None:
+        """Stop the process and everything it started (a desktop viewer started to stay is the
+        user's: only its log is closed)."""
+        with contextlib.suppress(OSError):
+            os.close(self._log)
+        if self.proc.poll() is None and not self.keep:
             with contextlib.suppress(ProcessLookupError):
                 os.killpg(self.proc.pid, signal.SIGTERM)
             try:
@@ -151,7 +169,9 @@ def start_desktop_viewer(port: int, bind: str = LOOPBACK) -> ViewerProcess | Non
     v = ViewerProcess(["--bind", bind, "--port", str(port), "--expect-data-soon"], _connect_host(bind), port,
                       "desktop viewer", keep=True)
     if v.wait_listening(settle_s=2.0):
+        v.stop()   # closes its log only: the window is the user's
         return v
+    v.keep = False   # it did not come up: stop what is left of it
     v.stop()
     return None
 
@@ -161,8 +181,10 @@ def start_web_server(grpc_port: int, web_port: int, bind: str = LOOPBACK) -> Vie
     v = ViewerProcess(["--serve-web", "--bind", bind, "--port", str(grpc_port), "--web-viewer-port",
                        str(web_port)], _connect_host(bind), grpc_port, "web viewer")
     if not v.wait_listening(also=(web_port,)):   # the web port opens after the data port
+        words = v.last_words()
         v.stop()
-        raise ParameterError(f"the web viewer did not start on {bind}:{web_port} (data port {grpc_port})")
+        raise ParameterError(f"the web viewer did not start on {bind}:{web_port} (data port {grpc_port})"
+                             + (f": {words}" if words else ""))
     return v
 
 
@@ -456,13 +478,41 @@ def recording_file(target) -> Path:
     return path
 
 
+#: The largest recording :func:`view` opens (bytes).
+MAX_RECORDING_BYTES = 8 << 30
+
+
+def _readable_recording(path: Path) -> Path:
+    """``path`` if Rerun reads a recording from it; its reader's complaint otherwise."""
+    import warnings
+
+    from rerun.chunk import RrdReader
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")   # a damaged file is refused below, in one line
+        reader = RrdReader(str(path))
+        recordings = reader.recordings()
+        if not recordings:
+            raise ValueError("it holds no recording")
+        reader.store(store=recordings[0])
+    return path
+
+
+def check_recording_file(path: str | os.PathLike) -> Path:
+    """``path`` if it is an .rrd file Rerun reads (:func:`models.input_files.read_input`), else
+    :class:`ParameterError` naming it: checked before any viewer is started or served."""
+    from models.input_files import read_input
+
+    return read_input(path, "recording", MAX_RECORDING_BYTES, _readable_recording, "a Rerun recording", as_path=True)
+
+
 def view(target, web: bool = False, port: int | None = None, web_port: int | None = None,
          bind: str = LOOPBACK, say: Callable[[str], None] = _say) -> Session:
     """Open a finished run in a viewer: one listening on ``bind:port`` (default 9876) if
     there is one, else a desktop viewer started for it where a display exists, else (or with
     ``web``) the web viewer served on 127.0.0.1, its address printed. The returned session's
     :meth:`Session.wait` keeps a served viewer up until Ctrl-C, :meth:`Session.close` stops it."""
-    rrd = recording_file(target)
+    rrd = check_recording_file(recording_file(target))
     host, p = _connect_host(bind), port or GRPC_PORT
     s = Session("live", p, web_port, bind, say)
     s._opened = True

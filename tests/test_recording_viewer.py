@@ -7,6 +7,7 @@ import time
 
 import pytest
 
+from models.parameters import ParameterError
 from rig import experiments, viewer
 from rig.viewer import Session, free_port, listening
 
@@ -44,10 +45,15 @@ def test_live_without_a_viewer_carries_on_at_once_and_writes_the_file(tmp_path):
     assert with_session < time.perf_counter() - t0 + 2.5
 
 
-def test_serve_listens_on_loopback_only_and_stops_with_its_session(tmp_path):
+def test_serve_listens_on_loopback_only_and_stops_with_its_session(tmp_path, monkeypatch):
+    import tempfile
+    temp = tmp_path / "tmp"
+    temp.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(temp))   # where the viewer's log went ($TMPDIR)
     grpc, web = free_port(), free_port()
     session = Session("serve", port=grpc, web_port=web, say=lambda m: None).open()
     try:
+        assert list(temp.iterdir()) == []   # its log is read through an open file, never left behind
         pid = session.server.proc.pid
         sockets = _listening_sockets(pid)
         assert {p for _, p in sockets} == {grpc, web}
@@ -59,6 +65,7 @@ def test_serve_listens_on_loopback_only_and_stops_with_its_session(tmp_path):
         session.close()
     assert not listening("127.0.0.1", grpc) and not listening("127.0.0.1", web)
     assert subprocess.run(["kill", "-0", str(pid)], capture_output=True).returncode != 0
+    assert list(temp.iterdir()) == []
 
 
 def test_view_serves_a_finished_run_where_there_is_no_display(tmp_path):
@@ -67,6 +74,13 @@ def test_view_serves_a_finished_run_where_there_is_no_display(tmp_path):
     out = experiments.run("case3", duration=0.3, out=tmp_path, progress=None)
     with pytest.raises(Exception, match="run folder"):
         recording_file(tmp_path / "nothing.txt")
+    data = (out.folder / "run.rrd").read_bytes()
+    grpc, web = free_port(), free_port()
+    for name, bad in (("random.rrd", b"\x00garbage" * 100), ("truncated.rrd", data[: len(data) // 3])):
+        (tmp_path / name).write_bytes(bad)   # refused in one line, before any viewer starts
+        with pytest.raises(ParameterError, match=name):
+            viewer.view(tmp_path / name, web=True, port=grpc, web_port=web, say=lambda m: None)
+        assert not listening("127.0.0.1", grpc) and not listening("127.0.0.1", web)
     said = []
     s = viewer.view(out.folder, port=free_port(), web_port=free_port(), say=said.append)
     try:
