@@ -161,8 +161,10 @@ class LuGre:
         return True
 
     def relaxation_rate(self, v) -> float:
-        """Largest rate |v| / g(v) of the z equation, 1/s: how stiff the model is at ``v``."""
-        return float(np.abs(v) / self.g(v))
+        """Largest rate |v| / g(v) of the z equation, 1/s: how stiff the model is at ``v`` (inf
+        where it overflows: a speed far beyond vs)."""
+        with np.errstate(over="ignore"):
+            return float(np.abs(v) / self.g(np.float64(v)))
 
 
 @dataclass(frozen=True)

@@ -224,7 +224,8 @@ def check_work(builder: ModuleType, params: ParameterSet, options: Options, solv
         part = builder.PARTS.get(name, name)
         check_steps(duration * rate / DOPRI5_RATE_STEP, f"the {part} (rate {rate:.3g} 1/s, set by '{name}') "
                     f"over {duration:g} s with the adaptive {solver} (steps, about rate x duration / "
-                    f"{DOPRI5_RATE_STEP:g})", "use an implicit or fixed-step solver, or shorten the run")
+                    f"{DOPRI5_RATE_STEP:g}; {changed_from_defaults(builder, params)})",
+                    "use an implicit or fixed-step solver, or shorten the run")
     if solver in IMPLICIT and hasattr(builder, "implicit_limits"):
         for name, (value, limit, what) in builder.implicit_limits(params, options, **extra).items():
             if not value <= limit:
@@ -232,7 +233,8 @@ def check_work(builder: ModuleType, params: ParameterSet, options: Options, solv
                 raise ParameterError(f"parameter '{name}'{given}: {what} "
                                      f"is {value:.3g}, beyond the {limit:g} at which Exudyn's implicit {solver} "
                                      f"step h = {params['h']:g} s stops converging (measured); lower h by "
-                                     f"{value / limit:.3g} times or more, or choose solver = RK44")
+                                     f"{value / limit:.3g} times or more, or choose solver = RK44 "
+                                     f"({changed_from_defaults(builder, params)})")
 
 
 def changed_from_defaults(builder: ModuleType, params: ParameterSet) -> str:

@@ -47,6 +47,11 @@ class Case:
     call: object = None
     names: tuple = ()
     files: dict = field(default_factory=dict)
+    may_run: bool = False   # an in-range value: reaching the solve is fine, crashing before it is not
+
+
+#: A file content that makes a named pipe (a reader that opens it would block).
+FIFO = "<fifo>"
 
 
 @dataclass
@@ -110,6 +115,9 @@ def cli_cases() -> list[Case]:
     cases += cross_cases()
     cases += fit_cases()
     cases += new_command_cases()
+    from fuzz_table_inputs import fit_cases_degenerate, input_cases  # the classes of issue 21
+
+    cases += input_cases() + fit_cases_degenerate(_csv)
     if os.geteuid() == 0:  # root writes into read-only folders: the EACCES test stands in for these
         cases = [c for c in cases if "read-only" not in c.label]
     return cases
@@ -373,6 +381,9 @@ def _snapshot(root: Path) -> dict:
             if os.path.islink(full):
                 snap[os.path.relpath(full, root)] = "link:" + os.readlink(full)
                 continue
+            if not os.path.isfile(full):   # a named pipe: opening it would block
+                snap[os.path.relpath(full, root)] = "special"
+                continue
             with open(full, "rb") as fh:
                 snap[os.path.relpath(full, root)] = hashlib.sha1(fh.read()).hexdigest()
     return snap
@@ -384,6 +395,8 @@ def _make_files(root: Path, files: dict) -> None:
         path.parent.mkdir(parents=True, exist_ok=True)
         if content is None:
             path.mkdir(exist_ok=True)
+        elif content == FIFO:
+            os.mkfifo(path)
         elif isinstance(content, int):  # a folder with these permissions
             path.mkdir(exist_ok=True)
             path.chmod(content)
@@ -453,7 +466,9 @@ def try_case(case: Case, root: Path) -> Outcome:
                     raise
                 code, message = 2, str(e)
     except Ran:
-        return Outcome("ran", "a simulation started")
+        if not case.may_run:
+            return Outcome("ran", "a simulation started")
+        code, message = "reached the solve", ""
     except Hang as e:
         return Outcome("hang", str(e))
     except BaseException as e:  # noqa: BLE001 - anything else is a traceback
@@ -470,6 +485,8 @@ def try_case(case: Case, root: Path) -> Outcome:
         gone = sorted(set(before) - set(after))
         changed = sorted(k for k in set(before) & set(after) if before[k] != after[k])
         return Outcome("files", f"new {new[:4]} gone {gone[:4]} changed {changed[:4]}")
+    if code == "reached the solve":
+        return Outcome("ok", code)
     if code != 2:
         return Outcome("wrong-exit", f"exit {code}: {message.strip()[-200:]}")
     if "Traceback" in message:

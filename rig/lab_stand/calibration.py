@@ -126,6 +126,14 @@ MIN_RECORDING_RATE_HZ = 100.0
 MIN_ANALYSED_S = 2.0
 
 
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
 def _decode_recording(data: bytes, suffix: str) -> dict:
     """The columns (name -> float array) of a recording's bytes: Parquet, or CSV with a header."""
     import io
@@ -136,6 +144,9 @@ def _decode_recording(data: bytes, suffix: str) -> dict:
         table = pq.read_table(pa.BufferReader(data))
         return {n: np.asarray(table.column(n).to_numpy(), dtype=float) for n in table.column_names}
     text = data.decode("utf-8")
+    header = text.split("\n", 1)[0].split(",")
+    if not any(h.strip() for h in header) or all(_is_number(h) for h in header):
+        raise ValueError("its first row is no header of column names (time_s,laser_block_m)")
     arr = np.genfromtxt(io.StringIO(text), delimiter=",", names=True, dtype=float)
     if arr.dtype.names is None:
         raise ValueError("no header row of column names")
@@ -299,7 +310,8 @@ def _check_out(out: str | None, case_name: str) -> Path:
     """The --out folder (or the default's parent) checked before any work, as rig run's."""
     if out is None:
         return check_target(Path("runs") / "calibrate" / case_name)
-    if (Path(out) / "calibration.json").exists():
+    where = check_target(out)
+    if (where / "calibration.json").exists():
         raise ParameterError(f"--out {out}: holds a calibration already; name another folder")
     return check_replaceable(out)
 

@@ -120,7 +120,8 @@ def spectrum(run):
     """The magnitude spectrum of y over the steady part (for a comparison):
     ``(freqs_hz, level_db, unit, what)``."""
     w = run.window(steady_from(run))
-    spec = magnitude_spectrum_db(w.time_s, w["y_m"] - w["y_m"].mean(), f_max=3.0)
+    nyquist = 0.5 * run.params["sample_rate"] if "sample_rate" in run.params else 3.0
+    spec = magnitude_spectrum_db(w.time_s, w["y_m"] - w["y_m"].mean(), f_max=min(3.0, nyquist))
     return spec.freqs_hz, spec.level_db, "m", "y, steady part"
 
 

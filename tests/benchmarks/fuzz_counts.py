@@ -3,7 +3,8 @@
 Runs every case of ``tests/fuzz_table.py`` (bad command lines and API calls) with the
 simulation guard on and prints how many were refused cleanly, gave a traceback, hung, started
 a simulation (not refused up front), exited with another code, did not name the input, or
-created/changed/removed a file; ``--list KIND`` prints those cases.
+created/changed/removed a file (an in-range extreme that reached the solve is counted apart:
+it was not refused, and need not be); ``--list KIND`` prints those cases.
 """
 import collections
 import sys
@@ -23,7 +24,8 @@ def main(argv):
         for kind, cases in (("cli", cli_cases()), ("api", api_cases())):
             for i, case in enumerate(cases):
                 outcome = try_case(case, Path(tmp) / f"{kind}{i}")
-                counts[(kind, outcome.kind)] += 1
+                counts[(kind, "ok, in range: reached the solve" if outcome.detail == "reached the solve"
+                        else outcome.kind)] += 1
                 if show in (outcome.kind, "all") and outcome.kind != "ok":
                     print(f"{outcome.kind:10} {case.label}: {outcome.detail}")
     for kind in ("cli", "api"):
