@@ -178,6 +178,15 @@ def _parsed(path: Path, data: dict) -> ParameterFile:
                          data.get("note", ""), units)
 
 
+#: The first line of every parameter file written here (an existing file is replaced only if it has it).
+HEADER = "# friction-rig parameter file: `rig run EXPERIMENT --params FILE` loads it"
+
+
+def _is_parameter_file(path: Path) -> bool:
+    with open(path, "rb") as f:
+        return f.read(len(HEADER)) == HEADER.encode()
+
+
 def _toml_value(v) -> str:
     if isinstance(v, str):
         return json.dumps(v, ensure_ascii=False)  # a JSON string is a TOML basic string
@@ -190,8 +199,7 @@ def parameter_file_text(params: ParameterSet, options: Options | None = None, ex
                         names=None, note: str = "") -> str:
     """The TOML text of ``params`` (every value with unit and source, or only those ``names``)
     and ``options``, with an optional ``note``."""
-    lines = ["# friction-rig parameter file: `rig run EXPERIMENT --params FILE` loads it",
-             f"set = {_toml_value(params.name)}"]
+    lines = [HEADER, f"set = {_toml_value(params.name)}"]
     if experiment:
         lines.append(f"experiment = {_toml_value(experiment)}")
     if note:
@@ -211,8 +219,14 @@ def write_parameter_file(path: str | os.PathLike, params: ParameterSet, options:
     """Write ``params`` (or only those ``names``) and ``options`` to ``path`` (atomically: a
     temporary file and a rename), with an optional ``note``."""
     path = Path(path)
-    if path.is_dir():
-        raise ParameterError(f"{path} is a folder: name a file for the parameters")
+    try:
+        if path.is_dir():
+            raise ParameterError(f"{path} is a folder: name a file for the parameters")
+        if path.exists() and not _is_parameter_file(path):   # only an earlier parameter file is replaced
+            raise ParameterError(f"{path} exists and is not a parameter file (it does not start with "
+                                 f"{HEADER!r}): nothing replaced; name another file")
+    except OSError as e:
+        raise ParameterError(f"cannot write the parameter file {path}: {e.strerror or e}") from None
     tmp = path.with_name(f".{path.name}.tmp")
     try:
         tmp.write_text(parameter_file_text(params, options, experiment, names, note), encoding="utf-8")

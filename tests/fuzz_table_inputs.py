@@ -150,14 +150,16 @@ def _path_cases() -> list[Case]:
     cmds = {"sweep": ["sweep", "case4", "--param", "k1=83,84", "--duration", "1"],
             "calibrate": ["calibrate", "case3", "--target", "linearized_eigenfrequency_1_hz=4", "--free", "m_s",
                           "--budget", "4", "--initial", "1"],
-            "fit": ["fit", "d.csv"], "compare": ["compare", "run1", "run2"]}
+            "fit": ["fit", "d.csv"], "compare": ["compare", "run1", "run2"],
+            "report": ["report", "--check", "--only", "lab_stand"], "show": ["show", "case4"]}
     keep = {"afile": "keep"}
     cases = []
     for label, argv in cmds.items():
         given = {**(_good_runs() if label == "compare" else {}), **({"d.csv": _points()} if label == "fit" else {})}
         for what, out, names in (("is a file", "afile", ("afile",)), ("under a file", "afile/x", ("afile",)),
                                  ("in /proc", "/proc/x", ("/proc",)), ("too long", long_name, ("z" * 40,))):
-            cases.append(Case(f"{label} --out {what}", [*argv, "--out", out], names=names, files={**given, **keep}))
+            flag = "--save" if label == "show" else "--out"
+            cases.append(Case(f"{label} {flag} {what}", [*argv, flag, out], names=names, files={**given, **keep}))
     return cases
 
 

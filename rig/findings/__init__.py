@@ -91,6 +91,8 @@ def main(only: list[str] | None, quick: bool, check: bool, out: str, progress, *
     """The ``rig report`` command: 0 written or all agree, 1 a stale number (``--check``).
     ``where``: ``root`` and ``memo`` of :func:`report`."""
     pages = select(only)
+    from rig.output import check_target
+    check_target(out)   # the runs' folder, before any study runs (as every command's --out)
     lines = report(pages, quick, check, out, progress, **where)
     if check:
         for line in lines:
