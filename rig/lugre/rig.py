@@ -158,7 +158,7 @@ def model_rates(friction, body: Oscillator, drive: Drive, v_scale: float) -> dic
 #: force Fs gives the body in one step, over vs, ran at 0.054 and 0.22 and failed at 0.27, 0.36
 #: and above (singular Jacobian, or the step size reduced to its minimum); the bristles' rate x h
 #: ran at 1.2e6 (sigma0 = 1e10 N/m) and failed at 1.2e7 and 1.2e8 (sigma0 = 1e11, 1e12).
-IMPLICIT_VELOCITY_STEP = 0.1
+IMPLICIT_VELOCITY_STEP = 0.2
 IMPLICIT_RATE_STEP = 1e6
 
 
@@ -170,12 +170,12 @@ def implicit_limits(params: ParameterSet, options: Options, models=None, **_) ->
     if isinstance(friction, StaticStribeck):
         return out
     rates = stiff_rates(params, options, models)
-    out["sigma0"] = (rates["sigma0"] * h, IMPLICIT_RATE_STEP, "the bristles' rate x h")
+    out["sigma0"] = (rates["sigma0"] * h, IMPLICIT_RATE_STEP, "the bristles' fastest rate x h")
     if drive.kind != "velocity" and friction.vs < math.inf and not friction.Fs == friction.Fc:
         inertia = ("j" if body.torsional else "m") if "m" in params else "inertia"   # the models' own names
         dv = friction.Fs * body.lever ** 2 / body.inertia * h
         out[inertia] = (dv / friction.vs, IMPLICIT_VELOCITY_STEP,
-                        "the velocity Fs gives the body in one step, over vs")
+                        "the velocity change that Fs gives the body in one step, over vs,")
     return out
 
 
