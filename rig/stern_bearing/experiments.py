@@ -20,17 +20,18 @@ TITLES = {
     "shaft-basin": "Stern bearing Fig. 12: basin of the stick-slip cycle over (mu, F) and release, k_nl = 10",
 }
 
-
-def _exp(name, study, parameters, default_duration, wall_s, min_duration=0.0, why="") -> Experiment:
+def _exp(name, study, parameters, default_duration, wall_s, min_duration=0.0, why="", min_rate=0.0,
+         rate_why="") -> Experiment:
     module = "rig.stern_bearing.basin" if name == "shaft-basin" else "rig.stern_bearing.studies"
     return Experiment(name, TITLES[name], GROUP, Lazy(f"{module}:{study}"),
                       Lazy(f"rig.stern_bearing.study_sets:{parameters}"), Lazy("rig.stern_bearing.rig:default_options"),
-                      default_duration, wall_s, min_duration, why)
+                      default_duration, wall_s, min_duration, why, min_rate, rate_why)
 
 
 EXPERIMENTS = [
     _exp("shaft-run", "shaft_run", "run_parameters", 300.0, 3.0, 1.0,
-         "the dominant frequency (0.05-5 Hz) is read on the last 20 %, which needs 5 Hz bins"),
+         "the dominant frequency (0.05-5 Hz) is read on the last 20 %, which needs 5 Hz bins", 10.0,
+         "the dominant frequency is read in 0.05-5 Hz"),
     _exp("shaft-stability-map", "stability_map", "stability_parameters", None, 2.0),
     _exp("shaft-critical-curves", "critical_curves_study", "stability_parameters", None, 4.0),
     _exp("shaft-kbm-amplitudes", "kbm_study", "kbm_parameters", 305.0, 8.0),
