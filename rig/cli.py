@@ -24,6 +24,7 @@ Examples
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -51,6 +52,10 @@ def _cmd_show(args) -> int:
     from rig import experiments
 
     exp = experiments.get(args.name)
+    if args.measures:
+        from rig.readout import measures_table
+        print(f"{exp.name}: {exp.title}\n\nmeasures:\n{measures_table(exp)}")
+        return 0
     setup = exp.setup(parse_assignments(args.set or []), args.params)
     print(f"{exp.name}: {exp.title}\n")
     print(f"parameters ({setup.params.name}):")
@@ -112,21 +117,21 @@ def _cmd_run(args) -> int:
             setups.append(exp.setup(settings, args.params, args.duration))
         except ParameterError as e:
             raise ParameterError(f"{exp.name}: {e}") from None
-    done = []
+    from rig.readout import RunReport
+
+    report = RunReport(len(setups), args.verbose)   # a table for one, a line each for several
     session = _session(args, args.viewer)
     try:
         for i, setup in enumerate(setups, 1):
-            exp = setup.experiment
-            print(f"[{i}/{len(setups)}] {exp.name}: {exp.title}", file=sys.stderr, flush=True)
-            outcome = experiments.run_experiment(setup, args.out, quick=args.quick, viewer=session)
-            done.append(exp.name)
-            for note in outcome.summary.get("notes", []):
-                print(f"    note: {note}", file=sys.stderr)
-            print(f"    wrote {outcome.folder}/ in {outcome.summary['wall_time_s']:.1f} s", file=sys.stderr)
+            report.started(i, setup.experiment)
+            outcome = experiments.run_experiment(setup, args.out, args.quick, report.progress, session)
+            report.finished(setup.experiment, outcome)
+        report.close()
         if session:
             session.wait()
     except KeyboardInterrupt:
-        kept = f"finished and kept: {', '.join(done)}" if done else "nothing written"
+        report.close(interrupted=True)
+        kept = f"finished and kept: {', '.join(report.done)}" if report.done else "nothing written"
         print(f"\ninterrupted; {kept}", file=sys.stderr)
         return 130
     finally:
@@ -233,6 +238,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("name")
     _add_settings(s)
     s.add_argument("--save", metavar="FILE", help="write the parameters and options to a TOML file")
+    s.add_argument("--measures", action="store_true", help="list what the experiment measures: unit, meaning, "
+                   "the paper's value")
     s.set_defaults(func=_cmd_show)
     r = sub.add_parser("run", help="run experiments, each into a new folder")
     r.add_argument("names", nargs="*", help="experiment names (see `rig list`)")
@@ -243,6 +250,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--duration", type=float, help="simulated time in s (time simulations only)")
     r.add_argument("--out", default="runs", help="output directory (default: runs)")
     r.add_argument("--quick", action="store_true", help="reduced resolution, for smoke tests")
+    r.add_argument("--verbose", action="store_true", help="with several experiments: each one's progress and notes")
     r.add_argument("--scheduler", metavar="ADDR", help="run the studies' sweeps (Fig. 4, the stern-bearing maps, ...) "
                    "on the Dask scheduler at tcp://HOST:PORT instead of a local cluster")
     _add_viewer(r)
@@ -294,6 +302,23 @@ def main(argv=None) -> int:
         except RunFailed as e:
             print(f"error: {e}", file=sys.stderr)
             return 3
+        finally:
+            if argv is None:   # the command's process ends: its workers stop here (a caller's stay)
+                _stop_workers()
     except KeyboardInterrupt:
         print("\ninterrupted; nothing written", file=sys.stderr)
         return 130
+    except BrokenPipeError:   # `rig ... | head`: the reader left; no traceback
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+
+
+def _stop_workers() -> None:
+    """Stop the local Dask cluster of a sweep here, where a Ctrl-C is caught (at exit it would
+    print a traceback and leave exit status 0)."""
+    if "rig.sweep" in sys.modules:
+        try:
+            sys.modules["rig.sweep"].close_local_cluster()
+        except KeyboardInterrupt:
+            print("\ninterrupted while the workers stopped; what was written is kept", file=sys.stderr)
+            raise SystemExit(130) from None

@@ -96,11 +96,12 @@ def phase_mask(time_s: np.ndarray, intervals: np.ndarray) -> np.ndarray:
 def log_phases(rec: rr.RecordingStream, entity: str, time_s: np.ndarray, stuck: np.ndarray,
                what: tuple[str, str] = ("stick", "slip")) -> None:
     """Stick and slip phases as events: ``"<stick> begins"`` where ``stuck`` turns True and
-    ``"<slip> begins"`` where it turns False (the first :data:`MAX_EVENTS` of each)."""
+    ``"<slip> begins"`` where it turns False (the first :data:`MAX_EVENTS` of each); both are
+    routine, logged at INFO (WARN is kept for what needs the reader's attention)."""
     change = np.flatnonzero(np.diff(np.asarray(stuck, int))) + 1
     begins = change[stuck[change]][:MAX_EVENTS]
     ends = change[~stuck[change]][:MAX_EVENTS]
-    log_events(rec, entity, time_s[begins], [f"{what[0]} begins"] * len(begins), level="WARN")
+    log_events(rec, entity, time_s[begins], [f"{what[0]} begins"] * len(begins), level="INFO")
     log_events(rec, entity, time_s[ends], [f"{what[1]} begins"] * len(ends), level="INFO")
 
 

@@ -413,7 +413,7 @@ def _client(scheduler: str | None, workers: int):
         client = Client(cluster, set_as_default=False)
         client.register_plugin(_ignore_ctrl_c_plugin(), name="friction-rig-ignore-ctrl-c")
         _LOCAL.update(workers=workers, cluster=cluster, client=client)
-        atexit.register(close_local_cluster)  # registered after distributed's own: runs before them
+        atexit.register(_close_at_exit)  # registered after distributed's own: runs before them
     return _LOCAL["client"]
 
 
@@ -442,6 +442,14 @@ def close_local_cluster() -> None:
             cluster.close()
         except Exception:  # noqa: BLE001 - workers already gone (a kill, Ctrl-C): nothing left to stop
             pass
+
+
+def _close_at_exit() -> None:
+    """:func:`close_local_cluster` at exit, where a Ctrl-C would print a traceback."""
+    try:
+        close_local_cluster()
+    except KeyboardInterrupt:
+        pass
 
 
 def _run_dask(client, func, todo, receive, close: bool) -> None:

@@ -12,10 +12,11 @@ run folder ``OUT/sweep-<experiment>/<time>-<ranges>/`` with
 * ``run.rrd``: the same charts in Rerun; ``summary.json``.
 
 Everything that can be checked is checked before the first point runs: the ranges (step 0,
-inverted, too many points without ``--yes``), the names (unknown, of another rig) and every
-point's values (ranges of the parameters). The measures are named by the runs' summaries, so
-an unknown ``--measure`` is refused after the first point (kept in the store), before the
-others.
+inverted, too many points without ``--yes``), the names (unknown, of another rig), every
+point's values (ranges of the parameters) and the measures (against the experiment's list,
+:mod:`rig.readout`, with the close names). For a rig that lists no measures they are named by
+the runs' summaries: an unknown ``--measure`` is then refused after the first point (kept in
+the store), before the others. The command ends with the table of the points.
 """
 from __future__ import annotations
 
@@ -28,6 +29,7 @@ from pathlib import Path
 
 from models.parameters import ParameterError, parse_assignments
 from rig import experiments
+from rig.readout import check_measures
 from rig.sweep import SweepResult, check_scheduler, run_sweep
 from rig.sweep_store import store_path
 
@@ -192,6 +194,7 @@ def add_parser(sub) -> None:
 def plan(args) -> dict:
     """Everything checked and laid out before the first point runs."""
     exp = experiments.get(args.name)
+    check_measures(args.measure, exp)   # before the first point (a rig without a list: after it)
     axes = dict(parse_param(p) for p in args.param)
     if len(axes) < len(args.param):
         raise ParameterError("a parameter is given twice in --param")
@@ -249,7 +252,8 @@ def main(args) -> int:
         print(f"interrupted; the finished points are kept in {store}: the same command resumes", file=sys.stderr)
         return 130
     folder = sweep_outputs.write(pl, res, measures, args, time.perf_counter() - t0)
-    print(f"wrote {folder}/ (sweep.parquet, sweep.png, run.rrd, summary.json)", file=sys.stderr)
+    print(f"\n{sweep_outputs.table_text(folder / 'sweep.parquet', pl, measures)}\n")
+    print(f"wrote {folder}/ (sweep.parquet, sweep.png, run.rrd, summary.json)")
     return _report_failures(res, store)
 
 

@@ -54,13 +54,39 @@ def _map(table, axes, name):
     return _axis(x_vals), _axis(y_vals), z
 
 
+def label(plan: dict, name: str) -> str:
+    """An axis label: a swept parameter or a measure (a column) with its unit, ``[-]`` for a
+    ratio, a count or an option (the parameter set's unit; the measure's from its list, else
+    from its name: :mod:`rig.readout`)."""
+    from rig.readout import measure_list, measure_of
+
+    exp = plan["exp"]
+    params = exp.parameters()
+    if params.knows(name):
+        unit = params.parameter(name).unit
+    elif name in exp.options():
+        return f"{name} (option)"
+    else:
+        unit = measure_of(name, measure_list(exp)).unit
+    return f"{name} [{unit if unit not in ('', '-') else '-'}]"
+
+
+def title(plan: dict) -> str:
+    """What was swept, how long each point ran and what was fixed."""
+    exp = plan["exp"]
+    duration = plan["spec"]["duration"] or exp.default_duration
+    fixed = ", ".join(f"{k}={v}" for k, v in plan["spec"]["settings"].items())
+    return (f"sweep of {exp.name}: {len(plan['points'])} points" + (f", {duration:g} s each" if duration else "")
+            + (f"; {fixed}" if fixed else ""))
+
+
 def figure(plan: dict, table: list[dict], measures: list[str], zipped: bool):
     """One panel per measure: over the first swept parameter (a line per value of the others
-    when zipped or more than two), or a map over two."""
+    when zipped or more than two), or a map over two; every axis with its unit."""
     from matplotlib.figure import Figure
     axes, names = plan["axes"], list(plan["axes"])
     n = max(1, len(measures))
-    fig = Figure(figsize=(6.0, 3.0 * n), constrained_layout=True)
+    fig = Figure(figsize=(6.5, 2.6 * n + 0.6), layout="constrained")
     two = len(names) == 2 and not zipped
     for k, m in enumerate(measures):
         ax = fig.add_subplot(n, 1, k + 1)
@@ -68,19 +94,33 @@ def figure(plan: dict, table: list[dict], measures: list[str], zipped: bool):
         if two:
             (x, xl), (y, yl), z = _map(table, axes, col)
             mesh = ax.pcolormesh(x, y, np.ma.masked_invalid(z), shading="nearest")
-            fig.colorbar(mesh, ax=ax, label=col)
-            ax.set_ylabel(names[0])
+            fig.colorbar(mesh, ax=ax).set_label(label(plan, col))
+            ax.set_ylabel(label(plan, names[0]))
             if yl:
                 ax.set_yticks(y, yl)
         else:
             x, xl = _axis([r[names[0]] for r in table])
             ax.plot(x, _numeric([r[col] for r in table]), ".-", lw=1.0, ms=3)
-            ax.set_ylabel(col)
+            ax.set_ylabel(label(plan, col))
+            ax.grid(alpha=0.3)
         if xl:
             ax.set_xticks(x, xl)
-        ax.set_xlabel(names[1] if two else names[0])
-    fig.suptitle(f"sweep of {plan['exp'].name}")
+        ax.set_xlabel(label(plan, names[1] if two else names[0]))
+    fig.suptitle(title(plan), fontsize=10)
     return fig
+
+
+def table_text(path: Path, plan: dict, measures: list[str], max_rows: int = 20) -> str:
+    """The sweep's table as ``rig sweep`` ends with it: one row per point, the swept values and
+    the measures (headers with units), the first and last rows of a long one."""
+    import pandas as pd
+
+    columns = list(plan["axes"]) + [column_name(m) for m in measures] + ["error"]
+    df = pd.read_parquet(path, columns=[c for c in dict.fromkeys(columns)])
+    if df["error"].isna().all():
+        df = df.drop(columns="error")
+    df.columns = [label(plan, c) if c != "error" else c for c in df.columns]
+    return df.to_string(index=False, max_rows=max_rows, float_format=lambda v: f"{v:.5g}")
 
 
 def record(plan: dict, table: list[dict], measures: list[str], zipped: bool, path: Path) -> None:
@@ -99,21 +139,20 @@ def record(plan: dict, table: list[dict], measures: list[str], zipped: bool, pat
             finite = z[np.isfinite(z)]
             vr = (float(finite.min()), float(finite.max()) if finite.max() > finite.min() else finite.min() + 1.0) \
                 if finite.size else (0.0, 1.0)
-            chart = rg.Chart(_extent(x), _extent(y), names[1], names[0],
-                             colorbar=True)
+            chart = rg.Chart(_extent(x), _extent(y), label(plan, names[1]), label(plan, names[0]), colorbar=True)
             charts.append((chart, root, lambda rec, c=chart, r=root, x=x, y=y, z=z, vr=vr, col=col: (
                 c.log_image(rec, f"{r}/map", z, _extent(x), _extent(y), "viridis", vr),
-                c.log_colorbar(rec, r, "viridis", vr, col))))
+                c.log_colorbar(rec, r, "viridis", vr, label(plan, col)))))
         else:
             x, _ = _axis([r[names[0]] for r in table])
             y = _numeric([r[col] for r in table])
             fy = y[np.isfinite(y)]
             chart = rg.Chart(rg.padded(x.min(), x.max()), rg.padded(*(fy.min(), fy.max()) if fy.size else (0, 1)),
-                             names[0], col)
+                             label(plan, names[0]), label(plan, col))
             charts.append((chart, root, lambda rec, c=chart, r=root, x=x, y=y: (
                 c.log_line(rec, f"{r}/line", x, y, rg.PALETTE[0]), c.log_points(rec, f"{r}/points", x, y,
                                                                                  rg.PALETTE[0]))))
-        views.append(chart.view(root, col))
+        views.append(chart.view(root, label(plan, col)))
     rec = rg.open_recording(path, rrb.Blueprint(rrb.Vertical(*views) if views else rrb.Vertical()))
     for chart, root, draw in charts:
         chart.log_axes(rec, root)

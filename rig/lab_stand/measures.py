@@ -13,6 +13,7 @@ import numpy as np
 
 from models.friction import mu_eq9_peak
 from rig import signals as an
+from rig.readout import Measure as M
 from rig.run import Run
 
 #: Signals a case can observe, as the paper's lasers: (signal, label).
@@ -137,3 +138,113 @@ def measure(run: Run) -> dict:
         out["sweep_plateaus_hz"] = steps.levels_hz
         out["sweep_plateau_spans_s"] = steps.spans_s
     return out
+
+
+# --- the list of measures (rig show CASE --measures; the end-of-run table; sweeps' names) ------
+
+#: What a Table 2 case measures (:func:`measure`), on the settled part of the run (the first
+#: :func:`settle_time` left out); ``shown``: the end-of-run table, beside the paper's value.
+CASE_MEASURES = [
+    M("block_dominant_hz", "Hz", "the block's dominant frequency in 0.5-50 Hz: the stick-slip fundamental",
+      "near 4 Hz at constant drive (Figs. 7, 9)", True),
+    M("observed_dominant_hz", "Hz", "the dominant frequency of the observed laser signal in 0.5-50 Hz", "", True),
+    M("stick_fraction", "-", "fraction of the analysed time the block sticks to the belt", "", True),
+    M("mean_stick_s", "s", "mean duration of a stick phase (at least 2 ms each)", "shorter with forcing", True),
+    M("n_sticks", "", "stick phases counted"),
+    M("stick_threshold_m_s", "m/s", "|V_rel| below which the block counts as stuck: the speed of eq. (9)'s peak"),
+    M("stick_slip_end_s", "s", "where stick-slip ends (the end of the record while it goes on)"),
+    M("block_mean_cycle_amplitude_mm", "mm", "mean half peak-to-peak of the block's stick-slip cycles",
+      "1.223 mm without forcing (Fig. 5)", True),
+    M("block_cycle_amplitude_std_mm", "mm", "spread (std) of the cycle amplitudes", "less regular with forcing"),
+    M("block_peak_to_peak_mm", "mm", "the block's peak-to-peak displacement"),
+    M("block_robust_range_mm", "mm", "the block's displacement range between its 1st and 99th percentiles"),
+    M("block_n_cycles", "", "stick-slip cycles counted"),
+    M("laser_line_200hz_above_floor_db", "dB", "the 200 Hz line (the exciter) above the local floor, observed laser",
+      "present with forcing, absent without (Figs. 8, 10)", True),
+    M("laser_line_100hz_above_floor_db", "dB", "the 100 Hz line above the local floor, observed laser",
+      "weak, with forcing (Fig. 8)", True),
+    M("clean_line_200hz_above_floor_db", "dB", "the 200 Hz line above the floor in the noise-free signal behind "
+      "the laser"),
+    M("clean_line_100hz_above_floor_db", "dB", "the 100 Hz line above the floor in the noise-free signal"),
+    M("laser_imbalance_line_hz", "Hz", "where the exciter's line peaks in the laser's spectrum (rotor turning)"),
+    M("clean_imbalance_line_hz", "Hz", "where the exciter's line peaks in the noise-free spectrum"),
+    M("*_synchronous_amplitude_um", "µm", "amplitude of the motion synchronous with the rotor (block x, y, arm, "
+      "frame x, y), band-passed and locked in on the rotor angle"),
+    M("rotor_frequency_hz", "Hz", "the exciter rotor's mean frequency"),
+    M("normal_force_range_N", "N", "smallest and largest normal force"),
+    M("contact_lost_fraction", "-", "fraction of the analysed time the block has lost contact with the belt"),
+    M("sweep_plateaus_hz", "Hz", "belt sweep: the plateaus of the block's frequency track",
+      "falling steps 12 -> 10 -> 4 Hz (Fig. 13)", True),
+    M("sweep_plateau_spans_s", "s", "belt sweep: the time span of each plateau"),
+    M("sweep_track_hz", "Hz", "belt sweep: the block's frequency track"),
+    M("sweep_track_times_s", "s", "belt sweep: the times of the track"),
+    M("linearized_eigenfrequencies_hz.rig", "Hz", "the conservative stand linearized: its two eigenfrequencies",
+      "9.87, 14.20 Hz", True),
+    M("linearized_eigenfrequencies_hz.paper", "Hz", "the paper's eigenfrequencies, for comparison"),
+    M("analysed_from_s", "s", "start of the analysed window (the first 2 s, at most 20 %, are transient)"),
+    M("observed_signal", "", "which laser signal the case observes"),
+]
+
+_FIG4 = [
+    M("models.*.poincare.irregular_k1_max_n_m", "N/m", "largest k1 whose Poincare section is irregular",
+      "chaos ends at 85.7 (simplified), 84.55 N/m (full)", True),
+    M("models.*.poincare.irregular_fraction", "-", "fraction of the k1 grid with an irregular section", "", True),
+    M("models.*.paper_chaos_end_n_m", "N/m", "the paper's end of the chaotic range, by model"),
+    M("models.*.poincare.*", "", "the paper's section (x1 where the block's acceleration crosses 0) per k1: "
+      "points, distinct values, repeat lag, map multiplier, period counts, regime changes"),
+    M("models.*.slip.*", "", "the stick-to-slip section per k1, as the Poincare section"),
+    M("models.*.failed_points", "", "k1 points that failed"),
+    M("setup.*", "", "the set-up: k1 range (N/m), duration and transient (s), belt speed (m/s), exciter (rad/s)"),
+    M("resolution.*", "", "k1 points per model and step (N/m) against the paper's 5001 points of 0.001 N/m"),
+    M("cost.*", "", "sweep wall time (s), points, points per s"),
+    M("sections.*", "", "what each section is"),
+    M("period_measure", "", "how the period is counted"),
+    M("engine", "", "exudyn or batched"),
+    M("engine_check.*", "", "batched engine: its deviation from the Exudyn rig at sampled k1"),
+]
+
+_FRAME = [
+    M("strongest_mode_hz", "Hz", "the mount mode that puts the strongest 200 Hz line into the pendulum laser", "",
+      True),
+    M("modes_meeting_target_hz", "Hz", "mount modes where the line is at least target_db above the floor with the "
+      "exciter on and below it off", "present in case 2, absent in case 1", True),
+    M("mode_hz", "Hz", "the mount modes run"),
+    M("exciter_on.*_db", "dB", "case 2 (exciter on) per mode: the 200/100 Hz lines above the floor, arm and block "
+      "lasers and noise-free"),
+    M("exciter_off.*_db", "dB", "case 1 (exciter off) per mode: the same lines, the control"),
+    M("exciter_*.block_dominant_hz", "Hz", "stick-slip fundamental per mode"),
+    M("exciter_*.*_fraction", "-", "stick and contact-lost fractions per mode"),
+    M("exciter_*.*_synchronous_amplitude_um", "µm", "motion synchronous with the rotor per mode"),
+    M("target_db.*", "dB", "the line level a mode must reach with the exciter on, and stay below off"),
+    M("setup.*", "", "frame mass (kg), damping ratio, duration and analysed window (s), exciter (Hz), mount"),
+]
+
+_LINE100 = [
+    M("mechanisms.*.arm_laser_100hz_db", "dB", "per mechanism tried: the 100 Hz line above the floor in the arm "
+      "laser", "a weak line near 100 Hz with the exciter on (Fig. 8)", True),
+    M("mechanisms.*.mechanism", "", "the mechanism tried"),
+    M("mechanisms.*_db", "dB", "per mechanism: the 200/100 Hz lines above the floor, arm and block, laser and "
+      "noise-free"),
+    M("mechanisms.*_um", "µm", "per mechanism: synchronous and 100 Hz amplitudes"),
+    M("mechanisms.*_N", "N", "per mechanism: the 100 Hz amplitude of the normal force"),
+    M("mechanisms.*", "", "per mechanism: stick-slip fundamental (Hz), stick and contact-lost fractions"),
+    M("duration_s", "s", "simulated time per mechanism"),
+    M("analysed_from_s", "s", "start of the analysed window"),
+    M("paper", "", "what the paper shows"),
+]
+
+_READINGS = [
+    M("paper.*", "", "the paper's values"),
+    M("*_vs_project_percent.*", "%", "literal reading and rig against the project's reading"),
+    M("*.block_dominant_hz", "Hz", "stick-slip fundamental: project reading, printed (literal) reading, rig",
+      "near 4 Hz (Figs. 7, 9)", True),
+    M("*.block_mean_cycle_amplitude_mm", "mm", "mean cycle amplitude by reading", "1.223 mm (Fig. 5)", True),
+    M("*.stick_fraction", "-", "stick fraction by reading"),
+    M("*.static_y1_mm", "mm", "static pendulum deflection y1 by reading"),
+    M("*.mean_normal_force_N", "N", "mean normal force by reading"),
+    M("setup.*", "", "the set-up: case, duration and analysed window (s), the readings"),
+]
+
+#: Every experiment's measures (rig.readout): the eight cases, Fig. 4, the frame studies.
+MEASURES = {**{f"case{n}": CASE_MEASURES for n in range(1, 9)}, "fig4-bifurcation": _FIG4,
+            "frame-mode-sweep": _FRAME, "line-100hz": _LINE100, "reference-readings": _READINGS}

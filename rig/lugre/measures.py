@@ -8,6 +8,7 @@ import numpy as np
 
 from rig import signals as analysis
 from rig.lugre.rig import model_of
+from rig.readout import Measure as M
 from rig.run import Run
 
 
@@ -74,3 +75,113 @@ def cycle_stats(r: Run, v_ref: float, t_drop: float) -> dict:
             "stick_slip_period_s": period, "stick_slip_frequency_Hz": 1.0 / period,
             "dominant_frequency_Hz": analysis.dominant_frequency(t, v, 0.02, 10.0),
             "wall_s": r.stats.wall_s, "solver": r.context["solver"]}
+
+
+# --- the list of measures (rig show NAME --measures; the end-of-run table; sweeps' names) ------
+
+#: What every LuGre study reports about its parameter set and, for the sec. 5 studies, the
+#: readings of Table 1's units (rig.lugre.readings).
+_COMMON = [
+    M("passivity_margin_Ns_per_m", "N s/m", "sigma2 Fc/(Fs - Fc) - sigma1: negative where the map v -> F is not "
+      "passive"),
+    M("z_bound_m", "m", "the bristle deflection's bound Fs / sigma0"),
+    M("readings.rows.*.statement", "", "each statement of sec. 5 checked under every reading of the units"),
+    M("readings.rows.*.matching_readings", "", "the readings under which the statement holds"),
+    M("readings.*", "", "the readings of Table 1's units: their values and rates run"),
+    M("duration_s", "s", "simulated time"),
+]
+
+
+def _runs(prefix: str, what: str) -> list:
+    """The cycle figures of :func:`cycle_stats` under ``prefix``."""
+    return [M(f"{prefix}stick_fraction", "-", f"{what}: fraction of the time in stick"),
+            M(f"{prefix}velocity_ptp_m_s", "m/s", f"{what}: velocity peak-to-peak"),
+            M(f"{prefix}*friction_N", "N", f"{what}: largest and smallest friction force"),
+            M(f"{prefix}stick_slip_period_s", "s", f"{what}: mean period of the stick-slip cycle"),
+            M(f"{prefix}*_Hz", "Hz", f"{what}: stick-slip and dominant frequency"),
+            M(f"{prefix}wall_s", "s", f"{what}: wall time of the solve"), M(f"{prefix}solver", "", "the solver")]
+
+
+_MEASURES = {
+    "lugre-run": [
+        M("stick_fraction", "-", "fraction of the record with |v| below 1 % of the driving speed", "", True),
+        M("peak_friction_N", "N", "the largest |friction force|", "", True),
+        M("max_abs_z_over_bound", "-", "the largest |z| over its bound Fs / sigma0 (at most 1)", "", True)],
+    "lugre-stribeck-curves": [
+        M("materials.*.mu_at_0plus", "-", "friction coefficient just above v = 0, per lining", "Fs of Table 1", True),
+        M("materials.*.mu_at_vmax", "-", "friction coefficient at the largest speed, per lining"),
+        M("materials.*.g0_um", "µm", "g(0) = Fs / sigma0, per lining"),
+        M("materials.*.g_vmax_um", "µm", "g at the largest speed, per lining"),
+        M("materials.*.g_drop_ratio", "-", "g(v_max) / g(0), per lining"),
+        M("materials.*.max_negative_slope_N_s_per_m", "N s/m", "the steepest falling slope of the steady curve"),
+        M("largest_g", "", "the lining with the largest g", "NBR", True),
+        M("fastest_g_drop", "", "the linings whose g drops fastest", "", True)],
+    "lugre-transient": [
+        M("lower_speed_higher_friction", "", "whether the lower speed settles to the higher friction",
+          "lower speed: higher friction", True),
+        M("lower_speed_slower_settling", "", "whether the lower speed settles more slowly", "slower to settle", True),
+        M("speeds.*.steady_mu", "-", "steady friction coefficient per speed (m/s)", "", True),
+        M("speeds.*.settling_time_2pct_s", "s", "time to settle within 2 %, per speed", "", True),
+        M("speeds.*_mu", "-", "final and peak friction coefficient per speed"),
+        M("speeds.*_s", "s", "time constant g/v and wall time per speed"), M("solver", "", "the solver")],
+    "lugre-presliding": [
+        M("max_displacement_um_alpha0.9_100rpm", "µm", "largest displacement, alpha 0.9 at 100 rpm",
+          "75 µm", True),
+        M("max_displacement_um_alpha0.1_100rpm", "µm", "largest displacement, alpha 0.1 at 100 rpm", "", True),
+        M("larger_alpha_larger_displacement", "", "whether a larger alpha gives a larger displacement", "yes", True),
+        M("all_loops_closed", "", "whether every loop closes", "closed loops", True),
+        M("paper_max_displacement_um.*", "µm", "the paper's largest displacement"),
+        M("width_alpha0.9_by_rpm_m.*", "m", "loop width at alpha 0.9 per rpm"),
+        M("runs.*_m", "m", "per alpha and rpm: largest displacement, loop width, drift per cycle"),
+        M("runs.*loop_energy_J", "J", "per alpha and rpm: energy of a loop"),
+        M("runs.*", "", "per alpha and rpm: closed, largest |z| over its bound")],
+    "lugre-hysteresis": [
+        M("width_grows_with_v_at_100rpm", "", "whether the loop widens with v at 100 rpm", "loops widen with v",
+          True),
+        M("width_grows_with_rpm_at_v*", "", "whether the loop widens with the rpm, per v", "", True),
+        M("runs.*v_range_m_s", "m/s", "the velocity range of each loop"),
+        M("runs.*mu_range", "-", "the friction coefficient's range of each loop"),
+        M("runs.*loop_width_mu", "-", "the loop's width in friction coefficient"),
+        M("paper.*.v", "m/s", "the paper's velocity range"), M("paper.*.mu", "-", "the paper's mu range")],
+    "lugre-breakaway": [
+        M("ramp_breakaway_falls_with_rate", "", "whether the break-away force falls as the rate rises",
+          "falls as the rate rises", True),
+        M("critical.*.lowest_rate_pure_sliding_N_per_s", "N/s", "the lowest rate with pure sliding, per mass",
+          "about 100 N/s", True),
+        M("ramp_breakaway_last_over_first", "-", "break-away force at the fastest over the slowest rate"),
+        M("critical.*_N_per_s", "N/s", "highest rate with stick-slip; the linear estimate"),
+        M("rates_N_per_s", "N/s", "the rates run"),
+        M("ramp.*_N", "N", "per rate: break-away and applied force"), M("ramp.*_s", "s", "per rate: time"),
+        M("ramp.*_m_s", "m/s", "per rate: velocity at break-away"),
+        M("ramp.*", "", "per rate"), M("pull.*", "", "spring pull per mass and rate: peaks (N), stick-slip")],
+    "lugre-dynamic-response": [
+        M("runs.*.psd_peak_Hz", "Hz", "the velocity's PSD peak at 100, 200, 300 rpm", "1.67, 3.33, 5.00 Hz", True),
+        M("velocity_larger_at_100_than_300rpm", "", "whether the velocity swings more at 100 than at 300 rpm", "",
+          True),
+        M("paper_psd_peaks_Hz", "Hz", "the paper's PSD peaks"),
+        M("runs.*.forcing_Hz", "Hz", "the forcing frequency"),
+        M("runs.*.velocity_ptp_m_s", "m/s", "velocity peak-to-peak"),
+        M("runs.*.friction_ptp_N", "N", "friction force peak-to-peak"),
+        M("runs.*.poincare_spread_m", "m", "spread of the Poincare section"),
+        M("runs.*.poincare_points", "", "points of the Poincare section"),
+        M("runs.*.stick_fraction", "-", "fraction in stick"), M("runs.*.wall_s", "s", "wall time")],
+    "lugre-vs-stribeck": [
+        M("frequency_difference_pct", "%", "LuGre's stick-slip frequency against the static Stribeck law's", "",
+          True),
+        M("models.*.stick_slip_frequency_Hz", "Hz", "stick-slip frequency, LuGre and Stribeck", "", True),
+        M("models.*.stick_fraction", "-", "fraction in stick, LuGre and Stribeck", "", True),
+        *_runs("models.*.", "LuGre and Stribeck")],
+    "lugre-linings": [
+        M("ranking_by_largest_torque_amplitude", "", "the linings ordered by their largest torque swing", "", True),
+        M("linings.*.unstable_sliding_speeds_m_s", "m/s", "the speeds where steady sliding is unstable, per lining",
+          "", True),
+        M("linings.*.passivity_margin_Ns_per_m", "N s/m", "passivity margin per lining"),
+        M("linings.*.runs.*.journal_speed_m_s", "m/s", "journal speed per run"),
+        M("linings.*.runs.*.Omega_rad_s", "rad/s", "shaft speed per run"),
+        M("linings.*.runs.*.torque_ptp_Nm", "N m", "torque peak-to-peak per run"),
+        M("linings.*.runs.*", "", "per run: stick fraction, stick-slip, velocity swing over v, wall time (s)"),
+        M("c_s_Nms_per_rad", "N m s/rad", "the shaft's damping"), M("example_Omega_rad_s", "rad/s", "the example run")],
+}
+
+#: Every experiment's measures (rig.readout); the studies report the common figures too.
+MEASURES = {name: listed + ([] if name == "lugre-stribeck-curves" else _COMMON) for name, listed in _MEASURES.items()}
