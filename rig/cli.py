@@ -56,8 +56,8 @@ def _cmd_show(args) -> int:
         from rig.readout import measures_table
         print(f"{exp.name}: {exp.title}\n\nmeasures:\n{measures_table(exp)}")
         return 0
-    setup = exp.setup(parse_assignments(args.set or []), args.params)
-    print(f"{exp.name}: {exp.title}\n")
+    setup = exp.setup(parse_assignments(args.set or []), args.params, force=args.force)
+    print(f"{exp.name}: {exp.title}" + (f" [{setup.forced}]" if setup.forced else "") + "\n")
     print(f"parameters ({setup.params.name}):")
     print(setup.params.to_table())
     if setup.params.note:
@@ -114,7 +114,7 @@ def _cmd_run(args) -> int:
     setups = []
     for exp in chosen:
         try:
-            setups.append(exp.setup(settings, args.params, args.duration))
+            setups.append(exp.setup(settings, args.params, args.duration, args.force))
         except ParameterError as e:
             raise ParameterError(f"{exp.name}: {e}") from None
     from rig.readout import RunReport
@@ -156,12 +156,17 @@ def _cmd_view(args) -> int:
 
 def _cmd_compare(args) -> int:
     from rig.compare import compare_folders
+    from rig.compare_tables import text
 
-    folder, comparison = compare_folders(args.runs, args.out)
-    for i, (name, source) in enumerate(zip(comparison.names, comparison.sources), 1):
+    folder, c = compare_folders(args.runs, args.out)
+    for i, (name, source) in enumerate(zip(c["names"], c["sources"]), 1):
         print(f"  {i}: {name}   ({source})")
-    print(f"wrote {folder}/ (run.rrd, overlay.png, summary.json); open it with `rig view {folder}`")
-    if args.viewer != "file":
+    print(f"\n{text(c['shown'], 30)}\n" + (f"\n{c['note']}" if c["note"] else ""))
+    more = f"; all {len(c['table'])} rows in table.csv" if len(c["shown"]) < len(c["table"]) else ""
+    files = ", ".join(p.name for p in sorted(folder.iterdir()))
+    print(f"wrote {folder}/ ({files}{more})" + (f"; open it with `rig view {folder}`" if c["kind"] == "run" and
+                                                (folder / "run.rrd").exists() else ""))
+    if args.viewer != "file" and (folder / "run.rrd").exists():
         from rig import viewer
 
         session = viewer.view(folder, web=args.viewer == "serve", port=args.port, web_port=args.web_port,
@@ -211,6 +216,8 @@ def _add_settings(p: argparse.ArgumentParser) -> None:
                    help="change a parameter or option, named as in the paper (repeatable)")
     p.add_argument("--params", metavar="FILE", help="load parameters and options from a TOML file "
                    "(`rig show NAME --save FILE` writes one); --set wins over it")
+    p.add_argument("--force", action="store_true", help="apply a parameter file written for another experiment, "
+                   "or one that changes what the experiment fixes (its title then says so)")
 
 
 def _add_viewer(p: argparse.ArgumentParser, modes: bool = True) -> None:
@@ -260,8 +267,10 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--web", action="store_true", help="serve the web viewer even where there is a display")
     _add_viewer(v, modes=False)
     v.set_defaults(func=_cmd_view)
-    c = sub.add_parser("compare", help="runs of one rig side by side, named by what differs")
-    c.add_argument("runs", nargs="+", metavar="RUN_DIR", help="two or more run folders")
+    c = sub.add_parser("compare", help="kept runs, studies or sweeps side by side: their figures, differences, "
+                       "ratios; the runs' signals overlaid")
+    c.add_argument("runs", nargs="+", metavar="FOLDER", help="two or more kept folders of one kind (runs, studies "
+                   "or sweeps)")
     c.add_argument("--out", help="output folder (default: a new folder under runs/compare/)")
     _add_viewer(c)
     c.set_defaults(func=_cmd_compare)
@@ -276,6 +285,9 @@ def build_parser() -> argparse.ArgumentParser:
     from rig import sweep_cli  # `rig sweep`: its own module
 
     sweep_cli.add_parser(sub)
+    from rig import runs_table  # `rig runs`: its own module
+
+    runs_table.add_parser(sub)
     rp = sub.add_parser("report", help="rerun the studies behind docs/findings_*.md and rewrite their numbers")
     rp.add_argument("--quick", action="store_true", help="the quick runs, written to docs/findings/quick/")
     rp.add_argument("--check", action="store_true", help="write nothing; exit 1 if a stored number is stale")

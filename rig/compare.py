@@ -228,17 +228,61 @@ def compare(runs: Sequence, names: Sequence[str] | None = None) -> Comparison:
 
 
 def compare_folders(folders: Sequence[str | os.PathLike], out: str | os.PathLike | None = None,
-                    parent: str | os.PathLike = "runs/compare") -> tuple[Path, Comparison]:
-    """Compare saved runs and write the comparison into ``out`` (replacing an older one
-    there), or into a new folder under ``parent``; returns the folder and the comparison."""
-    from rig.output import run_folder, staged_folder
+                    parent: str | os.PathLike = "runs/compare") -> tuple[Path, dict]:
+    """Compare kept folders of one kind (runs, studies or sweeps: :mod:`rig.compare_tables`)
+    and write the comparison into ``out`` (replacing an older one there), or into a new
+    folder under ``parent``: ``table.csv`` (the tables side by side, differences and ratios to
+    the first) and ``summary.json``; runs of one rig add ``run.rrd`` and ``overlay.png`` (their
+    signals overlaid), sweeps over one parameter ``overlay.png``. Returns the folder and a
+    dict: ``kind``, ``names``, ``table`` (a DataFrame), ``shown`` (its rows for a terminal),
+    ``note``."""
+    from rig import compare_tables as ct
+    from rig.output import run_folder, save_figure, staged_folder, write_json
 
-    comparison = compare([Path(f) for f in folders])
-    if out is not None:
-        with staged_folder(out, ("run.rrd", "overlay.png", "summary.json")) as stage:
+    folders = [Path(f) for f in folders]
+    kind, summaries = ct.kinds(folders)
+    names, note, comparison, overlay = ct.names_of(folders, summaries), "", None, None
+    columns = [str(i) for i in range(1, len(folders) + 1)]   # the tables' columns: 1, 2, "2 - 1", "2 / 1"
+    if kind == "run":
+        rigs = {s["rig"] for s in summaries}
+        if len(rigs) == 1 and views(next(iter(rigs))) is not None:
+            comparison = compare(folders)
+            names = comparison.names
+        else:
+            note = f"runs of several rigs ({', '.join(sorted(rigs))}): their figures side by side, no overlay"
+    if kind == "sweep":
+        table, layout = ct.sweep_table(folders, summaries, columns)
+        overlay = ct.sweep_overlay(table, layout, columns, summaries, names)
+        shown = table
+        if layout is None:
+            note = "the sweeps sweep different parameters: their points one after the other"
+    else:
+        exps = {s.get("experiment") for s in summaries}
+        table = ct.side_by_side([ct.figures(s) for s in summaries], columns,
+                                next(iter(exps)) if len(exps) == 1 else None)
+        shown = ct.shown_rows(table, summaries)
+    files = ("table.csv", "summary.json", "run.rrd", "overlay.png")
+
+    def write(stage: Path) -> None:
+        if comparison is not None:
             comparison.save(stage)
-        return Path(out), comparison
-    with run_folder(parent, "-vs-".join(Path(f).resolve().parent.name for f in folders)[:60]) as folder:
-        comparison.save(folder.stage)
-    assert folder.path is not None
-    return folder.path, comparison
+        if overlay is not None:
+            save_figure(overlay, stage / "overlay.png")
+        table.to_csv(stage / "table.csv", index=False)
+        summary = {"kind": kind, "compared": [{"name": n, "source": str(f), "title": s.get("title", "")}
+                                             for n, f, s in zip(names, folders, summaries)], "note": note}
+        if comparison is not None:
+            summary.update(comparison.summary())
+        write_json(stage / "summary.json", summary)
+
+    if out is not None:
+        with staged_folder(out, files) as stage:
+            write(stage)
+        folder = Path(out)
+    else:
+        with run_folder(parent, "-vs-".join(Path(f).resolve().parent.name for f in folders)[:60]) as made:
+            write(made.stage)
+        assert made.path is not None
+        folder = made.path
+    return folder, {"kind": kind, "names": names, "sources": [str(f) for f in folders], "table": table,
+                    "shown": shown, "note": note}

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from models.parameters import ParameterError
-from rig.output import check_target, run_folder, run_folder_name, write_json
+from rig.output import check_target, code_fingerprint, run_folder, run_folder_name, write_json
 from rig.rigs import registry
 from rig.study import Experiment, RunRequest, Setup, progress_to_stderr
 
@@ -48,10 +48,11 @@ class Outcome:
     result: object
 
 
-def title_with_changes(title: str, changes: Mapping, quick: bool) -> str:
-    """``title`` followed by what was changed, e.g. ``... [quick; k1=400]``."""
-    parts = (["quick"] if quick else []) + [f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}"
-                                            for k, v in changes.items()]
+def title_with_changes(title: str, changes: Mapping, quick: bool, forced: str = "") -> str:
+    """``title`` followed by what was changed, e.g. ``... [quick; k1=400]`` (a parameter file
+    applied with force first: ``[--params c3.toml of case3, forced: ...; omega_un=0]``)."""
+    parts = ([forced] if forced else []) + (["quick"] if quick else []) + [
+        f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in changes.items()]
     return f"{title} [{'; '.join(parts)}]" if parts else title
 
 
@@ -75,10 +76,12 @@ def run_experiment(setup: Setup, out: str | Path = "runs", quick: bool = False,
     t0 = time.perf_counter()
     with run_folder(parent, run_folder_name(changes, quick)) as folder:
         result = exp.run(req)
-        result.title = title_with_changes(exp.title, changes, quick)
+        result.title = title_with_changes(exp.title, changes, quick, setup.forced)
         summary = dict(result.save(folder.stage))
         summary.update(experiment=exp.name, title=result.title, quick=quick, changed=changes,
-                       wall_time_s=time.perf_counter() - t0)
+                       wall_time_s=time.perf_counter() - t0, code=code_fingerprint()[:12])
+        if setup.forced:
+            summary["forced"] = setup.forced
         write_json(folder.stage / "summary.json", summary)
     summary["folder"] = str(folder.path)
     if session:
@@ -89,9 +92,10 @@ def run_experiment(setup: Setup, out: str | Path = "runs", quick: bool = False,
 def run(experiment: str | Experiment, settings: Mapping[str, object] | None = None, *,
         params_file: str | Path | None = None, duration: float | None = None,
         out: str | Path = "runs", quick: bool = False, progress=progress_to_stderr,
-        viewer=None) -> Outcome:
+        viewer=None, force: bool = False) -> Outcome:
     """Prepare and run an experiment by name (as ``rig run``); see :func:`run_experiment`
-    (``viewer``: ``"live"``, ``"serve"`` or a :class:`rig.viewer.Session`).
+    (``viewer``: ``"live"``, ``"serve"`` or a :class:`rig.viewer.Session`; ``force``: apply a
+    parameter file of another experiment, :meth:`rig.study.Experiment.setup`).
 
     >>> import tempfile
     >>> outcome = run("case3", {"k1": 400}, duration=0.5, out=tempfile.mkdtemp(), progress=None)
@@ -99,5 +103,5 @@ def run(experiment: str | Experiment, settings: Mapping[str, object] | None = No
     (True, {'k1': 400.0})
     """
     exp = get(experiment) if isinstance(experiment, str) else experiment
-    return run_experiment(exp.setup(settings, params_file, duration), out, quick, progress or (lambda f, m: None),
-                          viewer)
+    return run_experiment(exp.setup(settings, params_file, duration, force), out, quick,
+                          progress or (lambda f, m: None), viewer)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import functools
 import json
 import math
 import os
@@ -306,6 +307,27 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
+
+
+@functools.cache
+def code_fingerprint() -> str:
+    """A hash of every source of ``models/`` and ``rig/`` (but ``rig/findings/`` and
+    ``rig/cli.py``, which compute no result) and of the numerical libraries' versions: what
+    made a result. ``rig report`` reuses a run only under the same; every run folder's
+    ``summary.json`` keeps its first 12 digits as ``code`` (``rig runs`` shows it)."""
+    import hashlib
+    from importlib import metadata
+
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for folder in ("models", "rig"):
+        for p in sorted((root / folder).rglob("*.py")):
+            rel = p.relative_to(root)
+            if "findings" not in rel.parts and rel.as_posix() != "rig/cli.py":
+                h.update(rel.as_posix().encode() + b"\0" + p.read_bytes())
+    for lib in ("exudyn", "numpy", "scipy"):
+        h.update(f"{lib}={metadata.version(lib)}".encode())
+    return h.hexdigest()
 
 
 def jsonable(x):

@@ -75,10 +75,24 @@ class Run:
                 raise ValueError(f"signal {name!r} has shape {np.shape(y)}, time has ({n},)")
 
     def __getitem__(self, name: str) -> np.ndarray:
+        """A signal by name, or the time grid as ``"time_s"`` (the Parquet file's first column)."""
+        if name == "time_s":
+            return self.time_s
         try:
             return self.signals[name]
         except KeyError:
-            raise KeyError(f"no signal {name!r}; this run has: {', '.join(self.signals)}") from None
+            raise KeyError(f"no signal {name!r}; this run has: time_s, {', '.join(self.signals)}") from None
+
+    def to_pandas(self):
+        """The signals as a pandas ``DataFrame``: the column ``time_s`` (s), then one column per
+        signal (names end with their unit), as in ``signals.parquet``; the title, parameters,
+        options and measured figures in ``DataFrame.attrs``."""
+        import pandas as pd
+
+        df = pd.DataFrame({"time_s": self.time_s, **self.signals})
+        df.attrs.update(rig=self.rig, title=self.title, parameters=self.params.as_dict(),
+                        options=self.options.as_dict(), measured=self.measured)
+        return df
 
     def __repr__(self) -> str:
         return (f"Run({self.rig!r}, {self.title!r}: {len(self.time_s)} samples to "

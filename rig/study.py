@@ -127,6 +127,10 @@ class Experiment:
     wall_s : float
         Typical wall time of a full (not ``--quick``) run on 2 cores, s: ``rig list`` marks
         experiments of more than :data:`LONG_S` as long.
+    fixed : callable(ParameterSet, Options) -> dict, optional
+        What makes the experiment what its title says (a Table 2 case: the forcing on or off,
+        the belt constant or swept), from its parameters and options: a parameter file that
+        changes it is refused (:meth:`setup`).
     """
 
     name: str
@@ -139,6 +143,7 @@ class Experiment:
     wall_s: float = 1.0
     min_duration: float = 0.0
     min_duration_why: str = ""
+    fixed: Callable[[ParameterSet, Options], dict] | None = None
 
     @property
     def long(self) -> bool:
@@ -146,7 +151,7 @@ class Experiment:
         return self.wall_s > LONG_S
 
     def setup(self, settings: Mapping[str, object] | None = None, params_file: str | os.PathLike | None = None,
-              duration: float | None = None) -> Setup:
+              duration: float | None = None, force: bool = False) -> Setup:
         """The validated set-up of a run of this experiment, checked before any work.
 
         Parameters
@@ -154,9 +159,13 @@ class Experiment:
         settings : mapping
             ``--set`` items (parameter or option name to value); they win over the file.
         params_file : path, optional
-            A parameter file (``rig show --save``, ``rig calibrate``), applied first.
+            A parameter file (``rig show --save``, ``rig calibrate``), applied first. A file
+            written for another experiment, or one that changes what this experiment fixes
+            (:attr:`fixed`), is refused unless ``force``.
         duration : float, optional
             Simulated seconds; refused for an experiment that is not a time simulation.
+        force : bool
+            Apply such a file anyway; the set-up says so (:attr:`Setup.forced`, in the title).
         """
         check_duration(duration, "--duration", minimum=self.min_duration, why=self.min_duration_why)
         if duration is not None and self.default_duration is None:
@@ -164,10 +173,33 @@ class Experiment:
                                  "(its resolution is set by its parameters, see `rig show "
                                  f"{self.name}`)")
         params, options = self.parameters(), self.options()
+        forced = ""
         if params_file is not None:
-            params, options = read_parameter_file(params_file).apply(params, options)
+            pf = read_parameter_file(params_file)
+            params, options = pf.apply(params, options)
+            forced = self._foreign(pf, str(params_file), params, options, force)
         p_changes, o_changes = split_settings(settings or {}, params, options)
-        return Setup(self, params.updated(p_changes), options.updated(o_changes), duration)
+        return Setup(self, params.updated(p_changes), options.updated(o_changes), duration, forced)
+
+    def _foreign(self, pf, given: str, params: ParameterSet, options: Options, force: bool) -> str:
+        """What the parameter file ``pf`` (named ``given``) does that does not belong to this
+        experiment: written for another, or changing what it fixes. Refused unless ``force``;
+        then the text the title carries ("" where the file belongs)."""
+        other = pf.experiment if pf.experiment and pf.experiment != self.name else ""
+        changed = []
+        if self.fixed is not None:
+            mine, theirs = self.fixed(self.parameters(), self.options()), self.fixed(params, options)
+            changed = [f"{k} {theirs[k]} ({self.name}: {mine[k]})" for k in mine if theirs.get(k) != mine[k]]
+        if not other and not changed:
+            return ""
+        if force:
+            return f"--params {given}{f' of {other}' if other else ''}, forced" + (
+                f": {', '.join(changed)}" if changed else "")
+        what = " and ".join(([f"was written for {other}"] if other else []) + (
+            ["sets " + ", ".join(changed)] if changed else []))
+        instead = f"run `rig run {other} --params {given}`, or " if other else ""
+        raise ParameterError(f"the parameter file {given} {what}: {instead}add --force to apply it to {self.name} "
+                             "anyway (the title then says so)")
 
 
 @dataclass(frozen=True)
@@ -178,6 +210,7 @@ class Setup:
     params: ParameterSet
     options: Options
     duration: float | None
+    forced: str = ""   # a parameter file of another experiment applied with force=True: what it did
 
     def changes(self) -> dict:
         """What differs from the experiment's defaults (parameters, then options)."""

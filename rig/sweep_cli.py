@@ -146,7 +146,7 @@ def experiment_point(spec: dict, point: dict) -> dict:
     raises (``RunFailed``: a diverged run fails its point)."""
     from rig.study import RunRequest
     exp = experiments.get(spec["experiment"])
-    setup = exp.setup({**spec["settings"], **point}, spec["params_file"], spec["duration"])
+    setup = exp.setup({**spec["settings"], **point}, spec["params_file"], spec["duration"], spec.get("force", False))
     result = exp.run(RunRequest(setup.params, setup.options, setup.duration, False, _quiet, None, None))
     return _flat(result.summary())
 
@@ -183,6 +183,7 @@ def add_parser(sub) -> None:
                    help="a figure of the run's summary to keep and plot (default: every measured figure)")
     s.add_argument("--set", action="append", metavar="NAME=VALUE", help="a fixed change (repeatable)")
     s.add_argument("--params", metavar="FILE", help="parameters and options from a TOML file")
+    s.add_argument("--force", action="store_true", help="apply a parameter file of another experiment")
     s.add_argument("--duration", type=float, help="simulated time of each run, s")
     s.add_argument("--workers", type=int, help="local worker processes (default: all cores; 1: in this process)")
     s.add_argument("--scheduler", metavar="ADDR", help="a running Dask scheduler, tcp://HOST:PORT")
@@ -210,14 +211,15 @@ def plan(args) -> dict:
     points = sweep_points(axes, zipped=args.zip)
     if len(points) > MAX_POINTS and not args.yes:
         raise ParameterError(f"{len(points)} points (more than {MAX_POINTS}); add --yes to run them all")
-    base = exp.setup(settings, args.params, args.duration)
+    base = exp.setup(settings, args.params, args.duration, args.force)
     params = []
     for p in points:  # every point's values in their ranges, before any runs
         try:
-            params.append(exp.setup({**settings, **p}, args.params, args.duration).params.as_dict())
+            params.append(exp.setup({**settings, **p}, args.params, args.duration, args.force).params.as_dict())
         except ParameterError as e:
             raise ParameterError(f"point {p}: {e}") from None
-    spec = {"experiment": exp.name, "settings": settings, "params_file": args.params, "duration": args.duration}
+    spec = {"experiment": exp.name, "settings": settings, "params_file": args.params, "duration": args.duration,
+            "force": args.force}
     context = {"experiment": exp.name, "duration": args.duration, "params": base.params.as_dict(),
                "options": base.options.as_dict()}
     parent = Path(args.out) / f"sweep-{exp.name}"

@@ -54,13 +54,12 @@ def _map(table, axes, name):
     return _axis(x_vals), _axis(y_vals), z
 
 
-def label(plan: dict, name: str) -> str:
-    """An axis label: a swept parameter or a measure (a column) with its unit, ``[-]`` for a
-    ratio, a count or an option (the parameter set's unit; the measure's from its list, else
-    from its name: :mod:`rig.readout`)."""
+def label(exp, name: str) -> str:
+    """An axis label of a sweep of the experiment ``exp``: a swept parameter or a measure (a
+    column) with its unit, ``[-]`` for a ratio or a count, ``(option)`` for an option (the
+    parameter set's unit; the measure's from its list, else from its name: :mod:`rig.readout`)."""
     from rig.readout import measure_list, measure_of
 
-    exp = plan["exp"]
     params = exp.parameters()
     if params.knows(name):
         unit = params.parameter(name).unit
@@ -94,18 +93,18 @@ def figure(plan: dict, table: list[dict], measures: list[str], zipped: bool):
         if two:
             (x, xl), (y, yl), z = _map(table, axes, col)
             mesh = ax.pcolormesh(x, y, np.ma.masked_invalid(z), shading="nearest")
-            fig.colorbar(mesh, ax=ax).set_label(label(plan, col))
-            ax.set_ylabel(label(plan, names[0]))
+            fig.colorbar(mesh, ax=ax).set_label(label(plan["exp"], col))
+            ax.set_ylabel(label(plan["exp"], names[0]))
             if yl:
                 ax.set_yticks(y, yl)
         else:
             x, xl = _axis([r[names[0]] for r in table])
             ax.plot(x, _numeric([r[col] for r in table]), ".-", lw=1.0, ms=3)
-            ax.set_ylabel(label(plan, col))
+            ax.set_ylabel(label(plan["exp"], col))
             ax.grid(alpha=0.3)
         if xl:
             ax.set_xticks(x, xl)
-        ax.set_xlabel(label(plan, names[1] if two else names[0]))
+        ax.set_xlabel(label(plan["exp"], names[1] if two else names[0]))
     fig.suptitle(title(plan), fontsize=10)
     return fig
 
@@ -119,7 +118,7 @@ def table_text(path: Path, plan: dict, measures: list[str], max_rows: int = 20) 
     df = pd.read_parquet(path, columns=[c for c in dict.fromkeys(columns)])
     if df["error"].isna().all():
         df = df.drop(columns="error")
-    df.columns = [label(plan, c) if c != "error" else c for c in df.columns]
+    df.columns = [label(plan["exp"], c) if c != "error" else c for c in df.columns]
     return df.to_string(index=False, max_rows=max_rows, float_format=lambda v: f"{v:.5g}")
 
 
@@ -128,7 +127,7 @@ def record(plan: dict, table: list[dict], measures: list[str], zipped: bool, pat
     import rerun.blueprint as rrb
 
     from rig import recording as rg
-    names = list(plan["axes"])
+    names, exp = list(plan["axes"]), plan["exp"]
     two = len(names) == 2 and not zipped
     views, charts = [], []
     for m in measures:
@@ -139,20 +138,20 @@ def record(plan: dict, table: list[dict], measures: list[str], zipped: bool, pat
             finite = z[np.isfinite(z)]
             vr = (float(finite.min()), float(finite.max()) if finite.max() > finite.min() else finite.min() + 1.0) \
                 if finite.size else (0.0, 1.0)
-            chart = rg.Chart(_extent(x), _extent(y), label(plan, names[1]), label(plan, names[0]), colorbar=True)
+            chart = rg.Chart(_extent(x), _extent(y), label(exp, names[1]), label(exp, names[0]), colorbar=True)
             charts.append((chart, root, lambda rec, c=chart, r=root, x=x, y=y, z=z, vr=vr, col=col: (
                 c.log_image(rec, f"{r}/map", z, _extent(x), _extent(y), "viridis", vr),
-                c.log_colorbar(rec, r, "viridis", vr, label(plan, col)))))
+                c.log_colorbar(rec, r, "viridis", vr, label(exp, col)))))
         else:
             x, _ = _axis([r[names[0]] for r in table])
             y = _numeric([r[col] for r in table])
             fy = y[np.isfinite(y)]
             chart = rg.Chart(rg.padded(x.min(), x.max()), rg.padded(*(fy.min(), fy.max()) if fy.size else (0, 1)),
-                             label(plan, names[0]), label(plan, col))
+                             label(exp, names[0]), label(exp, col))
             charts.append((chart, root, lambda rec, c=chart, r=root, x=x, y=y: (
                 c.log_line(rec, f"{r}/line", x, y, rg.PALETTE[0]), c.log_points(rec, f"{r}/points", x, y,
                                                                                  rg.PALETTE[0]))))
-        views.append(chart.view(root, label(plan, col)))
+        views.append(chart.view(root, label(exp, col)))
     rec = rg.open_recording(path, rrb.Blueprint(rrb.Vertical(*views) if views else rrb.Vertical()))
     for chart, root, draw in charts:
         chart.log_axes(rec, root)
@@ -171,7 +170,7 @@ def write(plan: dict, res: SweepResult, measures: list[str], args, wall_s: float
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    from rig.output import run_folder, run_folder_name, save_figure, write_json
+    from rig.output import code_fingerprint, run_folder, run_folder_name, save_figure, write_json
     table = rows(plan, res, measures)
     shown = plottable(table, measures)
     changes = {p.partition("=")[0]: p.partition("=")[2] for p in args.param} | dict(plan["spec"]["settings"])
@@ -189,5 +188,6 @@ def write(plan: dict, res: SweepResult, measures: list[str], args, wall_s: float
             "points": len(res.points), "computed": res.computed, "from_store": res.resumed,
             "failed": len(res.failed), "sweep_wall_s": wall_s,
             "points_per_s": res.computed / res.elapsed_s if res.elapsed_s > 0 else None,
-            "workers": args.workers, "scheduler": args.scheduler, "store": str(plan["store"])})
+            "workers": args.workers, "scheduler": args.scheduler, "store": str(plan["store"]),
+            "code": code_fingerprint()[:12]})
     return folder.path

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from models.parameter_files import named_parameter_files, read_parameter_file
+from models.parameters import ParameterError
 from rig import calibration as cal
 from rig import cli, experiments
 from rig.lab_stand import calibration as lab_cal
@@ -134,10 +135,14 @@ def test_named_sets_load_and_say_what_they_were_fitted_to(capsys):
         assert "calibrated to" in pf.note and pf.experiment
         calibrated = [k for k, (v, s) in pf.values.items() if s.startswith("calibrated to")]
         assert calibrated and all(math.isfinite(v) for v, _ in pf.values.values())
-        setup = experiments.get("case7").setup({}, name, None)
+        setup = experiments.get(pf.experiment).setup({}, name, None)
         assert all(setup.params[k] == pf.values[k][0] for k in pf.values)
-        assert cli.main(["show", "case3", "--params", name]) == 0
+        assert cli.main(["show", pf.experiment, "--params", name]) == 0
         assert pf.note in capsys.readouterr().out
+        other = "case3" if pf.experiment != "case3" else "case7"   # the set of another case: only with --force
+        with pytest.raises(ParameterError, match=f"written for {pf.experiment}.*--force"):
+            experiments.get(other).setup({}, name, None)
+        assert experiments.get(other).setup({}, name, None, force=True).forced.startswith(f"--params {name} of")
 
 
 def test_the_tables_of_docs_calibration_are_those_the_outputs_give():

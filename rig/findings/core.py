@@ -24,11 +24,10 @@ import re
 import subprocess
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from importlib import metadata
 from pathlib import Path
 
 from models.parameters import ParameterError
-from rig.output import jsonable
+from rig.output import code_fingerprint, jsonable
 from rig.study import RunRequest
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -105,21 +104,6 @@ class Figures(dict):
 
 
 # --- running the studies, reusing a run only of the same code and settings -------------------
-
-def code_fingerprint() -> str:
-    """A hash of every source of ``models/`` and ``rig/`` (but this package and ``rig/cli.py``,
-    which compute no result) and of the numerical libraries' versions: a run is reused only
-    under the same."""
-    h = hashlib.sha256()
-    for folder in ("models", "rig"):
-        for p in sorted((ROOT / folder).rglob("*.py")):
-            rel = p.relative_to(ROOT)
-            if "findings" not in rel.parts and rel.as_posix() != "rig/cli.py":
-                h.update(rel.as_posix().encode() + b"\0" + p.read_bytes())
-    for lib in ("exudyn", "numpy", "scipy"):
-        h.update(f"{lib}={metadata.version(lib)}".encode())
-    return h.hexdigest()
-
 
 def run_key(study: Study, quick: bool, fingerprint: str) -> str:
     """The cache key of ``study``'s run: experiment, settings, duration, quick, code."""

@@ -173,7 +173,7 @@ def calibration_job(args) -> dict:
     case = _case(args.case)
     exp = experiment(case)
     check_duration(args.duration)
-    setup = exp.setup(parse_assignments(args.set or []), args.params, None)
+    setup = exp.setup(parse_assignments(args.set or []), args.params, None, args.force)
     free = cal.parse_free(args.free or [], setup.params)
     fixed_names = set(split_settings(parse_assignments(args.set or []), setup.params, setup.options)[0])
     clash = sorted(fixed_names & {f.name for f in free})
@@ -341,6 +341,7 @@ def add_parser(sub) -> None:
     c.add_argument("--recording", metavar="FILE", help="CSV/Parquet of time and a laser signal: targets from it")
     c.add_argument("--set", action="append", metavar="NAME=VALUE", help="fix a parameter or option (repeatable)")
     c.add_argument("--params", metavar="FILE", help="start from a parameter file or a named set")
+    c.add_argument("--force", action="store_true", help="start from a parameter file of another case")
     c.add_argument("--duration", type=float, help="simulated time per evaluation, s (default: the case's, or the "
                    "recording's)")
     c.add_argument("--method", choices=cal.METHODS, default="local",

@@ -69,6 +69,12 @@ class Table2Case:
         the paper's eq. 7)."""
         return ls.lab_stand_options(noise="laser", belt="sweep" if self.sweep else "constant", frame="compliant")
 
+    @staticmethod
+    def fixed(p: ParameterSet, options: Options) -> dict:
+        """What a case's title fixes: the exciter on or off (``omega_un`` > 0), the belt constant
+        or swept (a parameter file that changes either is refused, rig.study.Experiment.setup)."""
+        return {"forcing": "on" if p["omega_un"] > 0 else "off", "belt": options["belt"]}
+
     def context(self) -> dict:
         """What a run of this case is (for its summary and its view)."""
         return {"case": self.number, "figure": self.figure, "observed": self.observed,
@@ -106,7 +112,7 @@ def experiment(case: Table2Case) -> Experiment:
     """The runnable experiment of ``case`` (``rig run case4``)."""
     return Experiment(case.name, case.title, "lab-stand", case.measured_run, case.parameters, case.options,
                       case.default_duration, wall_s=2.0 * case.default_duration / 10.0,
-                      min_duration=MIN_DURATION, min_duration_why=MIN_DURATION_WHY)
+                      min_duration=MIN_DURATION, min_duration_why=MIN_DURATION_WHY, fixed=case.fixed)
 
 
 
