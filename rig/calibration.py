@@ -172,6 +172,34 @@ class EvaluationLog:
         write_table(path, {k: [r.get(k) for r in self.rows] for k in self.columns})
 
 
+def evaluations_figure(rows: Sequence[Mapping], free: Sequence[Free], targets: Mapping[str, float],
+                       units: Mapping[str, str], title: str = ""):
+    """The search at a glance: each target's figure over the evaluations (its target dashed,
+    the best ringed), then each free parameter; every axis with its unit (``units``: figure
+    name to unit)."""
+    from matplotlib.figure import Figure
+
+    names = list(targets) + [f.name for f in free]
+    fig = Figure(figsize=(7.0, 1.9 * len(names) + 0.9), layout="constrained")
+    axes = fig.subplots(len(names), 1, squeeze=False, sharex=True)[:, 0]
+    n = np.array([r["evaluation"] for r in rows], float)
+    best = int(np.nanargmin([_num(r.get("cost")) for r in rows])) if rows else None
+    for ax, name in zip(axes, names):
+        y = np.array([_num(r.get(name)) for r in rows])
+        ax.plot(n, y, ".", ms=4, color="#1f4e79")
+        if name in targets:
+            ax.axhline(targets[name], ls="--", lw=1.0, color="#d95f02", label="target")
+            ax.legend(fontsize=7, loc="best")
+        if best is not None:
+            ax.plot(n[best], y[best], "o", mfc="none", ms=9, color="#2ca02c")
+        unit = units.get(name) or next((f.unit for f in free if f.name == name), "")
+        ax.set_ylabel(f"{name}\n[{unit if unit not in ('', '-') else '-'}]", fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("evaluation [-] (ringed: the best)")
+    fig.suptitle(title or "calibration", fontsize=10)
+    return fig
+
+
 @dataclass
 class Calibration:
     """The outcome of a search.

@@ -393,7 +393,8 @@ def save_figure(fig, path: str | os.PathLike, dpi: int = 110) -> None:
     """Save a matplotlib figure atomically (and close it, if pyplot made it)."""
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp{path.suffix}")
-    fig.savefig(tmp, dpi=dpi)
+    # zlib level 3, not 6: a third of the encoding time for a file 7 % larger
+    fig.savefig(tmp, dpi=dpi, **({"pil_kwargs": {"compress_level": 3}} if path.suffix == ".png" else {}))
     if fig.canvas.manager is not None:  # a pyplot figure: free it
         import matplotlib.pyplot as plt
         plt.close(fig)

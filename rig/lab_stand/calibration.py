@@ -248,14 +248,27 @@ def command(args) -> int:
         print("error: no evaluation finished; nothing to write", file=sys.stderr)
         return 130 if result.interrupted else 3
     write_outputs(out, job, result, log, args.note or "")
-    best = result.best
-    print(f"{result.message}\nbest of {result.evaluations} evaluations: "
-          + ", ".join(f"{f.name} = {best[f.name]:.6g} {f.unit}" for f in free))
-    for k, v in targets.items():
-        print(f"  {k}: target {v:.6g}, calibrated {best[k]:.6g} (residual {100 * best['residual_' + k]:+.2f} %)")
+    print(f"{result.message}\nbest of {result.evaluations} evaluations:\n\n{result_text(job, result)}\n")
     print(f"wrote {out}/calibrated.toml (rig run {case.name} --params {out}/calibrated.toml), calibration.json, "
-          "table.md, evaluations.csv/.parquet")
+          "table.md, calibration.png, evaluations.csv/.parquet")
     return 130 if result.interrupted else 0
+
+
+def result_text(job: dict, result: cal.Calibration) -> str:
+    """The tables ``rig calibrate`` ends with: each target (its unit, the target, the case's
+    defaults, the calibrated figure, the residual), then each free parameter."""
+    from models.parameters import plain_table
+    from rig.lab_stand.measures import CASE_MEASURES
+    from rig.readout import fmt, measure_of
+
+    best, start = result.best, result.start or {}
+    rows = [(k, measure_of(k, CASE_MEASURES).unit, fmt(v, 6), fmt(start.get(k)), fmt(best.get(k), 6),
+             f"{100 * best['residual_' + k]:+.2f} %") for k, v in job["targets"].items()]
+    table1 = job["exp"].parameters()
+    free = [(f.name, f.unit, fmt(table1[f.name]), fmt(best[f.name], 6), f"[{f.low:g}, {f.high:g}]")
+            for f in job["free"]]
+    return (plain_table(("target", "unit", "value", "Table 1", "calibrated", "residual"), rows) + "\n\n"
+            + plain_table(("parameter", "unit", "Table 1", "calibrated", "searched in"), free))
 
 
 def write_outputs(out: Path, job: dict, result: cal.Calibration, log: cal.EvaluationLog, note: str) -> None:
@@ -291,6 +304,12 @@ def write_outputs(out: Path, job: dict, result: cal.Calibration, log: cal.Evalua
     write_json(out / "calibration.json", summary)
     (out / "table.md").write_text(table_markdown(summary) + "\n", encoding="utf-8")
     log.to_parquet(out / "evaluations.parquet")
+    from rig.lab_stand.measures import CASE_MEASURES
+    from rig.output import save_figure
+    from rig.readout import measure_of
+    units = {k: measure_of(k, CASE_MEASURES).unit for k in targets}
+    save_figure(cal.evaluations_figure(log.rows, result.free, targets, units, f"rig calibrate {case.name}: {what}"),
+                out / "calibration.png")
 
 
 def _with_source(params, name: str, source: str):

@@ -15,7 +15,7 @@ import rerun.blueprint as rrb
 from rig import recording as rec_
 from rig import signals as an
 from rig.figures import paper_figure
-from rig.lab_stand.measures import CLEAN, OBSERVED, observed, stick_threshold
+from rig.lab_stand.measures import CLEAN, OBSERVED, observed, settle_time, stick_threshold
 from rig.lab_stand.rig import BLOCK_HALF, geometry
 from rig.run import Run
 
@@ -25,25 +25,39 @@ ANIMATION_GAIN = 10.0  # motion drawn x10 about its mean, so that mm show on a 1
 # --- the view: figure, blueprint, recording -------------------------------------------------
 
 def _observed_mm(run: Run):
-    """The observed laser signal in mm, its label, and its spectra (as drawn and recorded)."""
+    """The observed laser signal in mm, its label, and its spectra (as drawn and recorded):
+    the magnitude spectrum on the window the measures read (:func:`settle_time` on)."""
     sig_name, label = OBSERVED[observed(run)]
     y_mm = 1e3 * run[sig_name]
-    return y_mm, label, an.paper_spectra(run.time_s, y_mm)
+    return y_mm, label, an.paper_spectra(run.time_s, y_mm, analysed_from_s=settle_time(run.duration_s))
 
 
 def figure(run: Run):
-    """The paper's kind of figure (Figs. 7-14) of the observed laser signal, belt speed overlaid."""
+    """The paper's kind of figure (Figs. 7-14) of the observed laser signal, belt speed
+    overlaid, the stick phases shaded, the measured fundamental marked (where measured) and
+    the spectra taken on the window the measures read."""
     y_mm, label, spectra = _observed_mm(run)
-    t = run.time_s
+    t, m = run.time_s, run.measured
+    block = observed(run) == "block"
+    listed = [("observed_dominant_hz", "stick-slip (measured)" if block else "dominant (measured)")] + (
+        [] if block else [("block_dominant_hz", "block's stick-slip")])
+    marks = [(m[k], f"{what} {m[k]:.2f} Hz") for k, what in listed
+             if isinstance(m.get(k), (int, float)) and math.isfinite(m[k])]
+    tracks = [(a, b, f) for f, (a, b) in zip(m.get("sweep_plateaus_hz", []), m.get("sweep_plateau_spans_s", []))]
     return paper_figure(t, y_mm, label, "mm", run.title, spectra=spectra,
-                        overlay=(t, 1e3 * run["belt_speed_m_s"], "belt speed", "mm/s"))
+                        overlay=(t, 1e3 * run["belt_speed_m_s"], "belt speed", "mm/s"),
+                        phases=(stick_intervals(run), "block sticks"), marks_hz=marks, tracks=tracks)
+
+
+def stick_intervals(run: Run) -> np.ndarray:
+    """The (start, end) times (s) the block sticks to the belt: |V_rel| below
+    :func:`stick_threshold` for at least 2 ms (the phases :func:`measure` counts)."""
+    return an.stick_phases(run.time_s, run["v_rel_m_s"], stick_threshold(run.params), min_duration_s=2e-3).intervals
 
 
 def stuck(run: Run) -> np.ndarray:
-    """Where the block sticks to the belt: |V_rel| below :func:`stick_threshold` for at least
-    2 ms (the phases :func:`measure` counts), as a mask on ``run.time_s``."""
-    st = an.stick_phases(run.time_s, run["v_rel_m_s"], stick_threshold(run.params), min_duration_s=2e-3)
-    return rec_.phase_mask(run.time_s, st.intervals)
+    """Where the block sticks (:func:`stick_intervals`), as a mask on ``run.time_s``."""
+    return rec_.phase_mask(run.time_s, stick_intervals(run))
 
 
 #: What a live viewer shows while the stand is solved (rig.viewer.LiveStream): sensor ->

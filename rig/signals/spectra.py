@@ -84,14 +84,16 @@ class Spectrogram:
 
 @dataclass(frozen=True)
 class PaperSpectra:
-    """What the paper's figures show of one signal: a spectrogram and the magnitude
-    spectrum of the whole record, for the high and the low band (see :func:`paper_spectra`)."""
+    """What the paper's figures show of one signal: a spectrogram of the whole record and the
+    magnitude spectrum from ``analysed_from_s`` on, for the high and the low band (see
+    :func:`paper_spectra`)."""
 
     high: Spectrogram
     low: Spectrogram
     spectrum: Spectrum
     high_hz: float
     low_hz: float
+    analysed_from_s: float = 0.0
 
 
 def _enbw_hz(window: np.ndarray, fs: float) -> float:
@@ -241,10 +243,14 @@ def spectrogram_db(t, y, f_max, window_s=None, overlap: float = 0.75) -> Spectro
     return Spectrogram(times + t[0], freqs[keep], _to_db(mag[keep], 20.0), nseg / fs)
 
 
-def paper_spectra(t, y, high_hz: float = 1000.0, low_hz: float = 50.0) -> PaperSpectra:
+def paper_spectra(t, y, high_hz: float = 1000.0, low_hz: float = 50.0, analysed_from_s: float = 0.0) -> PaperSpectra:
     """Spectrograms of the high (0..high_hz) and low (0..low_hz) band with their default
-    windows, and the whole-record magnitude spectrum up to ``high_hz`` (Figs. 7-14 of
+    windows over the whole record, and the magnitude spectrum up to ``high_hz`` of the record
+    from ``analysed_from_s`` on (the window a run's measures read; 0: all of it) (Figs. 7-14 of
     ``001``). Compute once, then draw (:func:`rig.figures.paper_figure`) and record
     (:func:`rig.recording.log_spectrogram`) the same numbers."""
+    t, y = validate_signal(t, y)
+    keep = t >= t[0] + analysed_from_s
     return PaperSpectra(spectrogram_db(t, y, f_max=high_hz), spectrogram_db(t, y, f_max=low_hz),
-                        magnitude_spectrum_db(t, y, f_max=high_hz), float(high_hz), float(low_hz))
+                        magnitude_spectrum_db(t[keep], y[keep], f_max=high_hz), float(high_hz), float(low_hz),
+                        float(analysed_from_s))
