@@ -194,10 +194,17 @@ def send_rotation(rec: rr.RecordingStream, entity: str, time_s: np.ndarray, angl
     rec.send_columns(entity, indexes=time_column(time_s), columns=rr.Transform3D.columns(quaternion=quat))
 
 
-def series_view(origin: str, name: str) -> rrb.TimeSeriesView:
+def series_view(origin: str, name: str, t_range: Sequence[float] | None = None) -> rrb.TimeSeriesView:
     """A time-series view that opens on the whole run (Rerun would show a window around
-    the time cursor of a long run)."""
-    whole = rr.TimeRange(start=rr.TimeRangeBoundary.infinite(), end=rr.TimeRangeBoundary.infinite())
+    the time cursor of a long run); with ``t_range`` (s), on that range and a little more, so
+    that the last time label is not cut at the right edge."""
+    if t_range is None:
+        whole = rr.TimeRange(start=rr.TimeRangeBoundary.infinite(), end=rr.TimeRangeBoundary.infinite())
+    else:
+        t0, t1 = (float(v) for v in t_range)
+        pad = 0.04 * (t1 - t0)
+        whole = rr.TimeRange(start=rr.TimeRangeBoundary.absolute(seconds=t0 - pad / 4),
+                             end=rr.TimeRangeBoundary.absolute(seconds=t1 + pad))
     return rrb.TimeSeriesView(origin=origin, name=name, axis_x=rrb.archetypes.TimeAxis(view_range=whole))
 
 

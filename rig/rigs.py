@@ -8,7 +8,8 @@ A rig is named by modules, imported on first use (so that ``rig list`` does not 
 * ``views``: ``figure(run)``, ``blueprint(run)``, ``record(run, rec)`` and optionally ``LIVE``
   and ``COMPARE`` (what a live viewer and ``rig compare`` show); a missing one falls back to
   plain time histories;
-* ``measures``: ``measure(run) -> dict``, the figures a run of the rig is measured by;
+* ``measures``: ``measure(run) -> dict``, the figures a run of the rig is measured by, and
+  optionally ``MEASURES``, each experiment's list of them with units (:mod:`rig.readout`);
 * ``experiments``: ``EXPERIMENTS``, the list ``rig list`` and ``rig run`` know.
 
 A rig of one's own can be one file that holds all four (``tests/rigs/belt_block.py`` is one):

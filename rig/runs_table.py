@@ -78,15 +78,16 @@ def runs(experiment: str | None = None, out: str | Path = "runs", where: Sequenc
     """
     import pandas as pd
 
-    rows = [row(f, s) for f, s in kept(out) if experiment in (None, s["experiment"])]
-    if experiment is not None and not rows:
+    found = [(f, s) for f, s in kept(out) if experiment in (None, s["experiment"])]
+    if experiment is not None and not found:
         from rig import experiments
         experiments.get(experiment)   # an unknown name fails with the close ones
-    df = pd.DataFrame(rows, columns=None if rows else list(META))
-    if rows:
+    df = pd.DataFrame([row(f, s) for f, s in found], columns=None if found else list(META))
+    if found:   # newest first: by the folder's time, within a second by when its summary was written
         df["time"] = pd.to_datetime(df["time"], format="%Y%m%d-%H%M%S", errors="coerce")
-        df = df.sort_values(["time", "folder"], ascending=False, kind="stable").reset_index(drop=True)
-    return select(df, where)
+        df["_written"] = [(f / "summary.json").stat().st_mtime for f, _ in found]
+        df = df.sort_values(["time", "_written"], ascending=False, kind="stable").drop(columns="_written")
+    return select(df.reset_index(drop=True), where)
 
 
 def _value(text: str):

@@ -91,8 +91,9 @@ def test_every_scenario_script_runs_a_registered_experiment():
     scripts = {p.stem for p in SCENARIOS.glob("*.py") if not p.name.startswith("_")}
     tied = {p.stem for p in SCRIPT.values()}
     assert set(SCRIPT) <= set(EXPERIMENTS)
-    # not experiments: the fit (test below) and two tables for the docs (tested with their pages)
-    assert scripts - tied == {"lugre_fit", "calibration_tables", "fig4_regimes"}
+    # not experiments: the fit (test below), two tables for the docs (tested with their pages) and the
+    # README's screenshots (default runs rendered in Rerun's headless viewer: needs a Vulkan driver)
+    assert scripts - tied == {"lugre_fit", "calibration_tables", "fig4_regimes", "readme_screenshots"}
 
 
 def test_fit_scenario_runs(tmp_path, monkeypatch, capsys):

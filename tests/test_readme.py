@@ -28,7 +28,7 @@ def test_the_readme_has_commands_and_snippets():
 @pytest.mark.parametrize("args", _rig_commands(), ids=" ".join)
 def test_command_runs(args, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    if args[:2] == ["run", "case2"] and "--params" in args:   # the file the tour's `show --save` wrote
+    if args[:2] == ["run", "case4"] and "--params" in args:   # the file the tour's `show --save` wrote
         assert cli.main(["show", "case4", "--set", "k1=400", "--save", "my_stand.toml"]) == 0
     assert cli.main(args) == 0
 

@@ -279,7 +279,7 @@ def plot(res: SweepResult, summary: dict):
     axs[1].set_ylabel(f"$x_1$ at slip onset, $V_{{rel}}$ = -{1e3 * st['v_slip_m_s']:g} mm/s (mm)")
     axs[2].set_yscale("log")
     axs[2].set_ylim(0.5, 300)  # headroom for the legend
-    axs[2].set_ylabel(f"slip-onset values\ndistinct by > {1e6 * st['distinct_tol_m']:g} um")
+    axs[2].set_ylabel(f"slip-onset values\ndistinct by > {1e6 * st['distinct_tol_m']:g} um [count]")
     axs[2].set_xlabel("$k_1$ (N/m)")
     lo, hi = st["k1_range_n_m"]
     pad = 0.02 * (hi - lo) or 0.05

@@ -109,23 +109,24 @@ def spectrum(run: Run):
 
 
 def blueprint(run: Run) -> rrb.Blueprint:
-    """The layout the recording opens in: displacements and the animated stand, forces and
-    speeds (stick phases as a red band), both spectrograms with the spectrum at the time
-    cursor, the summary, the parameters and the stick/slip events."""
+    """The layout the recording opens in: displacements, forces and speeds (stick phases as a
+    red band) beside the animated stand and the summary (the parameters and the stick/slip
+    events in tabs behind it), then both spectrograms with the spectrum at the time cursor."""
+    span = (float(run.time_s[0]), float(run.time_s[-1]))
+    signals = rrb.Vertical(
+        rec_.series_view("/signals/displacement", "displacements (mm)", span),
+        rrb.Horizontal(rec_.series_view("/signals/force", "contact forces (N)", span),
+                       rec_.series_view("/signals/speed", "speeds (mm/s); red band: block stuck", span)))
+    side = rrb.Vertical(
+        mechanism_view(run),
+        rrb.Tabs(rrb.TextDocumentView(origin="/summary", name="summary"),
+                 rrb.TextDocumentView(origin="/parameters", name="parameters"),
+                 rrb.TextLogView(origin="/events", name="stick and slip events (click: go there)")),
+        row_shares=[2, 3])
     return rrb.Blueprint(rrb.Vertical(
-        rrb.Horizontal(
-            rec_.series_view("/signals/displacement", "displacements (mm)"),
-            mechanism_view(run), column_shares=[3, 2]),
-        rrb.Horizontal(
-            rec_.series_view("/signals/force", "contact forces (N)"),
-            rec_.series_view("/signals/speed", "speeds (mm/s); red band: block stuck")),
+        rrb.Horizontal(signals, side, column_shares=[3, 2]),
         rrb.Horizontal(*_spectrum_views(run), column_shares=[4, 3, 4, 3]),
-        rrb.Horizontal(
-            rrb.Tabs(rrb.TextDocumentView(origin="/summary", name="summary"),
-                     rrb.TextDocumentView(origin="/parameters", name="parameters")),
-            rrb.TextLogView(origin="/events", name="stick and slip events (click: go there)"),
-            column_shares=[3, 1]),
-        row_shares=[3, 2, 4, 2]), collapse_panels=True)
+        row_shares=[5, 4]), collapse_panels=True)
 
 
 def record(run: Run, rec) -> None:
@@ -146,57 +147,42 @@ def record(run: Run, rec) -> None:
     rec_.log_phases(rec, "/events", t, stick)
     spectra = _observed_mm(run)[2]
     sp = spectra.spectrum
+    window = f"from {t[0] + spectra.analysed_from_s:g} s on" if spectra.analysed_from_s else "whole record"
     t_range = (float(t[0]), float(t[-1]))
     for band, sg, f_max in (("high", spectra.high, spectra.high_hz), ("low", spectra.low, spectra.low_hz)):
         rec_.log_spectrogram(rec, f"/spectrogram/{band}", sg.times_s, sg.freqs_hz, sg.level_db, unit="mm",
                              chart=rec_.spectrogram_chart(t_range, f_max, **SPECTROGRAM))
         keep = sp.freqs_hz <= f_max
         levels = rec_.spectrum_range_db(sp.level_db[keep], sg.level_db)
-        rec_.log_spectrum(rec, f"/spectrum/{band}", sp.freqs_hz[keep], sp.level_db[keep], unit="mm",
+        rec_.log_spectrum(rec, f"/spectrum/{band}", sp.freqs_hz[keep], sp.level_db[keep], unit="mm", label=window,
                           cursor=(sg.times_s, sg.freqs_hz, sg.level_db),
                           chart=rec_.spectrum_chart(f_max, levels, "mm", **SPECTRUM))
     mechanism(run, rec)
-    rec_.log_markdown(rec, "/summary", f"# {run.title}\n\n{summary_markdown(run)}")
-    rec_.log_markdown(rec, "/parameters", run.params.to_markdown())
-
-
-def _num(x, fmt: str, scale: float = 1.0) -> str:
-    """``x * scale`` formatted, or ``n/a`` where nothing was measured (NaN, or None once saved)."""
-    return "n/a" if x is None or not math.isfinite(x) else format(scale * x, fmt)
+    rec_.log_markdown(rec, "/summary", f"**{run.title}**\n\n{summary_markdown(run)}")
+    rec_.log_markdown(rec, "/parameters", f"{chosen_markdown(run)}\n\n{run.params.to_markdown()}")
 
 
 def summary_markdown(run: Run) -> str:
-    """A short digest of the run for the recording: the measured figures beside the paper's
-    (when measured), the solve cost, and the values the paper does not give."""
-    rows = []
-    m = run.measured
-    if "block_dominant_hz" in m:
-        rows += [("stick-slip fundamental (block)", f"{_num(m['block_dominant_hz'], '.2f')} Hz", "~4 Hz"),
-                 ("dominant frequency (observed)", f"{_num(m['observed_dominant_hz'], '.2f')} Hz", ""),
-                 ("stick fraction", _num(m["stick_fraction"], ".2f"), ""),
-                 ("mean stick duration", f"{_num(m['mean_stick_s'], '.1f', 1e3)} ms", "shorter with forcing"),
-                 ("block mean cycle amplitude", f"{_num(m['block_mean_cycle_amplitude_mm'], '.3f')} mm",
-                  "1.223 mm (Fig. 5)"),
-                 ("block amplitude spread (std)", f"{_num(m['block_cycle_amplitude_std_mm'], '.3f')} mm",
-                  "less regular with forcing")]
-        for f, paper in ((200, "present with forcing (pendulum)"), (100, "weak, with forcing (pendulum)")):
-            rows.append((f"{f} Hz line above floor: laser / noise-free",
-                         f"{_num(m[f'laser_line_{f}hz_above_floor_db'], '.1f')} / "
-                         f"{_num(m[f'clean_line_{f}hz_above_floor_db'], '.1f')} dB", paper))
-    if "sweep_plateaus_hz" in m:
-        rows.append(("sweep frequency plateaus", ", ".join(_num(f, ".1f") for f in m["sweep_plateaus_hz"]) + " Hz",
-                     "12 -> 10 -> 4 Hz"))
-    if "linearized_eigenfrequencies_hz" in m:
-        f = m["linearized_eigenfrequencies_hz"]
-        rows.append(("linearized eigenfrequencies", ", ".join(_num(x, ".2f") for x in f["rig"]) + " Hz",
-                     ", ".join(_num(x, ".2f") for x in f["paper"]) + " Hz"))
+    """A short digest of the run for the recording: the figures the end-of-run table shows,
+    beside the paper's (:data:`rig.lab_stand.measures.CASE_MEASURES`: one list for both), and
+    the solve cost."""
+    from rig.lab_stand.measures import CASE_MEASURES
+    from rig.readout import flat, fmt, measure_of
+
+    values = flat(run.measured)
+    rows = [(k, f"{fmt(v)} {measure_of(k, CASE_MEASURES).unit}".rstrip(" -"), measure_of(k, CASE_MEASURES).paper)
+            for k, v in values.items() if measure_of(k, CASE_MEASURES).shown]
     st = run.stats
     rows.append(("solve", f"{st.wall_s:.2f} s wall, {st.real_time_factor:.0f}x real time", ""))
     body = "\n".join(f"| {a} | {b} | {c} |" for a, b, c in rows)
+    return f"| measured | rig | paper |\n| --- | --- | --- |\n{body}"
+
+
+def chosen_markdown(run: Run) -> str:
+    """The values the paper does not give, with what they were chosen as."""
     chosen = "\n".join(f"- `{k}`: {p.source}" for k, p in ((k, run.params.parameter(k)) for k in run.params)
                        if p.source.startswith("not given"))
-    return (f"| measured | rig | paper |\n| --- | --- | --- |\n{body}\n\n"
-            f"Values the paper does not give (chosen):\n{chosen}")
+    return f"Values the paper does not give (chosen):\n{chosen}"
 
 
 BLUE, RED, GREY, GREEN, YELLOW = (70, 130, 220), rec_.STICK_COLOR, (150, 150, 150), (60, 170, 90), (230, 200, 60)

@@ -104,13 +104,13 @@ def _figure(v, F, robust: FitResult, plain: FitResult, names):
                     for k in p)
     ax[0].text(0.02, 0.03, txt, transform=ax[0].transAxes, fontsize=8, family="monospace",
                va="bottom", bbox=dict(fc="white", alpha=0.8, lw=0))
-    ax[0].set(ylabel=names[1], title="eq. (5) fitted to the data (95 % intervals)")
+    ax[0].set(ylabel=f"{names[1]} [the file's unit]", title="eq. (5) fitted to the data (95 % intervals)")
     ax[0].legend(fontsize=8, loc="upper right")
     nz = v != 0
     ax[1].plot(v[nz], robust.residuals, "o", ms=3, color="#2ca02c", label="robust residuals")
     ax[1].plot(v[nz], plain.residuals, ".", ms=3, color="#ff7f0e", label="plain residuals")
     ax[1].axhline(0, color="k", lw=0.8)
-    ax[1].set(xlabel=names[0], ylabel="data - fit")
+    ax[1].set(xlabel=f"{names[0]} [m/s]", ylabel="data - fit [the file's unit]")
     ax[1].legend(fontsize=8)
     for a in ax:
         a.grid(alpha=0.3)

@@ -93,12 +93,14 @@ _COMMON = [
 
 
 def _runs(prefix: str, what: str) -> list:
-    """The cycle figures of :func:`cycle_stats` under ``prefix``."""
-    return [M(f"{prefix}stick_fraction", "-", f"{what}: fraction of the time in stick"),
+    """The cycle figures of :func:`cycle_stats` under ``prefix`` (the stick-slip frequency and
+    the stick fraction in the end-of-run table)."""
+    return [M(f"{prefix}stick_slip_frequency_Hz", "Hz", f"{what}: stick-slip frequency", "", True),
+            M(f"{prefix}stick_fraction", "-", f"{what}: fraction of the time in stick", "", True),
             M(f"{prefix}velocity_ptp_m_s", "m/s", f"{what}: velocity peak-to-peak"),
             M(f"{prefix}*friction_N", "N", f"{what}: largest and smallest friction force"),
             M(f"{prefix}stick_slip_period_s", "s", f"{what}: mean period of the stick-slip cycle"),
-            M(f"{prefix}*_Hz", "Hz", f"{what}: stick-slip and dominant frequency"),
+            M(f"{prefix}*_Hz", "Hz", f"{what}: dominant frequency"),
             M(f"{prefix}wall_s", "s", f"{what}: wall time of the solve"), M(f"{prefix}solver", "", "the solver")]
 
 
@@ -168,8 +170,6 @@ _MEASURES = {
     "lugre-vs-stribeck": [
         M("frequency_difference_pct", "%", "LuGre's stick-slip frequency against the static Stribeck law's", "",
           True),
-        M("models.*.stick_slip_frequency_Hz", "Hz", "stick-slip frequency, LuGre and Stribeck", "", True),
-        M("models.*.stick_fraction", "-", "fraction in stick, LuGre and Stribeck", "", True),
         *_runs("models.*.", "LuGre and Stribeck")],
     "lugre-linings": [
         M("ranking_by_largest_torque_amplitude", "", "the linings ordered by their largest torque swing", "", True),

@@ -433,8 +433,8 @@ def lugre_vs_stribeck_figure(d):
                  title="zoom: the last re-stick (LuGre bristles ring at sqrt(σ0 r²/j)/2π = "
                        f"{d['ring_Hz']:.3g} Hz)")
     ax[0, 0].plot(t, d["Omega"] * t, "k:", lw=0.8, label="driven end Ω t")
-    ax[0, 0].set(ylabel="θ [rad]", title="shaft driven through k_s at constant speed")
-    ax[1, 0].set(ylabel="sliding velocity r dθ/dt [m/s]")
+    ax[0, 0].set(ylabel="θ [rad]", xlabel="time [s]", title="shaft driven through k_s at constant speed")
+    ax[1, 0].set(ylabel="sliding velocity r dθ/dt [m/s]", xlabel="time [s]")
     ax[2, 0].set(ylabel="friction torque r F [N m]", xlabel="time [s]")
     for a in ax[:3, 0]:
         a.set_xlim(0, d["duration"])
@@ -477,7 +477,7 @@ def linings_figure(d):
                       label=mat)
     ax[0, 0].set(xlabel="journal speed r Ω [m/s]", ylabel="friction torque peak-to-peak [mN m]",
                  title="stick-slip torque amplitude (settled half)")
-    ax[0, 1].set(xlabel="journal speed r Ω [m/s]", ylabel="fraction of time stuck",
+    ax[0, 1].set(xlabel="journal speed r Ω [m/s]", ylabel="fraction of time stuck [-]",
                  title="sticking (bars: speeds where steady sliding is unstable)")
     ax[0, 2].set(xlabel="time [s]", ylabel="friction torque [mN m]",
                  title=f"torque at r Ω = {d['r'] * d['Omega']:.3g} m/s")

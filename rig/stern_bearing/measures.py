@@ -37,22 +37,20 @@ def regime(amp: dict) -> str:
 
 # --- the list of measures (rig show NAME --measures; the end-of-run table; sweeps' names) ------
 
-def _amplitudes(prefix: str, what: str) -> list:
-    """The half peak-to-peak amplitudes of :func:`steady_amplitudes` under ``prefix``."""
-    return [M(f"{prefix}x", "m", f"{what}: half peak-to-peak of x"), M(f"{prefix}y", "m", f"{what}: of y"),
-            M(f"{prefix}vx", "m/s", f"{what}: of x'"), M(f"{prefix}vy", "m/s", f"{what}: of y'"),
-            M(f"{prefix}stick_fraction", "-", f"{what}: fraction in stick"),
-            M(f"{prefix}contact_lost_fraction", "-", f"{what}: fraction with the contact lost")]
+def _amplitudes(prefix: str, what: str, shown: tuple = ()) -> list:
+    """The half peak-to-peak amplitudes of :func:`steady_amplitudes` under ``prefix`` (those
+    named in ``shown`` in the end-of-run table)."""
+    listed = [("x", "m", "half peak-to-peak of x"), ("y", "m", "of y"), ("vx", "m/s", "of x'"),
+              ("vy", "m/s", "of y'"), ("stick_fraction", "-", "fraction in stick"),
+              ("contact_lost_fraction", "-", "fraction with the contact lost")]
+    return [M(f"{prefix}{k}", unit, f"{what}: {text}", "", k in shown) for k, unit, text in listed]
 
 
 _RUN = [
     M("regime", "", "the kind of motion: static equilibrium, pure slip, stick-slip, contact loss", "", True),
-    M("steady_amplitudes.x", "m", "steady half peak-to-peak amplitude of x (the steady part of the run)", "", True),
-    M("steady_amplitudes.y", "m", "steady half peak-to-peak amplitude of y", "", True),
-    M("steady_amplitudes.stick_fraction", "-", "fraction of the steady part in stick", "", True),
+    *_amplitudes("steady_amplitudes.", "the steady part of the run", ("x", "y", "stick_fraction")),
     M("dominant_frequency_hz", "Hz", "dominant frequency of x in 0.05-5 Hz over the steady part", "", True),
     M("critical_mu_linear", "-", "the linearized flutter boundary: critical friction coefficient", "", True),
-    *_amplitudes("steady_amplitudes.", "steady"),
 ]
 
 _MAP = [

@@ -62,13 +62,13 @@ def fig12_basin_figure(measured: dict, F_fine, mu_c_lin, p):
     ax.plot([dot["F"]], [dot["mu"]], "o", color="red", ms=10, mec="k",
             label=f"paper's red dot F={dot['F']:g}, mu={dot['mu']:g}")
     ax.set_xlabel("F [N]")
-    ax.set_ylabel("mu")
+    ax.set_ylabel("mu [-]")
     ax.set_title(f"(a) Fig. 12 with the release, k_nl = {p['k_nl']:g} N/m^3 ({measured['duration_s']:g} s runs)",
                  fontsize=9)
     ax.legend(fontsize=7, loc="upper left")
     axr.axhline(1.0, color="tab:blue", lw=1.5)
     axr.set_xlabel("F [N]")
-    axr.set_ylabel("lowest stick-slip mu / linear mu_c")
+    axr.set_ylabel("lowest stick-slip mu / linear mu_c [-]")
     axr.set_title("(b) the numerical boundary relative to the linear one", fontsize=9)
     axr.legend(fontsize=7, title="release", title_fontsize=7)
     for a in axs.flat:
@@ -96,7 +96,7 @@ def basin_map_figure(measured: dict, p):
         mu_c = lines[0]["linear_mu_c"]
         ax.axvline(mu_c, color="tab:blue", lw=2, label=f"linear mu_c = {mu_c:.3f}")
     ax.set_yscale("log")
-    ax.set_xlabel("mu")
+    ax.set_xlabel("mu [-]")
     ax.set_ylabel("release dx0 [m]")
     ax.set_title(f"(a) basin of the stick-slip cycle at F = {F0:g} N, k_nl = {k0:g} N/m^3", fontsize=9)
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3)
@@ -107,7 +107,7 @@ def basin_map_figure(measured: dict, p):
     axk.axhline(1.0, color="tab:blue", lw=1.5)
     axk.set_xscale("log")
     axk.set_xlabel("release dx0 [m]")
-    axk.set_ylabel("lowest stick-slip mu / mu_c")
+    axk.set_ylabel("lowest stick-slip mu / mu_c [-]")
     axk.set_title(f"(b) the boundary over the release at F = {F0:g} N", fontsize=9)
     axk.legend(fontsize=7)
     for a in axs.flat:
@@ -167,7 +167,7 @@ def harmonic_balance_figure(hb_rows: list, numerical_x: float, kbm_x: float, nor
     axe.semilogy(n, np.maximum(err, 1e-8), "o-", color="tab:green", label="harmonic balance")
     axe.axhline(abs(kbm_x - numerical_x) / numerical_x, color="tab:blue", ls="--", label="first-order KBM")
     axe.set_xlabel("N (harmonics)")
-    axe.set_ylabel("|error| against the rig")
+    axe.set_ylabel("|relative error| against the rig [-]")
     axe.set_title("(b) relative error of the x amplitude", fontsize=9)
     axe.legend(fontsize=7)
     for a in axs.flat:

@@ -41,6 +41,7 @@ def figure(run, overlays=()):
     top.plot(t, run["x_m"], lw=0.6, label="x")
     top.plot(t, run["y_m"], lw=0.6, label="y")
     top.set_ylabel("displacement [m]")
+    top.set_xlabel("t [s]")
     top.set_title("whole run: from the perturbed equilibrium to the limit cycle", fontsize=9)
     mid.plot(t, run["normal_force_N"], lw=0.6, label="N")
     mid.plot(t, run["friction_force_N"], lw=0.6, label="friction")
@@ -306,7 +307,7 @@ def stability_map_figure(mu, F, lam, k_nl, c1):
         ax = fig.add_subplot(1, 3, col + 1, projection="3d")
         for z, color in surfaces:
             ax.plot_surface(MU[sl], FF[sl], z[sl], color=color, alpha=0.55, lw=0)
-        ax.set_xlabel("mu")
+        ax.set_xlabel("mu [-]")
         ax.set_ylabel("F [N]")
         ax.set_zlabel(zlabel)
         ax.set_title(title)
@@ -317,7 +318,7 @@ def stability_map_figure(mu, F, lam, k_nl, c1):
     pc = ax.pcolormesh(mu, F, mr, cmap="RdBu_r", norm=norm, shading="auto")
     ax.contour(mu, F, mr, levels=[0.0], colors="k", linewidths=1.5)
     fig.colorbar(pc, ax=ax, label="largest Re lambda [1/s]")
-    ax.set_xlabel("mu")
+    ax.set_xlabel("mu [-]")
     ax.set_ylabel("F [N]")
     ax.set_title("(c) largest real part; black: Re = 0 (critical curve)")
     fig.suptitle(f"Eigenvalues over the (mu, F) plane, k_nl = {k_nl:g} N/m^3, c1 = {c1:g} N s/m", fontsize=10)
@@ -384,7 +385,7 @@ def critical_curves_figure(families: dict, c1: float):
         for label, mc in curves.items():
             ax.plot(x, mc, lw=1.6, label=label)
         ax.set_xlabel("F [N]" if axis == "F" else "c1 [N s/m]")
-        ax.set_ylabel("critical mu")
+        ax.set_ylabel("critical mu [-]")
         ax.set_title(CURVE_TITLES[name].format(c1=c1) + " (above: unstable)", fontsize=9)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
@@ -477,7 +478,7 @@ def fig12_figure(F, mu, unstable_num, conflict, F_fine, mc_lin, mc_num, dot, p):
     ax.plot(F, mc_num, "x--", color="tab:red", lw=1.2, label="numerical boundary (bisected)")
     ax.plot([p["F"]], [p["mu"]], "o", color="red", ms=9, mec="k", label=f"red dot F={p['F']:g}, mu={p['mu']:g}")
     ax.set_xlabel("F [N]")
-    ax.set_ylabel("mu")
+    ax.set_ylabel("mu [-]")
     ax.set_title(f"(a) stability in the mu-F plane, k_nl = {p['k_nl']:g} N/m^3", fontsize=9)
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3)
     t = dot.time_s
