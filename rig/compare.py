@@ -90,8 +90,9 @@ class Comparison:
         """The rig's compared time series (its view's ``COMPARE``; a rig without one: every
         signal) that every run has: (key, title, signal, scale)."""
         listed = getattr(self.view, "COMPARE", None)
-        if listed is None:
-            listed = [(name, name, name, 1.0) for name in self.runs[0].signals]
+        if listed is None:   # the unit from the name's suffix
+            from rig.readout import unit_of
+            listed = [(name, f"{name} [{unit_of(name) or '-'}]", name, 1.0) for name in self.runs[0].signals]
         return [q for q in listed if all(q[2] in r.signals for r in self.runs)]
 
     def plot(self):
@@ -102,11 +103,14 @@ class Comparison:
         spectra = self._spectra()
         rows = len(qs) + (1 if spectra else 0)
         fig, axes = new_figure(rows, 1, width=11.0, height=1.9 * rows + 1.0)
-        for ax, (_, title, signal, scale) in zip(axes[:, 0], qs):
+        for i, (ax, (_, title, signal, scale)) in enumerate(zip(axes[:, 0], qs)):
             for run, name in zip(self.runs, self.names):
                 ax.plot(run.time_s, scale * run[signal], lw=0.7, label=name)
             ax.set_ylabel(title, fontsize=8)
             ax.grid(alpha=0.3)
+            if i < len(qs) - 1:   # one time axis, labelled under the last time history
+                ax.sharex(axes[len(qs) - 1, 0])
+                ax.tick_params(labelbottom=False)
         if qs:
             axes[len(qs) - 1, 0].set_xlabel("time [s]")
             axes[0, 0].legend(fontsize=8, loc="upper right")
@@ -131,7 +135,8 @@ class Comparison:
 
         from rig import recording as rec_
 
-        series = [rec_.series_view(f"/compare/{key}", title) for key, title, _, _ in self.quantities()]
+        span = (min(float(r.time_s[0]) for r in self.runs), max(float(r.time_s[-1]) for r in self.runs))
+        series = [rec_.series_view(f"/compare/{key}", title, span) for key, title, _, _ in self.quantities()]
         right, shares = [], []
         if hasattr(self.view, "mechanism"):
             rigs = [self.view.mechanism_view(r, f"/rigs/{i}", name)
@@ -144,8 +149,8 @@ class Comparison:
             right.append(rec_.spectrum_chart(float(max(s[0][-1] for s in spectra)), **SPECTRUM).view(
                 "/compare/spectrum", f"spectrum of {spectra[0][3]} [dB re 1 {spectra[0][2]}]"))
             shares.append(2)
-        right.append(rrb.TextDocumentView(origin="/compare/runs", name="what differs"))
-        shares.append(1)
+        right.append(rrb.TextDocumentView(origin="/compare/runs", name="what differs, and the figures"))
+        shares.append(2)
         return rrb.Blueprint(rrb.Horizontal(rrb.Vertical(*series), rrb.Vertical(*right, row_shares=shares),
                                             column_shares=[3, 2]), collapse_panels=True)
 
@@ -174,11 +179,23 @@ class Comparison:
         rec_.log_markdown(rec, "/compare/runs", self.markdown())
 
     def markdown(self) -> str:
-        """The runs, their names and titles, and the parameters that differ."""
-        rows = "\n".join(f"| {i + 1} | {n} | {r.title} | {r.duration_s:g} s | {s} |"
-                         for i, (n, r, s) in enumerate(zip(self.names, self.runs, self.sources)))
-        return ("# Comparison\n\n| # | name (what differs) | title | duration | from |\n"
-                "| --- | --- | --- | --- | --- |\n" + rows)
+        """The runs (number, what differs, duration, title) and their main figures side by side
+        with the ratio of each to the first's."""
+        from rig.readout import flat, fmt, measure_of
+
+        rows = "\n".join(f"| {i + 1} | {n} | {r.duration_s:g} s | {r.title} |"
+                         for i, (n, r) in enumerate(zip(self.names, self.runs)))
+        values = [flat(r.measured) for r in self.runs]
+        listed = _measures(self.runs[0])
+        keys = [k for k in values[0] if measure_of(k, listed).shown and all(k in v for v in values)]
+        head = " | ".join(f"{i + 1}" for i in range(len(self.runs)))
+        figures = "\n".join(
+            f"| {k} [{measure_of(k, listed).unit or '-'}] | " + " | ".join(fmt(v[k]) for v in values) + " | "
+            + " | ".join(_ratio(v[k], values[0][k]) for v in values[1:]) + " |" for k in keys)
+        ratios = " | ".join(f"{i + 1} / 1" for i in range(1, len(self.runs)))
+        table = (f"\n\n| figure | {head} | {ratios} |\n|{' --- |' * (1 + 2 * len(self.runs) - 1)}\n{figures}"
+                 if keys else "")
+        return ("**what differs**\n\n| # | name | duration | title |\n| --- | --- | --- | --- |\n" + rows + table)
 
     def to_rerun(self, path: str | os.PathLike) -> Path:
         """Write the comparison's recording to ``path``."""
@@ -207,6 +224,20 @@ class Comparison:
         summary = self.summary()
         write_json(folder / "summary.json", summary)
         return summary
+
+
+def _measures(run: Run):
+    """The measure list of the experiment a run's title names, else of its rig's first."""
+    from rig import experiments
+    from rig.readout import measure_list
+
+    exps = [e for e in experiments.by_rig().get(run.rig, []) if run.title.startswith(e.title)]
+    return measure_list(exps[0]) if exps else None
+
+
+def _ratio(v, first) -> str:
+    ok = all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in (v, first))
+    return f"{v / first:.4g}" if ok and first != 0 else "-"
 
 
 def compare(runs: Sequence, names: Sequence[str] | None = None) -> Comparison:

@@ -148,8 +148,12 @@ def headline(summary: Mapping, experiment=None, limit: int = 10) -> list[tuple[s
     """The rows (measure, value, unit, paper) of the figures that matter for ``summary``'s run:
     the measures marked ``shown`` in the experiment's list, in its order; without a list (or
     where none is found) the first ``limit`` scalar figures, units from their names."""
-    values = flat(summary.get("measured", {}))
-    measures = measure_list(experiment) if experiment is not None else None
+    return rows_of(summary.get("measured", {}), measure_list(experiment) if experiment is not None else None, limit)
+
+
+def rows_of(measured: Mapping, measures: Sequence[Measure] | None, limit: int = 10) -> list[tuple[str, str, str, str]]:
+    """:func:`headline`'s rows of the figures ``measured`` by the list ``measures``."""
+    values = flat(measured)
     rows = []
     for m in [m for m in measures or () if m.shown]:
         keys = [k for k in values if measure_of(k, measures) is m]   # a key is its first match's
@@ -158,6 +162,14 @@ def headline(summary: Mapping, experiment=None, limit: int = 10) -> list[tuple[s
         rows = [(k, fmt(v), measure_of(k, measures).unit, "") for k, v in values.items()
                 if isinstance(v, (int, float)) and not isinstance(v, bool)][:limit]
     return rows
+
+
+def markdown_table(measured: Mapping, measures: Sequence[Measure] | None, limit: int = 10) -> str:
+    """The rows of :func:`rows_of` as a markdown table (measured | rig | paper), for a
+    recording's summary panel; "" where nothing was measured."""
+    rows = rows_of(measured, measures, limit)
+    body = "\n".join(f"| {k} | {v}{f' {u}' if u not in ('', '-') else ''} | {p} |" for k, v, u, p in rows)
+    return f"| measured | rig | paper |\n| --- | --- | --- |\n{body}" if rows else ""
 
 
 def result_table(summary: Mapping, experiment=None) -> str:

@@ -191,13 +191,15 @@ def _parameter(r: dict) -> Parameter:
 
 
 def time_histories(run: Run, names=None):
-    """Stacked time histories of ``names`` (default: every signal), one axis each."""
+    """Stacked time histories of ``names`` (default: every signal), one axis each, labelled
+    with the unit its name ends with (:func:`rig.readout.unit_of`)."""
     from rig.figures import new_figure
+    from rig.readout import unit_of
     names = list(names or run.signals)
     fig, axes = new_figure(len(names), 1, width=9.0, height=1.6 * len(names) + 0.8, sharex=True)
     for ax, name in zip(axes[:, 0], names):
         ax.plot(run.time_s, run[name], lw=0.8)
-        ax.set_ylabel(name, fontsize=8)
+        ax.set_ylabel(f"{name} [{unit_of(name) or '-'}]", fontsize=8)
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("time (s)")
     fig.suptitle(run.title)

@@ -1,5 +1,6 @@
 """Smoke test of the paper-style figure: panels, labels, what is drawn, and the PNG."""
 import numpy as np
+import pytest
 
 from rig import signals as an
 from rig.figures import decimate_for_plot, paper_figure
@@ -16,17 +17,19 @@ def test_paper_figure_panels_and_png(tmp_path):
     t, y = stick_slip_like()
     fig = paper_figure(t, y, "block displacement", "mm", "synthetic case",
                        events=[(2.0, "exciter on")], overlay=(t, 7.2 * (1 - t / 6), "belt speed", "deg/s"))
-    # time history + its twin axis + info, and (spectrogram, colorbar, magnitude) per band
-    assert len(fig.axes) == 9
+    # time history + its twin axis, and (spectrogram, magnitude, colour bar) per band; the info is text
+    assert len(fig.axes) == 8
     labels = [ax.get_ylabel() for ax in fig.axes] + [ax.get_xlabel() for ax in fig.axes]
     assert "block displacement [mm]" in labels and "belt speed [deg/s]" in labels
     assert "frequency [Hz]" in labels and "time [s]" in labels
-    assert "magnitude [dB re 1 mm]" in labels and "level [dB re 1 mm]" in labels
+    assert "magnitude [dB re 1 mm]" in labels and labels.count("spectrogram level [dB re 1 mm]") == 2
     images = [ax.images[0] for ax in fig.axes if ax.images]
     high = an.spectrogram_db(t, y, f_max=1000.0)
     low = an.spectrogram_db(t, y, f_max=50.0)
-    assert [im.get_array().shape for im in images] == [high.level_db.shape, low.level_db.shape]
-    assert np.allclose(images[0].get_array(), high.level_db)
+    assert [im.get_array().shape[:2] for im in images] == [high.level_db.shape, low.level_db.shape]
+    bars = [ax._colorbar for ax in fig.axes if hasattr(ax, "_colorbar")]   # each band's colour scale
+    assert np.array_equal(images[0].get_array(), bars[0].mappable.to_rgba(high.level_db, bytes=True))
+    assert bars[0].mappable.norm.vmax == pytest.approx(high.level_db.max())
     spectrum_axes = [ax for ax in fig.axes if ax.get_xlabel().startswith("magnitude")]
     assert [ax.get_ylim()[1] for ax in spectrum_axes] == [1000.0, 50.0]
 
@@ -40,7 +43,7 @@ def test_paper_figure_panels_and_png(tmp_path):
 def test_paper_figure_without_overlay_has_no_twin_axis():
     t, y = stick_slip_like(3.0)
     fig = paper_figure(t, y, "pendulum arm", "mm", "synthetic")
-    assert len(fig.axes) == 8
+    assert len(fig.axes) == 7
 
 
 def test_decimate_for_plot_keeps_the_extremes():

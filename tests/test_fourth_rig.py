@@ -48,7 +48,7 @@ def test_the_fourth_rig_runs_sweeps_compares_and_is_viewed(tmp_path, capsys):
 
     cmp = tmp_path / "cmp"
     assert cli.main(["compare", str(first), str(second), "--out", str(cmp)]) == 0
-    assert {p.name for p in cmp.iterdir()} == {"run.rrd", "overlay.png", "summary.json"}
+    assert {p.name for p in cmp.iterdir()} == {"run.rrd", "overlay.png", "summary.json", "table.csv"}
 
     said = []
     session = viewer.view(first, port=free_port(), web_port=free_port(), say=said.append)

@@ -87,17 +87,17 @@ def test_several_experiments_print_a_line_each_and_a_total(belt_block, tmp_path,
 
 def test_the_table_of_three_kept_runs(belt_block, tmp_path, capsys):
     runs = tmp_path / "runs"
-    for mu in (0.2, 0.3, 0.5):
+    for mu in (0.2, 0.4, 0.5):
         assert cli.main(["run", "belt-block-run", "--duration", "1", "--set", f"mu={mu}", "--out", str(runs)]) == 0
     capsys.readouterr()
     import rig
     df = rig.runs("belt-block-run", out=runs)
-    assert list(df["mu"]) == [0.5, 0.3, 0.2]                       # newest first
-    assert list(df["changed"]) == ["mu=0.5", "mu=0.3", "mu=0.2"] and (df["kind"] == "run").all()
+    assert list(df["mu"]) == [0.5, 0.4, 0.2]                       # newest first
+    assert list(df["changed"]) == ["mu=0.5", "mu=0.4", "mu=0.2"] and (df["kind"] == "run").all()
     assert (df["x_ptp_m"] > 0).all() and df["code"].str.len().eq(12).all() and (df["wall_s"] > 0).all()
-    assert list(rig.runs(out=runs, where=["mu>0.25", "x_ptp_m>0"])["mu"]) == [0.5, 0.3]
+    assert list(rig.runs(out=runs, where=["mu>0.25", "x_ptp_m>0"])["mu"]) == [0.5, 0.4]
 
-    assert cli.main(["runs", "belt-block-run", "--out", str(runs), "--where", "mu>=0.3", "--columns",
+    assert cli.main(["runs", "belt-block-run", "--out", str(runs), "--where", "mu>=0.4", "--columns",
                      "mu,x_ptp_m", "--csv", str(tmp_path / "t.csv")]) == 0
     out = capsys.readouterr().out
     header = out.splitlines()[0].split()
@@ -120,15 +120,18 @@ def test_the_table_of_three_kept_runs(belt_block, tmp_path, capsys):
 def test_compare_two_studies_two_sweeps_and_refuse_a_sweep_against_a_run(belt_block, tmp_path, capsys):
     runs = tmp_path / "runs"
     assert cli.main(["run", "lugre-stribeck-curves", "--out", str(runs)]) == 0
-    assert cli.main(["run", "lugre-stribeck-curves", "--set", "Fs=0.2", "--out", str(runs)]) == 0
+    assert cli.main(["run", "lugre-stribeck-curves", "--set", "sigma0=2e5", "--out", str(runs)]) == 0
     first, second = sorted(p for p in (runs / "lugre-stribeck-curves").iterdir() if not p.is_symlink())
     capsys.readouterr()
     assert cli.main(["compare", str(first), str(second), "--out", str(tmp_path / "c1")]) == 0
     out = capsys.readouterr().out
     row = next(line for line in out.splitlines() if line.strip().startswith("materials.NBR.mu_at_0plus"))
-    a, b, diff, ratio = (float(x) for x in row.split()[-4:])
-    assert a == pytest.approx(0.1799, abs=1e-4) and b == pytest.approx(0.2, abs=1e-4)
-    assert diff == pytest.approx(b - a, abs=1e-3) and ratio == pytest.approx(b / a, rel=1e-3)
+    assert [float(x) for x in row.split()[-4:]] == pytest.approx([0.1799, 0.1799, 0.0, 1.0], abs=1e-4)
+    import pandas as pd
+    table = pd.read_csv(tmp_path / "c1" / "table.csv").set_index("measure")
+    g0 = table.loc["materials.NBR.g0_um"]   # g(0) = Fs / sigma0: half with sigma0 doubled
+    assert g0["unit"] == "µm" and float(g0["2"]) == pytest.approx(float(g0["1"]) / 2)
+    assert g0["2 / 1"] == pytest.approx(0.5) and g0["2 - 1"] == pytest.approx(-float(g0["1"]) / 2)
     assert {p.name for p in (tmp_path / "c1").iterdir()} == {"table.csv", "summary.json"}
 
     for k in ("50:150:50", "60:160:50"):

@@ -238,7 +238,7 @@ def test_compare_names_runs_by_what_differs_and_records_each(tmp_path):
     assert c.names == ["omega_un = 0 rad/s", "omega_un = 1257 rad/s"]
     out = tmp_path / "cmp"
     assert cli.main(["compare", str(off.folder), str(on.folder), "--out", str(out)]) == 0
-    assert {p.name for p in out.iterdir()} == {"run.rrd", "overlay.png", "summary.json"}
+    assert {p.name for p in out.iterdir()} == {"run.rrd", "overlay.png", "summary.json", "table.csv"}
     store = _store(out / "run.rrd")
     for i, run in enumerate((off.result, on.result)):
         t, x = _column(store, f"/compare/block_x1/{i}", "Scalars:scalars")

@@ -160,7 +160,7 @@ CASE_MEASURES = [
     M("block_robust_range_mm", "mm", "the block's displacement range between its 1st and 99th percentiles"),
     M("block_n_cycles", "", "stick-slip cycles counted"),
     M("laser_line_200hz_above_floor_db", "dB", "the 200 Hz line (the exciter) above the local floor, observed laser",
-      "present with forcing, absent without (Figs. 8, 10)", True),
+      "with forcing only (Figs. 8, 10)", True),
     M("laser_line_100hz_above_floor_db", "dB", "the 100 Hz line above the local floor, observed laser",
       "weak, with forcing (Fig. 8)", True),
     M("clean_line_200hz_above_floor_db", "dB", "the 200 Hz line above the floor in the noise-free signal behind "

@@ -167,15 +167,11 @@ def summary_markdown(run: Run) -> str:
     beside the paper's (:data:`rig.lab_stand.measures.CASE_MEASURES`: one list for both), and
     the solve cost."""
     from rig.lab_stand.measures import CASE_MEASURES
-    from rig.readout import flat, fmt, measure_of
+    from rig.readout import markdown_table
 
-    values = flat(run.measured)
-    rows = [(k, f"{fmt(v)} {measure_of(k, CASE_MEASURES).unit}".rstrip(" -"), measure_of(k, CASE_MEASURES).paper)
-            for k, v in values.items() if measure_of(k, CASE_MEASURES).shown]
     st = run.stats
-    rows.append(("solve", f"{st.wall_s:.2f} s wall, {st.real_time_factor:.0f}x real time", ""))
-    body = "\n".join(f"| {a} | {b} | {c} |" for a, b, c in rows)
-    return f"| measured | rig | paper |\n| --- | --- | --- |\n{body}"
+    return (markdown_table(run.measured, CASE_MEASURES)
+            + f"\n| solve | {st.wall_s:.2f} s wall, {st.real_time_factor:.0f}x real time | |")
 
 
 def chosen_markdown(run: Run) -> str:

@@ -169,7 +169,8 @@ def blueprint(run):
     names = ["velocity", "friction"] + (["z"] if "z_m" in run.signals else [])
     titles = {"velocity": "sliding velocity [m/s] (red band: stuck)", "friction": "friction force [N]",
               "z": "bristle deflection z [µm]"}
-    series = [recording.series_view(f"/{n}", titles[n]) for n in names]
+    span = (float(run.time_s[0]), float(run.time_s[-1]))
+    series = [recording.series_view(f"/{n}", titles[n], span) for n in names]
     view = mechanism_view(run)
     side = [view] if view else []
     return rrb.Blueprint(rrb.Horizontal(rrb.Vertical(*series), rrb.Vertical(
@@ -192,7 +193,10 @@ def record(run, rec) -> None:
         recording.log_series(rec, "z", t, run["z_m"] * 1e6, "z [µm]")
     recording.log_phases(rec, "/events", t, stuck)
     mechanism(run, rec)
-    log_notes(rec, [f"# {run.title}", _what(run) + ".", *run.notes])
+    from rig.lugre.measures import MEASURES
+    from rig.readout import markdown_table
+    log_notes(rec, [f"**{run.title}**\n", markdown_table(run.measured, MEASURES["lugre-run"]), "", _what(run) + ".",
+                    *run.notes])
     recording.log_markdown(rec, "parameters", run.params.to_markdown())
 
 

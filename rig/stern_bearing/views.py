@@ -131,16 +131,18 @@ def blueprint(run=None) -> rrb.Blueprint:
     and the notes and events right."""
     mech = mechanism_view(run) if run is not None else rrb.Spatial2DView(origin="/mechanism",
                                                                           name="slider on the belt")
+    span = (float(run.time_s[0]), float(run.time_s[-1])) if run is not None else None
     return rrb.Blueprint(rrb.Horizontal(
-        rrb.Vertical(rec_.series_view("/displacement", "x, y [m]"),
-                     rec_.series_view("/velocity", "x', y' [m/s]; red band: stuck"),
-                     rec_.series_view("/force", "N, friction [N]")),
+        rrb.Vertical(rec_.series_view("/displacement", "x, y [m]", span),
+                     rec_.series_view("/velocity", "x', y' [m/s]; red band: stuck", span),
+                     rec_.series_view("/force", "N, friction [N]", span)),
         rrb.Vertical(mech,
                      rec_.Chart((0, 1), (0, 1), "", "", **CHARTS["phase"]).view(
                          "/phase", "phase portrait: red steady orbit, grey belt speed, white state at the cursor"),
                      rrb.Horizontal(
                          rec_.spectrum_chart(3.0, **CHARTS["spectrum"]).view("/spectrum", "spectrum of y (steady)"),
-                         rrb.Tabs(rrb.TextDocumentView(origin="/notes", name="parameters"),
+                         rrb.Tabs(rrb.TextDocumentView(origin="/notes", name="summary"),
+                                  rrb.TextDocumentView(origin="/parameters", name="parameters"),
                                   rrb.TextLogView(origin="/events", name="events (click: go there)")))),
         column_shares=[3, 2]), collapse_panels=True)
 
@@ -163,9 +165,11 @@ def record(run, rec) -> None:
                       chart=rec_.spectrum_chart(3.0, rec_.spectrum_range_db(level, span_db=100.0), unit,
                                                 **CHARTS["spectrum"]))
     mechanism(run, rec)
-    measured = "\n".join(f"- {k}: {_short(v)}" for k, v in run.measured.items())
-    rec_.log_markdown(rec, "/notes", f"# {run.title}\n\ncritical mu (linear) = {_critical_mu(run):.4f}\n\n"
-                      + (f"{measured}\n\n" if measured else "") + run.params.to_markdown())
+    from rig.readout import markdown_table
+    from rig.stern_bearing.measures import MEASURES
+    rec_.log_markdown(rec, "/notes", f"**{run.title}**\n\ncritical mu (linear) = {_critical_mu(run):.4f}\n\n"
+                      + markdown_table(run.measured, MEASURES["shaft-run"]))
+    rec_.log_markdown(rec, "/parameters", run.params.to_markdown())
 
 
 def _short(v) -> str:
