@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from pathlib import Path
 
@@ -55,8 +56,12 @@ def _cmd_show(args) -> int:
     from rig import experiments
 
     exp = experiments.get(args.name)
-    setup = exp.setup(parse_assignments(args.set or []), args.params)
-    print(f"{exp.name}: {exp.title}\n")
+    if args.measures:
+        from rig.readout import measures_table
+        print(f"{exp.name}: {exp.title}\n\nmeasures:\n{measures_table(exp)}")
+        return 0
+    setup = exp.setup(parse_assignments(args.set or []), args.params, force=args.force)
+    print(f"{exp.name}: {exp.title}" + (f" [{setup.forced}]" if setup.forced else "") + "\n")
     print(f"parameters ({setup.params.name}):")
     print(setup.params.to_table())
     if setup.params.note:
@@ -118,24 +123,24 @@ def _cmd_run(args) -> int:
     setups = []
     for exp in chosen:
         try:
-            setups.append(exp.setup(settings, args.params, args.duration))
+            setups.append(exp.setup(settings, args.params, args.duration, args.force))
         except ParameterError as e:
             raise ParameterError(f"{exp.name}: {e}") from None
-    done = []
+    from rig.readout import RunReport
+
+    report = RunReport(len(setups), args.verbose)   # a table for one, a line each for several
     session = _session(args, args.viewer)
     try:
         for i, setup in enumerate(setups, 1):
-            exp = setup.experiment
-            print(f"[{i}/{len(setups)}] {exp.name}: {exp.title}", file=sys.stderr, flush=True)
-            outcome = experiments.run_experiment(setup, args.out, quick=args.quick, viewer=session)
-            done.append(exp.name)
-            for note in outcome.summary.get("notes", []):
-                print(f"    note: {note}", file=sys.stderr)
-            print(f"    wrote {outcome.folder}/ in {outcome.summary['wall_time_s']:.1f} s", file=sys.stderr)
+            report.started(i, setup.experiment)
+            outcome = experiments.run_experiment(setup, args.out, args.quick, report.progress, session)
+            report.finished(setup.experiment, outcome)
+        report.close()
         if session:
             session.wait()
     except KeyboardInterrupt:
-        kept = f"finished and kept: {', '.join(done)}" if done else "nothing written"
+        report.close(interrupted=True)
+        kept = f"finished and kept: {', '.join(report.done)}" if report.done else "nothing written"
         print(f"\ninterrupted; {kept}", file=sys.stderr)
         return 130
     finally:
@@ -160,12 +165,17 @@ def _cmd_view(args) -> int:
 
 def _cmd_compare(args) -> int:
     from rig.compare import compare_folders
+    from rig.compare_tables import text
 
-    folder, comparison = compare_folders(args.runs, args.out)
-    for i, (name, source) in enumerate(zip(comparison.names, comparison.sources), 1):
+    folder, c = compare_folders(args.runs, args.out)
+    for i, (name, source) in enumerate(zip(c["names"], c["sources"]), 1):
         print(f"  {i}: {name}   ({source})")
-    print(f"wrote {folder}/ (run.rrd, overlay.png, summary.json); open it with `rig view {folder}`")
-    if args.viewer != "file":
+    print(f"\n{text(c['shown'], 30)}\n" + (f"\n{c['note']}" if c["note"] else ""))
+    more = f"; all {len(c['table'])} rows in table.csv" if len(c["shown"]) < len(c["table"]) else ""
+    files = ", ".join(p.name for p in sorted(folder.iterdir()))
+    print(f"wrote {folder}/ ({files}{more})" + (f"; open it with `rig view {folder}`" if c["kind"] == "run" and
+                                                (folder / "run.rrd").exists() else ""))
+    if args.viewer != "file" and (folder / "run.rrd").exists():
         from rig import viewer
 
         session = viewer.view(folder, web=args.viewer == "serve", port=args.port, web_port=args.web_port,
@@ -216,6 +226,8 @@ def _add_settings(p: argparse.ArgumentParser) -> None:
                    help="change a parameter or option, named as in the paper (repeatable)")
     p.add_argument("--params", metavar="FILE", help="load parameters and options from a TOML file "
                    "(`rig show NAME --save FILE` writes one); --set wins over it")
+    p.add_argument("--force", action="store_true", help="apply a parameter file written for another experiment, "
+                   "or one that changes what the experiment fixes (its title then says so)")
 
 
 def _add_viewer(p: argparse.ArgumentParser, modes: bool = True) -> None:
@@ -238,6 +250,7 @@ MODULE_COMMANDS = {
     "calibrate": ("rig.lab_stand.calibration",
                   "identify parameters of a Table 2 case from measured figures or a recording"),
     "sweep": ("rig.sweep_cli", "run an experiment over parameter ranges (on Dask, resumable)"),
+    "runs": ("rig.runs_table", "the table of kept runs, newest first"),
 }
 
 
@@ -267,6 +280,8 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     s.add_argument("name")
     _add_settings(s)
     s.add_argument("--save", metavar="FILE", help="write the parameters and options to a TOML file")
+    s.add_argument("--measures", action="store_true", help="list what the experiment measures: unit, meaning, "
+                   "the paper's value")
     s.set_defaults(func=_cmd_show)
     r = sub.add_parser("run", help="run experiments, each into a new folder")
     r.add_argument("names", nargs="*", help="experiment names (see `rig list`)")
@@ -279,6 +294,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     r.add_argument("--quick", action="store_true", help="reduced resolution, for smoke tests")
     r.add_argument("--yes", action="store_true", help="allow large runs (up to 20x the samples and steps of "
                    "rig.limits)")
+    r.add_argument("--verbose", action="store_true", help="with several experiments: each one's progress and notes")
     r.add_argument("--scheduler", metavar="ADDR", help="run the studies' sweeps (Fig. 4, the stern-bearing maps, ...) "
                    "on the Dask scheduler at tcp://HOST:PORT instead of a local cluster")
     _add_viewer(r)
@@ -288,8 +304,10 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     v.add_argument("--web", action="store_true", help="serve the web viewer even where there is a display")
     _add_viewer(v, modes=False)
     v.set_defaults(func=_cmd_view)
-    c = sub.add_parser("compare", help="runs of one rig side by side, named by what differs")
-    c.add_argument("runs", nargs="+", metavar="RUN_DIR", help="two or more run folders")
+    c = sub.add_parser("compare", help="kept runs, studies or sweeps side by side: their figures, differences, "
+                       "ratios; the runs' signals overlaid")
+    c.add_argument("runs", nargs="+", metavar="FOLDER", help="two or more kept folders of one kind (runs, studies "
+                   "or sweeps)")
     c.add_argument("--out", help="output folder (default: a new folder under runs/compare/)")
     _add_viewer(c)
     c.set_defaults(func=_cmd_compare)
@@ -300,6 +318,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     f.add_argument("--out", help="output folder (default: runs/fit-<file name>)")
     f.set_defaults(func=_cmd_fit)
     _module_command(sub, "sweep", command)
+    _module_command(sub, "runs", command)
     rp = sub.add_parser("report", help="rerun the studies behind docs/findings_*.md and rewrite their numbers")
     rp.add_argument("--quick", action="store_true", help="the quick runs, written to docs/findings/quick/")
     rp.add_argument("--check", action="store_true", help="write nothing; exit 1 if a stored number is stale")
@@ -328,6 +347,23 @@ def main(argv=None) -> int:
         except RunFailed as e:
             print(f"error: {e}", file=sys.stderr)
             return 3
+        finally:
+            if argv is None:   # the command's process ends: its workers stop here (a caller's stay)
+                _stop_workers()
     except KeyboardInterrupt:
         print("\ninterrupted; nothing written", file=sys.stderr)
         return 130
+    except BrokenPipeError:   # `rig ... | head`: the reader left; no traceback
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+
+
+def _stop_workers() -> None:
+    """Stop the local Dask cluster of a sweep here, where a Ctrl-C is caught (at exit it would
+    print a traceback and leave exit status 0)."""
+    if "rig.sweep" in sys.modules:
+        try:
+            sys.modules["rig.sweep"].close_local_cluster()
+        except KeyboardInterrupt:
+            print("\ninterrupted while the workers stopped; what was written is kept", file=sys.stderr)
+            raise SystemExit(130) from None

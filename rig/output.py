@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import functools
 import json
 import math
 import os
@@ -318,6 +319,27 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
         raise
 
 
+@functools.cache
+def code_fingerprint() -> str:
+    """A hash of every source of ``models/`` and ``rig/`` (but ``rig/findings/`` and
+    ``rig/cli.py``, which compute no result) and of the numerical libraries' versions: what
+    made a result. ``rig report`` reuses a run only under the same; every run folder's
+    ``summary.json`` keeps its first 12 digits as ``code`` (``rig runs`` shows it)."""
+    import hashlib
+    from importlib import metadata
+
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for folder in ("models", "rig"):
+        for p in sorted((root / folder).rglob("*.py")):
+            rel = p.relative_to(root)
+            if "findings" not in rel.parts and rel.as_posix() != "rig/cli.py":
+                h.update(rel.as_posix().encode() + b"\0" + p.read_bytes())
+    for lib in ("exudyn", "numpy", "scipy"):
+        h.update(f"{lib}={metadata.version(lib)}".encode())
+    return h.hexdigest()
+
+
 def jsonable(x):
     """A JSON-ready copy of ``x``: mappings (keys as str), lists, tuples and numpy arrays and
     scalars as plain Python; a float that is not finite becomes None (JSON null). The one
@@ -381,7 +403,8 @@ def save_figure(fig, path: str | os.PathLike, dpi: int = 110) -> None:
     """Save a matplotlib figure atomically (and close it, if pyplot made it)."""
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp{path.suffix}")
-    fig.savefig(tmp, dpi=dpi)
+    # zlib level 3, not 6: a third of the encoding time for a file 7 % larger
+    fig.savefig(tmp, dpi=dpi, **({"pil_kwargs": {"compress_level": 3}} if path.suffix == ".png" else {}))
     if fig.canvas.manager is not None:  # a pyplot figure: free it
         import matplotlib.pyplot as plt
         plt.close(fig)

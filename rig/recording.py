@@ -96,11 +96,12 @@ def phase_mask(time_s: np.ndarray, intervals: np.ndarray) -> np.ndarray:
 def log_phases(rec: rr.RecordingStream, entity: str, time_s: np.ndarray, stuck: np.ndarray,
                what: tuple[str, str] = ("stick", "slip")) -> None:
     """Stick and slip phases as events: ``"<stick> begins"`` where ``stuck`` turns True and
-    ``"<slip> begins"`` where it turns False (the first :data:`MAX_EVENTS` of each)."""
+    ``"<slip> begins"`` where it turns False (the first :data:`MAX_EVENTS` of each); both are
+    routine, logged at INFO (WARN is kept for what needs the reader's attention)."""
     change = np.flatnonzero(np.diff(np.asarray(stuck, int))) + 1
     begins = change[stuck[change]][:MAX_EVENTS]
     ends = change[~stuck[change]][:MAX_EVENTS]
-    log_events(rec, entity, time_s[begins], [f"{what[0]} begins"] * len(begins), level="WARN")
+    log_events(rec, entity, time_s[begins], [f"{what[0]} begins"] * len(begins), level="INFO")
     log_events(rec, entity, time_s[ends], [f"{what[1]} begins"] * len(ends), level="INFO")
 
 
@@ -193,10 +194,17 @@ def send_rotation(rec: rr.RecordingStream, entity: str, time_s: np.ndarray, angl
     rec.send_columns(entity, indexes=time_column(time_s), columns=rr.Transform3D.columns(quaternion=quat))
 
 
-def series_view(origin: str, name: str) -> rrb.TimeSeriesView:
+def series_view(origin: str, name: str, t_range: Sequence[float] | None = None) -> rrb.TimeSeriesView:
     """A time-series view that opens on the whole run (Rerun would show a window around
-    the time cursor of a long run)."""
-    whole = rr.TimeRange(start=rr.TimeRangeBoundary.infinite(), end=rr.TimeRangeBoundary.infinite())
+    the time cursor of a long run); with ``t_range`` (s), on that range and a little more, so
+    that the last time label is not cut at the right edge."""
+    if t_range is None:
+        whole = rr.TimeRange(start=rr.TimeRangeBoundary.infinite(), end=rr.TimeRangeBoundary.infinite())
+    else:
+        t0, t1 = (float(v) for v in t_range)
+        pad = 0.04 * (t1 - t0)
+        whole = rr.TimeRange(start=rr.TimeRangeBoundary.absolute(seconds=t0 - pad / 4),
+                             end=rr.TimeRangeBoundary.absolute(seconds=t1 + pad))
     return rrb.TimeSeriesView(origin=origin, name=name, axis_x=rrb.archetypes.TimeAxis(view_range=whole))
 
 

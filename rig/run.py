@@ -105,10 +105,24 @@ class Run:
                 raise ValueError(f"signal {name!r} has shape {np.shape(y)}, time has ({n},)")
 
     def __getitem__(self, name: str) -> np.ndarray:
+        """A signal by name, or the time grid as ``"time_s"`` (the Parquet file's first column)."""
+        if name == "time_s":
+            return self.time_s
         try:
             return self.signals[name]
         except KeyError:
-            raise KeyError(f"no signal {name!r}; this run has: {', '.join(self.signals)}") from None
+            raise KeyError(f"no signal {name!r}; this run has: time_s, {', '.join(self.signals)}") from None
+
+    def to_pandas(self):
+        """The signals as a pandas ``DataFrame``: the column ``time_s`` (s), then one column per
+        signal (names end with their unit), as in ``signals.parquet``; the title, parameters,
+        options and measured figures in ``DataFrame.attrs``."""
+        import pandas as pd
+
+        df = pd.DataFrame({"time_s": self.time_s, **self.signals})
+        df.attrs.update(rig=self.rig, title=self.title, parameters=self.params.as_dict(),
+                        options=self.options.as_dict(), measured=self.measured)
+        return df
 
     def __repr__(self) -> str:
         return (f"Run({self.rig!r}, {self.title!r}: {len(self.time_s)} samples to "
@@ -240,13 +254,15 @@ def _parameter(r: dict) -> Parameter:
 
 
 def time_histories(run: Run, names=None):
-    """Stacked time histories of ``names`` (default: every signal), one axis each."""
+    """Stacked time histories of ``names`` (default: every signal), one axis each, labelled
+    with the unit its name ends with (:func:`rig.readout.unit_of`)."""
     from rig.figures import new_figure
+    from rig.readout import unit_of
     names = list(names or run.signals)
     fig, axes = new_figure(len(names), 1, width=9.0, height=1.6 * len(names) + 0.8, sharex=True)
     for ax, name in zip(axes[:, 0], names):
         ax.plot(run.time_s, run[name], lw=0.8)
-        ax.set_ylabel(name, fontsize=8)
+        ax.set_ylabel(f"{name} [{unit_of(name) or '-'}]", fontsize=8)
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("time (s)")
     fig.suptitle(run.title)

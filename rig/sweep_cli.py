@@ -12,10 +12,11 @@ run folder ``OUT/sweep-<experiment>/<time>-<ranges>/`` with
 * ``run.rrd``: the same charts in Rerun; ``summary.json``.
 
 Everything that can be checked is checked before the first point runs: the ranges (step 0,
-inverted, too many points without ``--yes``), the names (unknown, of another rig) and every
-point's values (ranges of the parameters). The measures are named by the runs' summaries, so
-an unknown ``--measure`` is refused after the first point (kept in the store), before the
-others.
+inverted, too many points without ``--yes``), the names (unknown, of another rig), every
+point's values (ranges of the parameters) and the measures (against the experiment's list,
+:mod:`rig.readout`, with the close names). For a rig that lists no measures they are named by
+the runs' summaries: an unknown ``--measure`` is then refused after the first point (kept in
+the store), before the others. The command ends with the table of the points.
 """
 from __future__ import annotations
 
@@ -29,6 +30,7 @@ from pathlib import Path
 from models.parameters import ParameterError, parse_assignments
 from rig import experiments
 from rig.output import check_target
+from rig.readout import check_measures
 from rig.sweep import SweepResult, probe_scheduler, run_sweep
 from rig.sweep_store import store_path
 
@@ -167,7 +169,7 @@ def experiment_point(spec: dict, point: dict) -> dict:
     from rig.study import RunRequest
     allow_large(spec.get("yes", False))   # in a worker too
     exp = experiments.get(spec["experiment"])
-    setup = exp.setup({**spec["settings"], **point}, spec["params_file"], spec["duration"])
+    setup = exp.setup({**spec["settings"], **point}, spec["params_file"], spec["duration"], spec.get("force", False))
     result = exp.run(RunRequest(setup.params, setup.options, setup.duration, False, _quiet, None, None))
     return _flat(result.summary())
 
@@ -203,6 +205,7 @@ def add_arguments(s) -> None:
                    help="a figure of the run's summary to keep and plot (default: every measured figure)")
     s.add_argument("--set", action="append", metavar="NAME=VALUE", help="a fixed change (repeatable)")
     s.add_argument("--params", metavar="FILE", help="parameters and options from a TOML file")
+    s.add_argument("--force", action="store_true", help="apply a parameter file of another experiment")
     s.add_argument("--duration", type=float, help="simulated time of each run, s")
     s.add_argument("--workers", type=int, help="local worker processes (default: all cores; 1: in this process)")
     s.add_argument("--scheduler", metavar="ADDR", help="a running Dask scheduler, tcp://HOST:PORT")
@@ -215,6 +218,7 @@ def add_arguments(s) -> None:
 def plan(args) -> dict:
     """Everything checked and laid out before the first point runs."""
     exp = experiments.get(args.name)
+    check_measures(args.measure, exp)   # before the first point (a rig without a list: after it)
     axes = dict(parse_param(p) for p in args.param)
     if len(axes) < len(args.param):
         raise ParameterError("a parameter is given twice in --param")
@@ -232,16 +236,16 @@ def plan(args) -> dict:
         from rig.limits import allow_large
         allow_large()   # the points' set-ups are checked with it
     parent = check_target(Path(args.out) / f"sweep-{exp.name}")   # before any work, as rig run's
-    base = exp.setup(settings, args.params, args.duration)
+    base = exp.setup(settings, args.params, args.duration, args.force)
     points = sweep_points(axes, zipped=args.zip)
     params = []
     for p in points:  # every point's values in their ranges, before any runs
         try:
-            params.append(exp.setup({**settings, **p}, args.params, args.duration).params.as_dict())
+            params.append(exp.setup({**settings, **p}, args.params, args.duration, args.force).params.as_dict())
         except ParameterError as e:
             raise ParameterError(f"point {p}: {e}") from None
     spec = {"experiment": exp.name, "settings": settings, "params_file": args.params, "duration": args.duration,
-            "yes": bool(args.yes)}
+            "yes": bool(args.yes), "force": args.force}
     context = {"experiment": exp.name, "duration": args.duration, "params": base.params.as_dict(),
                "options": base.options.as_dict()}
     return {"exp": exp, "axes": axes, "points": points, "params": params, "spec": spec, "context": context,
@@ -275,7 +279,8 @@ def main(args) -> int:
         print(f"interrupted; the finished points are kept in {store}: the same command resumes", file=sys.stderr)
         return 130
     folder = sweep_outputs.write(pl, res, measures, args, time.perf_counter() - t0)
-    print(f"wrote {folder}/ (sweep.parquet, sweep.png, run.rrd, summary.json)", file=sys.stderr)
+    print(f"\n{sweep_outputs.table_text(folder / 'sweep.parquet', pl, measures)}\n")
+    print(f"wrote {folder}/ (sweep.parquet, sweep.png, run.rrd, summary.json)")
     return _report_failures(res, store)
 
 
