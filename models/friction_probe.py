@@ -88,7 +88,7 @@ def _check_force(law, F: float, v: float, N: float, bound: float, at: str, oppos
                "pushes along the slip (F v < 0); a law returns F with the sign of v, the force on the body is -F")
         raise LawRefused(f"friction law {law.name!r}: F = {F:.4g} N at {at} {why}")
     if abs(F) > bound * N * (1.0 + 1e-12):
-        raise LawRefused(f"friction law {law.name!r}: |F| = {abs(F):.4g} N at {at} exceeds {bound:g} N: the bound "
+        raise LawRefused(f"friction law {law.name!r}: |F| = {abs(F):.4g} N at {at} exceeds {bound * N:.4g} N = "
                          f"{bound:g} x N (a coefficient above {bound:g}, or a force that does not vanish with N; "
                          "at N = 0 the contact is open)")
 
