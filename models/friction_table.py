@@ -10,10 +10,12 @@ MATLAB's ``pchip`` and scipy's ``PchipInterpolator`` (the tests compare with sci
 
 :func:`evaluate` selects the interval with a balanced tree of ``xp.where``: on Exudyn's
 symbolic engine (whose ``IfThenElse`` evaluates only the branch taken) a table of n points
-costs about log2(n) comparisons and one cubic per evaluation.
+costs about log2(n) comparisons and one cubic per evaluation; on floats and numpy arrays a
+binary search selects the same interval.
 """
 from __future__ import annotations
 
+import bisect
 import csv
 import io
 import math
@@ -107,17 +109,35 @@ class MonotoneCubic:
 
 
 def evaluate(u, x, coefficients, xp=NUMPY):
-    """The piecewise cubic at ``u`` on the namespace ``xp`` (see :class:`MonotoneCubic`)."""
+    """The piecewise cubic at ``u`` on the namespace ``xp`` (see :class:`MonotoneCubic`).
+
+    The interval holding u is k with x_k <= u < x_k+1 (the last one up to x_n). On a symbolic
+    namespace a balanced tree of ``xp.where`` selects it; on floats and arrays, where ``where``
+    evaluates both branches, a binary search does (the same interval, the same cubic, the same
+    numbers).
+    """
+    if isinstance(u, (float, int, np.floating)):
+        return _cubic(u, bisect.bisect_right(x, u, 1, len(x) - 1) - 1, x, coefficients)
+    if isinstance(u, np.ndarray):
+        k = np.searchsorted(np.asarray(x[1:-1]), u, side="right")
+        c = np.asarray(coefficients)[k]
+        t = u - np.asarray(x)[k]
+        return c[..., 0] + t * (c[..., 1] + t * (c[..., 2] + t * c[..., 3]))
 
     def node(lo: int, hi: int):    # the intervals lo .. hi-1
         if hi - lo == 1:
-            y0, d, c2, c3 = coefficients[lo]
-            t = u - x[lo]
-            return y0 + t * (d + t * (c2 + t * c3))
+            return _cubic(u, lo, x, coefficients)
         mid = (lo + hi) // 2
         return xp.where(u < x[mid], node(lo, mid), node(mid, hi))
 
     return node(0, len(coefficients))
+
+
+def _cubic(u, k: int, x, coefficients):
+    """The cubic of interval k at u: ``y_k + t (d_k + t (c2 + t c3))``, t = u - x_k."""
+    y0, d, c2, c3 = coefficients[k]
+    t = u - x[k]
+    return y0 + t * (d + t * (c2 + t * c3))
 
 
 def read_curve(path: str | os.PathLike, columns: tuple[str, str] | None = None):

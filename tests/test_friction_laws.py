@@ -139,6 +139,15 @@ def test_the_monotone_cubic_is_scipys_pchip():
         y = RNG.normal(size=x.size)
         u = np.linspace(x[0], x[-1], 2001)
         assert np.allclose(MonotoneCubic.through(x, y)(u), PchipInterpolator(x, y)(u), rtol=0, atol=1e-13)
+    # the interval is found by a binary search on floats and arrays, by a tree of IfThenElse on
+    # Exudyn's symbols: the same interval, the same cubic, the same bits (knots included)
+    from rig.engine import ESYM, esym
+    cubic, s = MonotoneCubic.through(x, y), esym.Real("u", 0.0)
+    recorded = cubic(s, ESYM)
+    u = np.concatenate([x, RNG.uniform(x[0], x[-1], 300)])
+    for ui, ai in zip(u, cubic(u)):
+        s.SetValue(float(ui))
+        assert cubic(float(ui), SCALAR) == ai == recorded.Evaluate()
     x, y = np.array([0, 0.1, 0.3, 0.6, 1.0]), np.array([0, 0.5, 0.6, 0.6, 0.9])
     u = np.linspace(0, 1, 100001)
     assert MonotoneCubic.through(x, y).max_slope() == pytest.approx(
