@@ -164,11 +164,11 @@ class StickLaw(FrictionLaw):
         """``(F, sticks)``: the friction force (N) and the stick flag (bool, or 1.0/0.0 symbolic)."""
         raise NotImplementedError
 
-    def force(self, v, N, xp=NUMPY, hold=0.0, inertia=1.0):
+    def force(self, v, N, xp, hold, inertia):
         """Friction force (N), see :meth:`force_and_stick`."""
         return self.force_and_stick(v, N, xp, hold, inertia)[0]
 
-    def stick(self, v, N, xp=NUMPY, hold=0.0, inertia=1.0):
+    def stick(self, v, N, xp, hold, inertia):
         """The stick flag, see :meth:`force_and_stick`."""
         return self.force_and_stick(v, N, xp, hold, inertia)[1]
 
@@ -521,7 +521,7 @@ class Karnopp(StickLaw):
             raise ParameterError(f"parameter 'mu_s' of karnopp friction law = {self.mu_s:g} - is outside the "
                                  f"allowed range [mu_k, inf) = [{self.mu_k:g}, inf) -")
 
-    def force_and_stick(self, v, N, xp=NUMPY, hold=0.0, inertia=1.0):
+    def force_and_stick(self, v, N, xp, hold, inertia):
         """``(F, sticks)``; ``inertia`` is not used (no relaxation)."""
         limit = self.mu_s * N
         in_band = xp.abs(v) < self.eta
@@ -548,7 +548,7 @@ class Switch(StickLaw):
     eta: float = 0.015
     tau: float = 5e-3
 
-    def force_and_stick(self, v, N, xp=NUMPY, hold=0.0, inertia=1.0):
+    def force_and_stick(self, v, N, xp, hold, inertia):
         """``(F, sticks)`` with the relaxation on ``inertia`` (kg)."""
         limit = self.mu * N
         held = hold + inertia * v / self.tau

@@ -103,9 +103,9 @@ def test_karnopp_by_hand():
         (0.0, 0.3, 0.3), (5e-4, -0.9, -0.9), (-5e-4, 1.5, 1.0), (0.0, -7.0, -1.0), (2e-3, 0.3, 0.8),
         (-0.5, 0.3, -0.8), (1e-3, 0.0, 0.8)]
     for v, hold, F in cases:
-        assert law.force(v, N, NUMPY, hold) == pytest.approx(F, rel=1e-15)
-        assert law.force(v, N, SCALAR, hold) == pytest.approx(F, rel=1e-15)
-    assert [bool(law.stick(v, N, NUMPY, hold)) for v, hold, _ in cases] == [True, True, False, False, False,
+        assert law.force(v, N, NUMPY, hold, 1.0) == pytest.approx(F, rel=1e-15)
+        assert law.force(v, N, SCALAR, hold, 1.0) == pytest.approx(F, rel=1e-15)
+    assert [bool(law.stick(v, N, NUMPY, hold, 1.0)) for v, hold, _ in cases] == [True, True, False, False, False,
                                                                             False, False]
 
 
