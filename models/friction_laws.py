@@ -333,14 +333,14 @@ class Tabulated(StaticLaw):
     mu: tuple = ()
     v_eps: float = 1e-4
     source: str = "given"
-    _curve: MonotoneCubic = field(init=False, repr=False, compare=False, default=None)
+    _curve: MonotoneCubic = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         super().__post_init__()
         v, mu = tuple(float(x) for x in self.v), tuple(float(x) for x in self.mu)
         object.__setattr__(self, "v", v)
         object.__setattr__(self, "mu", mu)
-        curve = MonotoneCubic.through(v, mu)       # checks count, finiteness, order
+        object.__setattr__(self, "_curve", MonotoneCubic.through(v, mu))   # checks count, finiteness, order
         for name, values, unit in (("v", v, "m/s"), ("mu", mu, "-")):
             bad = [x for x in values if x < 0.0]
             if bad:
@@ -349,7 +349,6 @@ class Tabulated(StaticLaw):
         if self.v_eps == 0.0 and (v[0] != 0.0 or mu[0] != 0.0):
             raise ParameterError(f"v_eps = 0 (exact sign) needs a table through (0, 0); it starts at "
                                  f"({v[0]:g} m/s, {mu[0]:g}): give v_eps > 0")
-        object.__setattr__(self, "_curve", curve)
 
     @classmethod
     def of(cls, params):
@@ -403,6 +402,8 @@ _FN = _spec("N", "chosen: 1 N makes forces equal to coefficients (paper 002 give
 
 class _Bristles(StateLaw):
     """A law whose bristles are :class:`models.lugre.LuGre` at the reference load Fn."""
+
+    _model: lugre.LuGre       # built once in __post_init__ (not a field: _Bristles is no dataclass)
 
     def _build(self) -> lugre.LuGre:
         raise NotImplementedError
@@ -475,7 +476,7 @@ class LuGre(_Bristles):
     def passivity_margin(self) -> float:
         """``sigma2 Fn Fc / (Fs - Fc) - sigma1`` (N s/m); negative: not passive in fast transients
         (:meth:`models.lugre.LuGre.passivity_margin`)."""
-        return self.model.passivity_margin()
+        return self._model.passivity_margin()
 
 
 @dataclass(frozen=True)

@@ -208,15 +208,15 @@ def estimate_rates(law, N: float, v_scale: float, inertia: float | None) -> dict
         F = np.array([_value(law, "force", law.force, (float(x), N, SCALAR), _at(x, N)) for x in v])
         return {f"{name} slope": float(np.max(np.abs(np.diff(F) / np.diff(v)))) / inertia}
     relax = stiff = damp = 0.0
-    for v in (f * v_scale * s for f in (0.01, 0.1, 1.0) for s in (-1.0, 1.0)):
-        z = steady_state(law, v, N)
-        dz, dv = 1e-6 * max(abs(z), 1e-12), 1e-6 * abs(v)
+    for u in (f * v_scale * s for f in (0.01, 0.1, 1.0) for s in (-1.0, 1.0)):
+        z = steady_state(law, u, N)
+        dz, du = 1e-6 * max(abs(z), 1e-12), 1e-6 * abs(u)
 
-        def at(fn, zz, vv):
-            return _value(law, "rate" if fn is law.rate else "force", fn, (zz, vv, N, SCALAR), _at(vv, N, zz))
-        relax = max(relax, abs(at(law.rate, z + dz, v) - at(law.rate, z - dz, v)) / (2 * dz))
-        stiff = max(stiff, abs(at(law.force, z + dz, v) - at(law.force, z - dz, v)) / (2 * dz))
-        damp = max(damp, abs(at(law.force, z, v + dv) - at(law.force, z, v - dv)) / (2 * dv))
+        def at(fn, zz, uu):
+            return _value(law, "rate" if fn is law.rate else "force", fn, (zz, uu, N, SCALAR), _at(uu, N, zz))
+        relax = max(relax, abs(at(law.rate, z + dz, u) - at(law.rate, z - dz, u)) / (2 * dz))
+        stiff = max(stiff, abs(at(law.force, z + dz, u) - at(law.force, z - dz, u)) / (2 * dz))
+        damp = max(damp, abs(at(law.force, z, u + du) - at(law.force, z, u - du)) / (2 * du))
     rates = {f"{name} relaxation": relax}
     if inertia is not None:
         rates[f"{name} stiffness"] = math.sqrt(stiff / inertia)

@@ -42,7 +42,7 @@ def _sha256_of(obj) -> str | None:
         return None
 
 
-class _UserMixin:
+class _UserMixin(FrictionLaw):
     """What a user's law adds to the interface: its label as name, no parameter set of its own,
     measured stiffness, and a provenance with file, name and source hash."""
 
@@ -187,7 +187,7 @@ def load_law(spec: str) -> FrictionLaw:
     return as_law(getattr(module, name), label=f"{path.name}:{name}", file=str(path.resolve()), source_sha256=sha)
 
 
-def records_on(law: FrictionLaw, xp, symbols: dict, evaluate, normal_force: float = 1.0, speed: float = 1.0,
+def records_on(law: Any, xp, symbols: dict, evaluate, normal_force: float = 1.0, speed: float = 1.0,
                rtol: float = 1e-12) -> tuple[bool, str]:
     """Whether ``law`` can be recorded on the (symbolic) namespace ``xp`` and gives there the
     numbers it gives on floats: ``(True, "")``, or ``(False, why)``.
