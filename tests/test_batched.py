@@ -9,7 +9,8 @@ from models import lab_stand_batched as kernel
 from models.parameters import ParameterError
 from rig import experiments
 from rig.lab_stand import batched
-from rig.lab_stand.bifurcation import fig4_parameters, k1_values, study_options, study_setup
+from rig.lab_stand.bifurcation import fig4_parameters, study_options, study_setup
+from rig.lab_stand.fig4_points import k1_values
 from rig.signals import poincare_section
 from rig.sweep import SweepResult
 
@@ -55,7 +56,7 @@ def test_kernel_stops_a_point_that_leaves_physics():
 def test_batched_within_its_stated_tolerance_of_the_rig(tmp_path):
     p, fixed = study_setup(fig4_parameters().updated(k1_count=2, t_transient=2.0), duration=6.0,
                            options=study_options().updated(engine="batched"))
-    check = batched.engine_check(p, fixed, tmp_path, workers=1)
+    check = batched.engine_check(p, fixed, tmp_path / "check.sweep", workers=1)
     assert [(r["model"], r["k1"]) for r in check["points"]] == [(m, k) for m in ("simplified", "full")
                                                                for k in (83.0, 88.0)]
     for row in check["points"]:

@@ -23,8 +23,6 @@ evaluation). docs/calibration.md has the shipped sets and the commands that made
 from __future__ import annotations
 
 import functools
-import hashlib
-import json
 import math
 import sys
 import time
@@ -37,10 +35,11 @@ from models.parameter_files import write_parameter_file
 from models.parameters import ParameterError, parse_assignments
 from rig import calibration as cal
 from rig import signals as an
-from rig.lab_stand.cases import CASES
+from rig.lab_stand.cases import CASES, experiment
 from rig.lab_stand.measures import OBSERVED, SWEEP_WINDOW_S, settle_time
 from rig.output import write_json
 from rig.study import RunRequest, check_duration, split_settings
+from rig.sweep_store import store_path
 
 #: The scalar figures of :func:`rig.lab_stand.measures.measure` (a test holds this list to it).
 MEASURED = ("analysed_from_s", "block_dominant_hz", "observed_dominant_hz", "stick_threshold_m_s", "stick_fraction",
@@ -58,6 +57,8 @@ PLATEAUS = tuple(f"sweep_plateau_{i}_hz" for i in range(1, MAX_PLATEAUS + 1))
 LASER_PLATEAUS = tuple(f"laser_sweep_plateau_{i}_hz" for i in range(1, MAX_PLATEAUS + 1))
 #: Every figure a target may name.
 FIGURES = MEASURED + STATIC + PLATEAUS + LASER + LASER_PLATEAUS
+#: The version of a stored evaluation (:func:`evaluate`), part of its store's key (rig.sweep_store).
+STORE_VERSION = 1
 
 
 def laser_figures(t, y, sweep: bool = False) -> dict:
@@ -108,7 +109,7 @@ def evaluate(spec: dict, point: dict) -> dict:
     options = case.options().updated(spec["options"])
     if not spec["simulate"]:
         return dict(zip(STATIC, ls.linearized_modes(params).frequencies_hz))
-    run = case.run(RunRequest(params, options, spec["duration"], progress=lambda f, m: None))
+    run = case.measured_run(RunRequest(params, options, spec["duration"], progress=lambda f, m: None))
     return figures_of(run, case)
 
 
@@ -167,14 +168,12 @@ def _case(name: str):
     return cases[name]
 
 
-def prepare(args) -> dict:
+def calibration_job(args) -> dict:
     """Everything a calibration needs, validated before any run (bad input: ParameterError)."""
-    from rig import experiments
-
     case = _case(args.case)
-    exp = experiments.get(case.name)
+    exp = experiment(case)
     check_duration(args.duration)
-    setup = experiments.prepare(exp, parse_assignments(args.set or []), args.params, None)
+    setup = exp.setup(parse_assignments(args.set or []), args.params, None)
     free = cal.parse_free(args.free or [], setup.params)
     fixed_names = set(split_settings(parse_assignments(args.set or []), setup.params, setup.options)[0])
     clash = sorted(fixed_names & {f.name for f in free})
@@ -221,15 +220,15 @@ def _targets_text(targets: dict, recording) -> str:
 
 
 def command(args) -> int:
-    """``rig calibrate``: prepare, search, write; 0 done, 130 interrupted (the best so far written)."""
-    job = prepare(args)
+    """``rig calibrate``: the job, the search, the outputs; 0 done, 130 interrupted (the best so
+    far written)."""
+    job = calibration_job(args)
     case, free, targets, spec = job["case"], job["free"], job["targets"], job["spec"]
     out = Path(args.out) if args.out else Path("runs") / "calibrate" / case.name / time.strftime("%Y%m%d-%H%M%S")
     if (out / "calibration.json").exists():
         raise ParameterError(f"--out {out}: holds a calibration already; name another folder")
     context = {"spec": spec, "targets": targets}
-    key = hashlib.sha1(json.dumps(context, sort_keys=True).encode()).hexdigest()[:12]
-    store = out.parent / ".cache" / f"calibrate-{case.name}-{key}"
+    store = store_path(out.parent / ".cache", f"calibrate-{case.name}", context, STORE_VERSION)
     budget, n_init = job["budget"], job["n_init"]
     log = cal.EvaluationLog(out / "evaluations.csv", free, targets)
     table1 = job["exp"].parameters()   # the case's defaults, with the calibration's options
