@@ -28,7 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from models.friction_laws import LAWS, STATE, FrictionLaw, StateLaw, StaticLaw, law_named
+from models.friction_laws import LAWS, STATE, FrictionLaw, StateLaw, StaticLaw, Stribeck, Tabulated, law_named
 from models.friction_probe import estimate_rates
 from models.numerics import NUMPY, SCALAR
 from models.parameters import ParameterError, ParameterSet
@@ -126,7 +126,7 @@ def as_law(spec, *, label: str | None = None, file: str | None = None, source_sh
     if isinstance(spec, FrictionLaw):
         return spec
     if isinstance(spec, str):
-        return load_law(spec) if ":" in spec and spec.rsplit(":", 1)[0].endswith(".py") else law_named(spec, **values)
+        return law_from_text(spec, **values)
     label = label or getattr(spec, "__qualname__", None) or type(spec).__qualname__
     if isinstance(spec, type):
         try:
@@ -147,6 +147,30 @@ def as_law(spec, *, label: str | None = None, file: str | None = None, source_sh
         return UserLaw(spec, label, file, source_sha256 or _sha256_of(spec))
     raise ParameterError(f"friction must be a law name ({', '.join(LAWS)}), FILE.py:NAME, a function "
                          f"(v_rel, N, xp) -> F or a state-law class; got {type(spec).__name__} {spec!r}"[:300])
+
+
+def law_from_text(spec: str, v_eps: float | None = None, **values) -> FrictionLaw:
+    """The law a text names (the command line's ``--friction``): ``FILE.py:NAME`` (:func:`load_law`),
+    a measured curve ``FILE.csv`` (:meth:`Tabulated.from_csv`: columns found by name, a
+    coefficient column), a ``rig fit`` result (its ``fit.json`` or its folder:
+    :meth:`Stribeck.from_fit`), or a built-in law's name (``values`` changed).
+
+    ``v_eps`` (m/s): the regularization of sgn(v) a curve or a fit takes (a rig gives its own,
+    resolved by its step); default the laws' 1e-4 m/s.
+    """
+    text = str(spec).strip()
+    path = Path(text)
+    eps = {} if v_eps is None else {"v_eps": v_eps}
+    if ":" in text and text.rsplit(":", 1)[0].endswith(".py"):
+        return load_law(text)
+    if text.lower().endswith(".csv"):
+        return Tabulated.from_csv(path, **eps)
+    if text.lower().endswith(".json") or (path.is_dir() and (path / "fit.json").is_file()):
+        return Stribeck.from_fit(path, **eps)
+    if text.endswith(".py") or path.exists():
+        raise ParameterError(f"friction {text!r}: a file law is given as FILE.py:NAME, a measured curve as FILE.csv, "
+                             "a `rig fit` result as its fit.json or folder")
+    return law_named(text, **values)
 
 
 def load_law(spec: str) -> FrictionLaw:

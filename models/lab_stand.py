@@ -44,6 +44,7 @@ from scipy.integrate import solve_ivp
 from models.angle_bar import TABLE1_J, angle_bar_inertia, mass_for_inertia
 from models.drive_programs import Constant, LinearSweep, belt_speed_from_pulley
 from models.friction import mu_eq9
+from models.friction_sets import friction_option
 from models.lab_stand_equations import (  # noqa: F401  (re-exported: the laws of the stand)
     RATE_CONSTANTS,
     imbalance_force_law,
@@ -52,6 +53,9 @@ from models.lab_stand_equations import (  # noqa: F401  (re-exported: the laws o
     normal_force_law,
     reduced_rates,
 )
+from models.lab_stand_friction import LAWS as FRICTION_LAWS
+from models.lab_stand_friction import UNFIT as FRICTION_UNFIT
+from models.lab_stand_friction import entries as friction_entries
 from models.numerics import NUMPY, SCALAR
 from models.options import Option, Options
 from models.parameters import Parameter, ParameterError, ParameterSet, check_instance
@@ -170,10 +174,12 @@ def machine_driven_chain_table1() -> ParameterSet:
            description="sensor sample rate (alias sensor_rate)"),
         _p("h", 2.5e-4, "s", "fixed RK4 step of the rig: 20 steps per 200 Hz rotor turn, 2 per 2000 Hz sample; "
            "0.13 um from h = 5e-5 over 4 s with the exciter on", low=1e-6, high=1e-3),
+        *friction_entries(("mu0", "alpha", "beta", "gamma")),
     ], note=("Paper 001 (authors and year not in the seed text): 'Influence of weak structural vibrations on a "
              "machine-driven "
              "chain of mechanical oscillators with friction under varying normal forces' (seed 001). "
-             "k_bx is not modelled: with the regularized law (9) the belt surface is taken rigid along x. "
+             "k_bx is not modelled: with the regularized law (9) the belt surface is taken rigid along x (the "
+             "bristles of friction = lugre, dahl play it). "
              "The lasers (sec. 4) stand on the floor and read x relative to the room: the block laser the block's "
              "centre, the arm laser the pendulum arm's k2 end T1 (r below the pivot); with frame = compliant the "
              "frame's motion is in both readings."))
@@ -191,7 +197,9 @@ def lab_stand_options(**defaults: str) -> Options:
     * ``frame``: ``rigid`` (the pendulum's pivot, the k1 anchor, the belt base and the drive are
       fixed to the room, as eq. 7 has it) or ``compliant`` (they sit on a frame body of mass
       ``m_f`` on a mount ``k_fx``, ``k_fy``, ``c_fx``, ``c_fy``: the exciter's vibration reaches
-      the pendulum through the structure, docs/lab_stand_frame.md).
+      the pendulum through the structure, docs/lab_stand_frame.md);
+    * ``friction``: the law of the block on the belt, ``eq9`` (the paper's) or another that fits
+      (models/lab_stand_friction.py; ``user``: a law of one's own, docs/friction_laws.md).
 
     ``defaults`` makes other choices the defaults (an experiment's own set-up), e.g.
     ``lab_stand_options(noise="laser")``; a wrong choice fails with the list of choices.
@@ -211,6 +219,7 @@ def lab_stand_options(**defaults: str) -> Options:
         Option("frame", ("rigid", "compliant"), "rigid",
                "rigid: pendulum pivot, k1 anchor, belt base and drive fixed to the room (eq. 7); compliant: they sit "
                "on a frame of mass m_f held by a mount k_fx, k_fy, c_fx, c_fy (the structure-borne path)"),
+        friction_option(FRICTION_LAWS, "eq9", FRICTION_UNFIT),
     ]
     unknown = set(defaults) - {o.name for o in options}
     if unknown:

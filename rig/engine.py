@@ -48,6 +48,9 @@ class Model:
         The rig's own handles (geometry, speed programs, bodies, laws, ...).
     context : dict
         JSON-ready facts a run of it records (an equilibrium, a band, the solver).
+    after_solve : list of callable(SolveStats) -> str
+        Called once the solve has finished; each returns a note for the run ("" for none),
+        e.g. how much of the solve a Python callback took.
     """
 
     sc: object
@@ -58,6 +61,7 @@ class Model:
     nodes: dict = field(default_factory=dict)
     handles: dict = field(default_factory=dict)
     context: dict = field(default_factory=dict)
+    after_solve: list = field(default_factory=list)
 
 
 def keep_alive(mbs, obj) -> None:

@@ -22,7 +22,9 @@ A rig is a module (its *builder*, named in :mod:`rig.rigs`) that holds only what
 ``title(model, duration) -> str``
 
 and, where it needs them, ``prepare(params, options, duration, **extra) -> (params, notes)``
-(its own input checks and derived settings, before the step check), ``solver(options) -> str``
+(its own input checks and derived settings, before the step check; a third item, when
+returned, replaces ``extra`` for the rest of the run: a friction law resolved once),
+``solver(options) -> str``
 (default ``"RK44"``) and ``DEFAULT_DURATION`` (s). ``extra`` are the rig's own keywords of
 ``simulate`` (the lab stand's speed programs, the stern bearing's release, ...).
 
@@ -135,7 +137,9 @@ def simulate(builder: ModuleType, params: ParameterSet, options: Options | None 
     check_duration(duration, minimum=sample_period(params), why="one sample period, 1 / sample_rate")
     notes: list[str] = []
     if hasattr(builder, "prepare"):
-        params, notes = builder.prepare(params, options, duration, **extra)
+        prepared = builder.prepare(params, options, duration, **extra)
+        params, notes = prepared[:2]
+        extra = prepared[2] if len(prepared) > 2 else extra   # e.g. a friction law resolved once
     solver = builder.solver(options) if hasattr(builder, "solver") else "RK44"
     if solver in FIXED_STEP:
         params, note = checked_step(builder, params, options, solver, **extra)
@@ -149,7 +153,8 @@ def simulate(builder: ModuleType, params: ParameterSet, options: Options | None 
                   sample_period=period if solver in FIXED_STEP else None,
                   check=health_check(builder, model, duration), on_chunk=on_chunk)
     t, data = sampled(model, duration, period, h if solver in FIXED_STEP else None)
-    return Run(name, t, builder.signals(model, t, data), params, options, stats, builder.title(model, duration),
+    notes = notes + [n for n in (after(stats) for after in model.after_solve) if n]
+    return Run(name, t, builder.signals(model, t, data), params, model.options, stats, builder.title(model, duration),
                context=dict(model.context), notes=notes)
 
 

@@ -55,7 +55,6 @@ from exudyn.itemInterface import (
     NodeGenericODE2,
     NodePointGround,
     NodeRigidBody2D,
-    ObjectGenericODE2,
     ObjectKinematicTree,
     ObjectRigidBody2D,
     ObjectRotationalMass1D,
@@ -67,11 +66,16 @@ from exudyn.itemInterface import (
 from models import lab_stand as ls
 from models.angle_bar import angle_bar_inertia
 from models.friction import mu_eq9_peak
+from models.friction_laws import Eq9
+from models.friction_probe import steady_state
+from models.friction_sets import USER, on_arrays
 from models.numerics import NUMPY
 from models.options import Options
 from models.parameters import ParameterError, ParameterSet, check_value
+from rig import friction as fr
 from rig import simulate as skeleton
-from rig.engine import ESYM, Model, install_symbolic_generic_ode2_force, new_system
+from rig.engine import Model, new_system
+from rig.lab_stand.interaction import add_bristles, contact_size, install
 from rig.run import Run
 from rig.simulate import Bound
 
@@ -123,7 +127,7 @@ def _rotor(mbs, inertia, position, w0):
 
 
 def build(params: ParameterSet, options: Options | None = None, programs: ls.Programs | None = None,
-          state0=None, parts=None, seed: int = 0) -> Model:
+          state0=None, parts=None, seed: int = 0, friction=None, friction_mode: str = "auto") -> Model:
     """Assemble the stand (not yet solved).
 
     Parameters
@@ -145,9 +149,13 @@ def build(params: ParameterSet, options: Options | None = None, programs: ls.Pro
         before the model is assembled.
     seed : int
         Draws the laser noise (option ``noise = laser``).
+    friction, friction_mode : optional
+        A law of one's own and how it runs (:func:`contact_of`); default the option ``friction``.
 
     Returns an :class:`rig.engine.Model` whose handles also hold the ``geometry``, the
-    ``programs``, the ``interaction`` objects and ``full`` (the full model).
+    ``programs``, the ``interaction`` objects, ``full`` (the full model) and the ``contact``
+    (:class:`rig.friction.Contact`: the friction law and how it runs). A law with a state adds
+    the node ``bristles``: its one coordinate's velocity is the bristle deflection z (m).
     """
     p = params
     options = ls.lab_stand_options() if options is None else options
@@ -192,16 +200,22 @@ def build(params: ParameterSet, options: Options | None = None, programs: ls.Pro
         nodes["pulley"] = _rotor(mbs, p["J_m"], (-0.3, -0.05), st["w_p"])
     if frame is not None:
         nodes["frame"] = frame.node
-    interaction = _interaction(mbs, p, programs, nodes, full)
+    contact = contact_of(p, options, friction, friction_mode, programs)
+    if contact.has_state:   # z starts at its steady state of the start's slip and load
+        v0, n0 = st["x1_t"] - programs.belt(0.0), ls.BaseContact.of(p).normal_force(st["y_b"], st["y_b_t"])
+        nodes["bristles"] = add_bristles(mbs, steady_state(contact.law, float(v0), float(n0)))
+    interaction = install(mbs, p, programs, nodes, full, contact)
 
     for name, node in nodes.items():
         sensors[name] = mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True,
                                                  outputVariableType=OVT.Coordinates))
         sensors[name + "_t"] = mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True,
                                                         outputVariableType=OVT.Coordinates_t))
-    model = Model(sc, mbs, p, options, sensors, nodes,
+    ran = options if contact.source == "option" else options.updated(friction=USER)
+    model = Model(sc, mbs, p, ran, sensors, nodes,
                   dict(geometry=geo, programs=programs, interaction=interaction, block=block,
-                       ground_coordinate=ground_coord, frame=frame, full=full, seed=seed))
+                       ground_coordinate=ground_coord, frame=frame, full=full, seed=seed, contact=contact),
+                  {"friction": contact.record()}, [lambda stats: contact.note(stats.wall_s)])
     if parts is not None:
         parts(model)
     mbs.Assemble()
@@ -297,103 +311,11 @@ def _frame(mbs, p, geo, st, ground_coord) -> Frame:
     return Frame(node, tree, 1, pendulum)
 
 
-def _interaction(mbs, p, programs, nodes, full):
-    """The forces that couple block, rotor, pulley (and frame), as symbolic ObjectGenericODE2s:
-    one on the rigid frame; on the compliant frame two, the contact (block, pulley, frame) and
-    the motors (block, rotor, pulley), since Exudyn's symbolic vectors hold at most 7
-    coordinates (8 abort: docs/engine_notes.md). Returns the objects and their nodes."""
-    if "frame" not in nodes:
-        order = ["block", "rotor"] + (["pulley"] if full else [])
-        objects = [(order, interaction_force(p, programs, full))]
-    else:
-        n_frame = len(np.atleast_1d(mbs.GetNode(nodes["frame"])["referenceCoordinates"]))
-        objects = [(["block"] + (["pulley"] if full else []) + ["frame"], framed_contact_force(p, programs, full,
-                                                                                            n_frame)),
-                   (["block", "rotor"] + (["pulley"] if full else []), motor_force(p, programs, full))]
-    made = []
-    for order, force in objects:
-        obj = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[nodes[k] for k in order]))
-        n = sum(len(np.atleast_1d(mbs.GetNode(nodes[k])["referenceCoordinates"])) for k in order)
-        install_symbolic_generic_ode2_force(mbs, obj, force, n)
-        made.append((obj, order))
-    return made
-
-
-def _contact_law(p, programs, full, xp):
-    """``law(t, y, y_t, v_x, w_p) -> (N, F)``: the soft base's normal force N and the friction
-    force F of eq. (9) (``models.lab_stand.BaseContact``) for the block at height ``y`` and
-    vertical velocity ``y_t`` over the base, moving at ``v_x`` over the belt's frame, the
-    belt at its program speed or (full model) at the pulley speed ``w_p``."""
-    contact, r_bp, belt = ls.BaseContact.of(p), p["r_bp"], programs.belt
-
-    def law(t, y, y_t, v_x, w_p):
-        normal = contact.normal_force(y, y_t, xp)
-        v_b = r_bp * w_p if full else belt(t, xp)
-        return normal, contact.friction_force(v_x - v_b, normal, xp)
-
-    return law
-
-
-def interaction_force(p, programs, full: bool, xp=ESYM):
-    """The coupling forces on the rigid frame, ``f(t, q, q_t) -> list`` on q = (block x, y,
-    angle, rotor angle [, pulley angle]), evaluated with ``xp`` (symbolic by default):
-
-    * the soft base's normal force N and the friction force mu(V_rel) N of eq. (9)
-      (:func:`_contact_law`), with its reaction on the pulley (full model);
-    * the imbalance force on the block and the two motors' torques, eqs. (1), (3), (6)
-      (``models.lab_stand.Motors``).
-    """
-    law, motors, r_bp = _contact_law(p, programs, full, xp), ls.Motors.of(p), p["r_bp"]
-    belt, rotor = programs.belt, programs.rotor
-
-    def force(t, q, q_t):
-        normal, friction = law(t, q[1], q_t[1], q_t[0], q_t[4] if full else None)
-        f_x, f_y = motors.imbalance_force(q[3], q_t[3], xp)
-        out = [f_x - friction, normal + f_y, 0.0 * t, motors.exciter_torque(rotor(t, xp), q_t[3])]
-        if full:
-            out.append(motors.drive_torque(belt(t, xp) / r_bp, q_t[4]) + r_bp * friction)
-        return out
-
-    return force
-
-
-def framed_contact_force(p, programs, full: bool, n_frame: int, xp=ESYM):
-    """The contact on the compliant frame, ``f(t, q, q_t) -> list`` on q = (block x, y, angle
-    [, pulley angle], frame x, frame y [, pendulum angle]) (``n_frame`` frame coordinates):
-    the base and the belt sit on the frame, so N and V_rel are taken relative to it, and the
-    frame takes the contact's reaction (the belt's drive is on it too)."""
-    law, r_bp = _contact_law(p, programs, full, xp), p["r_bp"]
-    f = 4 if full else 3                                   # the frame's x among the coordinates
-
-    def force(t, q, q_t):
-        normal, friction = law(t, q[1] - q[f + 1], q_t[1] - q_t[f + 1], q_t[0] - q_t[f], q_t[3] if full else None)
-        return ([-friction, normal, 0.0 * t] + ([r_bp * friction] if full else [])
-                + [friction, -normal] + [0.0 * t] * (n_frame - 2))
-
-    return force
-
-
-def motor_force(p, programs, full: bool, xp=ESYM):
-    """The motors on the compliant frame, ``f(t, q, q_t) -> list`` on q = (block x, y, angle,
-    rotor angle [, pulley angle]): the imbalance force on the block, the exciter's torque on
-    the rotor, the drive's on the pulley (eqs. 1, 3, 6; ``models.lab_stand.Motors``)."""
-    motors, r_bp, belt, rotor = ls.Motors.of(p), p["r_bp"], programs.belt, programs.rotor
-
-    def force(t, q, q_t):
-        f_x, f_y = motors.imbalance_force(q[3], q_t[3], xp)
-        out = [f_x, f_y, 0.0 * t, motors.exciter_torque(rotor(t, xp), q_t[3])]
-        if full:
-            out.append(motors.drive_torque(belt(t, xp) / r_bp, q_t[4]))
-        return out
-
-    return force
-
-
 # --- the rig contract (rig.simulate) ----------------------------------------------------------
 
 def simulate(params: ParameterSet, options: Options | None = None, duration: float = DEFAULT_DURATION, *,
              programs: ls.Programs | None = None, state0=None, seed: int = 0, progress=None,
-             parts=None, stream=None) -> Run:
+             parts=None, stream=None, friction=None, friction_mode: str = "auto") -> Run:
     """Build and run the stand for ``duration`` s (:func:`rig.simulate.simulate`); return the
     sensor signals as a :class:`Run`.
 
@@ -411,6 +333,12 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     drive sits on it). ``progress(fraction)`` is called as the solve advances; ``stream`` (a
     viewer's live hook, :class:`rig.viewer.LiveStream`) sends the sensors as they are written.
 
+    The friction law is the option ``friction`` (default eq. (9)) with its parameters from
+    ``params``, or ``friction``: a law of one's own (a function ``(v_rel, N, xp) -> F``, a
+    state class, a law object, or ``"FILE.py:NAME"``, ``"FILE.csv"``, a ``rig fit`` result;
+    :mod:`rig.friction`), probed before the run; ``friction_mode`` (``auto``, ``compiled``,
+    ``callback``) says how it runs. A law with a state adds ``bristle_z_m``.
+
     The step h is checked against the stiff parts (:func:`stiff_rates`); a run that leaves
     its physical range (:func:`bounds`) stops with :class:`rig.engine.RunDiverged`.
 
@@ -420,44 +348,107 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     ('lab-stand', 1001, 0.5)
     """
     return skeleton.simulate(sys.modules[__name__], params, options, duration, progress=progress, stream=stream,
-                             programs=programs, state0=state0, seed=seed, parts=parts)
+                             programs=programs, state0=state0, seed=seed, parts=parts, friction=friction,
+                             friction_mode=friction_mode)
 
 
-def prepare(params: ParameterSet, options: Options, duration: float, programs=None, **_) -> tuple:
-    """The stand's own input checks: the speed programs over the run (``models.lab_stand.check_programs``)."""
+def prepare(params: ParameterSet, options: Options, duration: float, programs=None, friction=None,
+            friction_mode: str = "auto", **extra) -> tuple:
+    """The stand's own input checks: the speed programs over the run (``models.lab_stand.check_programs``)
+    and the friction law (:func:`contact_of`: fits, probed), resolved once for the run."""
     if programs is not None:
         ls.check_programs(programs, duration)
-    return params, []
+    contact = contact_of(params, options, friction, friction_mode, programs)
+    notes = [] if _is_own_law(params, contact.law) else [f"friction law {contact.law.name!r} ({contact.law.kind}, "
+                                                          f"{'compiled' if contact.compiled else 'python callback'})"]
+    return params, notes, {**extra, "programs": programs, "friction": contact, "friction_mode": friction_mode}
+
+
+#: The kinds of law the stand cannot run, and why (models.lab_stand_friction).
+REFUSE = fr.kind_refusals(stick="it needs the holding force on the block (the springs' and the pendulum's forces), "
+                                "which the stand's connectors do not hand to its contact; it runs on the stern bearing")
+
+
+#: The slip speed (in belt speeds) a state law's step check resolves: case 3's slips reach 5.7.
+SLIP_SCALE = 6.0
+
+
+def _speed(p) -> float:
+    """The belt's largest program speed (m/s)."""
+    return ls.pulley_speed_deg_s(p) * math.pi / 180.0 * p["r_bp"]
+
+
+def contact_of(params: ParameterSet, options: Options, friction=None, friction_mode: str = "auto",
+               programs=None) -> fr.Contact:
+    """The friction law of a run (:func:`rig.friction.resolve`), probed at the block's largest
+    normal force (weight and imbalance, N) and the belt's speed; a resolved ``friction`` is
+    returned as it is."""
+    if isinstance(friction, fr.Contact):
+        return friction
+    law, source = fr.chosen_law(NAME, "eq9", params, options, friction)
+    n_max = force_scale(params)[0]
+    size = contact_size(options, law.has_state, params["m_a"] > 0.0)
+    return fr.resolve(NAME, law, source, n_max, max(_speed(params), 1e-3), mode=friction_mode, refuse=REFUSE,
+                      coordinates=size)
+
+
+def _is_own_law(p, law) -> bool:
+    """The stand's own eq. (9) with the values of ``p``."""
+    return isinstance(law, Eq9) and law == Eq9.of(p)
 
 
 #: What each rate of :func:`stiff_rates` belongs to, for the step check's message.
 PARTS = {"k_by": "soft base", "c_by": "soft base's damping", "alpha": "creep branch of eq. (9)",
+         "v_eps": "friction law's regularized sign", "sigma0": "bristles (stiffness and relaxation)",
+         "sigma1": "bristle damping", "table": "tabulated law's steepest slope",
          "k1": "block springs", "d_un": "exciter motor", "k2": "pendulum springs",
          "c1": "pendulum damping", "d_m": "drive motor", "J_m": "friction feedback on the drive",
          "k_fx": "frame's mount along the belt", "k_fy": "frame's mount normal to the belt (with the base)",
          "c_fx": "frame's mount damping along the belt", "c_fy": "frame's mount damping normal to the belt"}
 
 
-def stiff_rates(params: ParameterSet, options: Options, **_) -> dict[str, float]:
-    """The fastest rate (1/s) of each stiff part (:func:`models.lab_stand.stiff_rates`)."""
-    return ls.stiff_rates(params, options)
+def stiff_rates(params: ParameterSet, options: Options, friction=None, **_) -> dict[str, float]:
+    """The fastest rate (1/s) of each stiff part (:func:`models.lab_stand.stiff_rates`); with a
+    law other than eq. (9) its own rates (its ``stiff_rates`` at the largest normal force and
+    six times the belt's speed: case 3's slips reach 5.7 times it, and RK4 stays stable to 2.8 times the
+    rate a step resolves) on the block's inertia
+    (with the frame's, compliant) and, full model, on the pulley's, in place of eq. (9)'s."""
+    p = params
+    rates = ls.stiff_rates(p, options)
+    law = friction.law if isinstance(friction, fr.Contact) else fr.chosen_law(NAME, "eq9", p, options, friction)[0]
+    if _is_own_law(p, law):
+        return rates
+    for key in ("alpha", "J_m"):
+        rates.pop(key, None)
+    M = p["m"] + p["m_s"]
+    inertias = [1.0 / (1.0 / M + 1.0 / p["m_f"]) if options["frame"] == "compliant" else M]
+    if options["model"] == "full":
+        inertias.append(p["J_m"] / p["r_bp"] ** 2)
+    n_max, v_scale = force_scale(p)[0], SLIP_SCALE * max(_speed(p), 1e-3)
+    for inertia in inertias:
+        for key, rate in law.stiff_rates(n_max, v_scale, inertia).items():
+            rates[key] = max(rates.get(key, 0.0), rate)
+    return rates
 
 
 def title(model: Model, duration: float) -> str:
     """One line: model, belt program, frame, duration."""
     o = model.options
     frame = ", compliant frame" if o["frame"] == "compliant" else ""
-    return f"lab stand, {o['model']} model, belt {o['belt']}{frame}, {duration:g} s"
+    law = model.handles["contact"].law
+    friction = "" if _is_own_law(model.params, law) else f", friction {law.name}"
+    return f"lab stand, {o['model']} model, belt {o['belt']}{frame}{friction}, {duration:g} s"
 
 
-def force_scale(p) -> tuple[float, float]:
+def force_scale(p, mu: float | None = None) -> tuple[float, float]:
     """``(N_max, F)`` (N): the largest normal force on the block (its weight and the imbalance
-    force) and the largest force on it along the belt (eq. 9's peak coefficient on N_max, the
-    imbalance, the pendulum's torque Q / r and weight m_a g through its springs)."""
+    force) and the largest force on it along the belt (the friction law's peak coefficient
+    ``mu``, default eq. (9)'s, on N_max, the imbalance, the pendulum's torque Q / r and
+    weight m_a g through its springs)."""
     M = p["m"] + p["m_s"]
     f_imb = p["m_u"] * p["r_un"] * p["omega_un"] ** 2
     n_max = M * p["g"] + f_imb
-    mu = mu_eq9_peak(p["mu0"], p["alpha"], p["beta"], p["gamma"])[1]
+    mu = mu_eq9_peak(p["mu0"], p["alpha"], p["beta"], p["gamma"])[1] if mu is None else mu
     return n_max, mu * n_max + f_imb + abs(p["Q"]) / p["r"] + p["m_a"] * p["g"]
 
 
@@ -473,7 +464,9 @@ def bounds(model: Model, duration: float) -> list[Bound]:
     * frame x, y (compliant frame): 100 times the weight on the mount and twice F, over the mount.
     """
     p, mbs, nodes = model.params, model.mbs, model.nodes
-    n_max, force = force_scale(p)
+    contact = model.handles["contact"]
+    own = _is_own_law(p, contact.law)
+    n_max, force = force_scale(p, None if own else contact.report.max_ratio)
     M, T = p["m"] + p["m_s"], duration
     v_belt = ls.pulley_speed_deg_s(p) * math.pi / 180.0 * p["r_bp"]
     hold = p["k1"] + p["k2"]
@@ -500,10 +493,14 @@ def bounds(model: Model, duration: float) -> list[Bound]:
         load = (p["m_f"] + p["m_a"] + M) * p["g"] + 2.0 * force
         mount = ("m_f", "k_fx", "k_fy", "c_fx", "c_fy")
         why = "100 x the weight on the mount and twice the largest force on the block, over the mount"
-        out += [Bound("frame x", "m", 100.0 * load / p["k_fx"], frame(0), mount + body, why),
-                Bound("frame y", "m", 100.0 * load / p["k_fy"], frame(1), mount + ("m", "m_s", "m_a", "k_by"), why)]
+        over = lambda k: 100.0 * load / k if k > 0.0 else math.inf   # noqa: E731  (a free frame: no static bound)
+        out += [Bound("frame x", "m", over(p["k_fx"]), frame(0), mount + body, why),
+                Bound("frame y", "m", over(p["k_fy"]), frame(1), mount + ("m", "m_s", "m_a", "k_by"), why)]
         if p["m_a"] > 0.0:
             out.append(Bound("pendulum angle", "rad", math.pi / 2, frame(2), pendulum, "a quarter turn"))
+    if "bristles" in nodes:
+        out.append(Bound("bristle deflection z", "m", fr.bristle_limit(contact), lambda: mbs.GetNodeOutput(
+            nodes["bristles"], OVT.Coordinates_t), ("sigma0", "Fc", "Fs", "Fn"), "10 x the bristles' bound"))
     return out
 
 
@@ -514,17 +511,23 @@ def signals(model: Model, t, data: dict) -> dict:
     th, wu = data["rotor"][:, 0], data["rotor_t"][:, 0]
     programs = model.handles["programs"]
     v_b = p["r_bp"] * data["pulley_t"][:, 0] if model.handles["full"] else programs.belt(t, NUMPY) + 0 * t
-    contact = ls.BaseContact.of(p)
+    base, law = ls.BaseContact.of(p), model.handles["contact"].law
     framed = "frame" in model.nodes
     if framed:   # the base and the belt sit on the frame
         (xf, yf), (xft, yft) = data["frame"][:, :2].T, data["frame_t"][:, :2].T
-        v_rel, normal = xt - xft - v_b, contact.normal_force(y - yf, yt - yft)
+        v_rel, normal = xt - xft - v_b, base.normal_force(y - yf, yt - yft)
     else:
-        v_rel, normal = xt - v_b, contact.normal_force(y, yt)
-    friction = contact.friction_force(v_rel, normal)
+        v_rel, normal = xt - v_b, base.normal_force(y, yt)
+    if law.has_state:
+        z = data["bristles_t"][:, 0]
+        friction = on_arrays(law.force, z, v_rel, normal)
+    else:
+        friction = on_arrays(law.force, v_rel, normal)
     sig = {"block_x_m": x, "block_y_m": y, "block_vx_m_s": xt, "block_vy_m_s": yt,
            "belt_speed_m_s": v_b, "v_rel_m_s": v_rel, "normal_force_N": normal,
            "friction_force_N": friction, "rotor_angle_rad": th, "rotor_speed_rad_s": wu}
+    if law.has_state:
+        sig["bristle_z_m"] = z
     if framed:
         sig.update(frame_x_m=xf, frame_y_m=yf, frame_vx_m_s=xft, frame_vy_m_s=yft)
     if p["m_a"] > 0.0:

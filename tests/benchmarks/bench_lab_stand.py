@@ -29,6 +29,7 @@ from models.numerics import SCALAR  # noqa: E402
 from rig.engine import solve, solve_settings  # noqa: E402
 from rig.lab_stand import rig as rl  # noqa: E402
 from rig.lab_stand.cases import CASES  # noqa: E402
+from rig.lab_stand.interaction import interaction_force  # noqa: E402
 from rig.lab_stand.measures import measure  # noqa: E402
 
 
@@ -51,7 +52,7 @@ def _solve_with(p, options, duration, replace=None):
 
 
 def _python_interaction(model):
-    f = rl.interaction_force(model.params, model.handles["programs"], model.handles["full"], xp=SCALAR)
+    f = interaction_force(model.params, model.handles["programs"], model.handles["full"], xp=SCALAR)
     model.mbs.SetObjectParameter(model.handles["interaction"][0][0], "forceUserFunction",
                                  lambda mbs, t, itemNumber, q, q_t: f(t, q, q_t))
 

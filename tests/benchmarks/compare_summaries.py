@@ -5,8 +5,10 @@
     python tests/benchmarks/compare_summaries.py /tmp/before /tmp/after
 
 For each experiment it reads ``<out>/<experiment>/latest/summary.json`` and compares every
-number, list and text; times of the solve and of the run (``wall_s``, ``real_time_factor``,
-``wall_time_s``, the folder) are left out. It prints, per experiment, "equal to the last digit",
+number, list and text (lists of named records, the parameters and the options, by name);
+times of the solve and of the run (``wall_s``, ``real_time_factor``, ``wall_time_s``, the
+folder) are left out; ``--allow-added`` lists entries only in after (a new parameter or
+option) without counting them. It prints, per experiment, "equal to the last digit",
 "equal within round-off" (relative 1e-12) or the keys that differ with their largest relative
 difference, and exits 1 if any number differs by more than ``--rtol``.
 """
@@ -31,6 +33,8 @@ def _walk(a, b, path: str, out: list) -> None:
                 out.append((f"{path}.{k}", "only in " + ("after" if k not in a else "before")))
             else:
                 _walk(a[k], b[k], f"{path}.{k}", out)
+    elif isinstance(a, list) and isinstance(b, list) and _records(a) and _records(b):
+        _walk({r["name"]: r for r in a}, {r["name"]: r for r in b}, path, out)   # parameters, options: by name
     elif isinstance(a, list) and isinstance(b, list):
         if len(a) != len(b):
             out.append((path, f"length {len(a)} -> {len(b)}"))
@@ -46,7 +50,13 @@ def _walk(a, b, path: str, out: list) -> None:
         out.append((path, f"{str(a)[:60]!r} -> {str(b)[:60]!r}"))
 
 
-def compare(before: Path, after: Path, rtol: float) -> int:
+def _records(items: list) -> bool:
+    """A list of records named by their ``name`` (a summary's parameters and options)."""
+    names = [r.get("name") for r in items if isinstance(r, dict)]
+    return bool(items) and len(names) == len(items) and None not in names and len(set(names)) == len(names)
+
+
+def compare(before: Path, after: Path, rtol: float, allow_added: bool = False) -> int:
     """Print the comparison; return the number of experiments with a difference beyond ``rtol``."""
     bad = 0
     names = sorted(p.name for p in before.iterdir() if (p / "latest" / "summary.json").exists())
@@ -58,10 +68,15 @@ def compare(before: Path, after: Path, rtol: float) -> int:
             continue
         diffs: list = []
         _walk(json.loads(b_file.read_text()), json.loads(a_file.read_text()), "", diffs)
+        added = [p for p, d in diffs if d == "only in after"]
+        if allow_added:
+            diffs = [(p, d) for p, d in diffs if d != "only in after"]
         numeric = [d for _, d in diffs if isinstance(d, float)]
         other = [(p, d) for p, d in diffs if not isinstance(d, float)]
         worst = max(numeric, default=0.0)
-        if not diffs:
+        if not diffs and allow_added and added:
+            print(f"{name}: equal to the last digit, {len(added)} entries added ({_short(added)})")
+        elif not diffs:
             print(f"{name}: equal to the last digit")
         elif not other and worst <= 1e-12:
             print(f"{name}: equal within round-off ({len(numeric)} numbers, largest relative difference {worst:.1e})")
@@ -73,13 +88,19 @@ def compare(before: Path, after: Path, rtol: float) -> int:
     return bad
 
 
+def _short(paths: list, n: int = 4) -> str:
+    return ", ".join(p.lstrip(".") for p in paths[:n]) + (f", ... {len(paths) - n} more" if len(paths) > n else "")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("before", type=Path)
     ap.add_argument("after", type=Path)
     ap.add_argument("--rtol", type=float, default=1e-12, help="largest relative difference taken as equal")
+    ap.add_argument("--allow-added", action="store_true", help="entries only in after (a new parameter, option or "
+                    "record) are listed, not counted as differences")
     args = ap.parse_args(argv)
-    return 1 if compare(args.before, args.after, args.rtol) else 0
+    return 1 if compare(args.before, args.after, args.rtol, args.allow_added) else 0
 
 
 if __name__ == "__main__":
