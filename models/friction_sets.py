@@ -56,11 +56,12 @@ def law_entries(laws: Iterable[str], have: Container[str] = (),
 
 def law_from_set(name: str, params: Mapping, **derived: float) -> FrictionLaw:
     """The built-in law ``name`` with the values of ``params`` (a rig's set) and ``derived``
-    (values a rig sets itself, e.g. the stick band ``eta`` and ``tau`` from its step); its
+    (values a rig sets itself, e.g. the stick band ``eta`` and ``tau`` from its step, where the
+    law has them); its
     range checks are the law's (a ParameterError names the parameter)."""
     cls = LAWS[name]
     values = {k: float(params[k]) for k in cls.SPEC if k in params}
-    values.update(derived)
+    values.update({k: v for k, v in derived.items() if k in cls.SPEC})
     missing = [k for k in cls.SPEC if k not in values]
     if missing:
         raise ParameterError(f"the {name} friction law needs the parameter(s) {', '.join(missing)}, which this "

@@ -160,13 +160,13 @@ def law_from_text(spec: str, v_eps: float | None = None, **values) -> FrictionLa
     """
     text = str(spec).strip()
     path = Path(text)
-    eps = {} if v_eps is None else {"v_eps": v_eps}
+    eps = 1e-4 if v_eps is None else float(v_eps)
     if ":" in text and text.rsplit(":", 1)[0].endswith(".py"):
         return load_law(text)
     if text.lower().endswith(".csv"):
-        return Tabulated.from_csv(path, **eps)
+        return Tabulated.from_csv(path, v_eps=eps)
     if text.lower().endswith(".json") or (path.is_dir() and (path / "fit.json").is_file()):
-        return Stribeck.from_fit(path, **eps)
+        return Stribeck.from_fit(path, v_eps=eps)
     if text.endswith(".py") or path.exists():
         raise ParameterError(f"friction {text!r}: a file law is given as FILE.py:NAME, a measured curve as FILE.csv, "
                              "a `rig fit` result as its fit.json or folder")

@@ -97,6 +97,9 @@ class LuGre:
                                      f"range {rng}")
 
     # --- the model -------------------------------------------------------------------
+    #: The bristle deflection z is a state (the friction laws' interface, models.friction_laws).
+    has_state = True
+
     def stribeck(self, v, xp=np):
         """Stribeck level ``Fc + (Fs - Fc) exp(-(v/vs)^2)`` in N (always > 0)."""
         return stribeck_level(v, self.Fc, self.Fs, self.vs, xp)
@@ -185,6 +188,9 @@ class StaticStribeck:
         if not v_eps > 0:
             raise ParameterError(f"v_eps = {v_eps!r} m/s must be > 0")
         return cls(model.Fc, model.Fs, model.vs, model.sigma2, v_eps)
+
+    #: A static law: no state (the friction laws' interface, models.friction_laws).
+    has_state = False
 
     def force(self, v, xp=np):
         """Friction force, N (:func:`steady_friction` with the sign regularized)."""

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models.lugre import StaticStribeck
+from models.friction_sets import on_arrays
 from models.numerics import NUMPY, SCALAR
 from models.parameters import ParameterError, check_value
 
@@ -103,14 +103,62 @@ class Drive:
         return self.u0 + self.u_amp * xp.sin(TWO_PI_OVER_60 * self.n_rpm * t) + self.u_rate * t
 
 
+@dataclass(frozen=True)
+class AtLoad:
+    """A friction law of :mod:`models.friction_laws` (a built-in one or a user's) under the
+    constant normal force ``N`` (N): the interface the oscillator calls, that of
+    :class:`models.lugre.LuGre` (``force(z, v)``, ``z_rate``, ``z_bound``) for a law with a
+    state and of :class:`models.lugre.StaticStribeck` (``force(v)``) for a static one.
+
+    ``peak`` (N): the largest force the law reaches (the probe's), for the run's bounds;
+    ``z_max`` (m): a bound of |z| for a user's state law (the built-in bristles have their own).
+    """
+
+    law: object
+    N: float
+    peak: float
+    z_max: float = 0.0
+
+    @property
+    def has_state(self) -> bool:
+        return self.law.has_state
+
+    @property
+    def name(self) -> str:
+        return self.law.name
+
+    @property
+    def Fs(self) -> float:
+        """The largest friction force (N): what the bounds take for stiction."""
+        return self.peak
+
+    def force(self, *args):
+        """``force(z, v[, xp])`` (a state law) or ``force(v[, xp])`` (a static one), N; on numpy
+        (the default) a user's law that takes no arrays is evaluated point by point."""
+        n = 2 if self.has_state else 1
+        values, xp = args[:n], args[n] if len(args) > n else NUMPY
+        if xp is NUMPY:
+            return on_arrays(lambda *a: self.law.force(*a[:-1], self.N, a[-1]), *values)
+        return self.law.force(*values, self.N, xp)
+
+    def z_rate(self, z, v, xp=NUMPY):
+        """dz/dt (m/s)."""
+        return self.law.rate(z, v, self.N, xp)
+
+    def z_bound(self) -> float:
+        """|z| stays within this (m): the bristles' Fs / sigma0, or ``z_max``."""
+        return self.law.z_bound() if hasattr(self.law, "z_bound") else self.z_max
+
+
 def n_states(friction, drive: Drive) -> int:
-    """1 (z only, imposed velocity), 2 (q, q': static friction) or 3 (q, q', z)."""
+    """1 (z only, imposed velocity), 2 (q, q': a static law) or 3 (q, q', z)."""
     if drive.kind == "velocity":
-        if isinstance(friction, StaticStribeck):
-            raise ParameterError("the imposed-velocity drive (drive=velocity) needs a friction law "
-                                 "with a bristle state z (lugre or dahl), not the static law")
+        if not friction.has_state:
+            name = getattr(friction, "name", "stribeck")
+            raise ParameterError(f"the imposed-velocity drive (drive=velocity) needs a friction law with a state "
+                                 f"(lugre, dahl, or a state law of one's own), not the static law {name!r}")
         return 1
-    return 2 if isinstance(friction, StaticStribeck) else 3
+    return 3 if friction.has_state else 2
 
 
 def initial_state(friction, drive: Drive, z0: float = 0.0) -> list[float]:
@@ -121,16 +169,17 @@ def initial_state(friction, drive: Drive, z0: float = 0.0) -> list[float]:
 def rhs(t, q, friction, body: Oscillator, drive: Drive, xp=SCALAR):
     """Right-hand side ``d/dt [q, q', z]`` (``[z]``: imposed velocity; ``[q, q']``: static law).
 
-    ``friction`` is a :class:`LuGre` or a :class:`StaticStribeck` -- the friction callback.
+    ``friction`` is a :class:`models.lugre.LuGre`, a :class:`models.lugre.StaticStribeck` or a
+    law of models.friction_laws at a load (:class:`AtLoad`) -- the friction callback.
     """
     if drive.kind == "velocity":
         return [friction.z_rate(q[0], drive.surface_velocity(t, xp), xp)]
     pos, vel = q[0], q[1]
     v = body.lever * vel - drive.surface_velocity(t, xp)
-    if isinstance(friction, StaticStribeck):
-        F, rates = friction.force(v, xp), []
-    else:
+    if friction.has_state:
         F, rates = friction.force(q[2], v, xp), [friction.z_rate(q[2], v, xp)]
+    else:
+        F, rates = friction.force(v, xp), []
     spring = body.stiffness * (pos - drive.Omega * t) + body.damping * (vel - drive.Omega)
     acc = (drive.applied(t, xp) - spring - body.lever * F) / body.inertia
     return [vel, acc] + rates
@@ -152,11 +201,11 @@ def signals(t, y, friction, body: Oscillator, drive: Drive) -> dict:
     pos, vel = y[0], y[1]
     v = body.lever * vel - drive.surface_velocity(t)
     out = {"sliding_velocity_m_s": v}
-    if isinstance(friction, StaticStribeck):
-        out["friction_force_N"] = friction.force(v)
-    else:
+    if friction.has_state:
         out["friction_force_N"] = friction.force(y[2], v)
         out["z_m"] = y[2]
+    else:
+        out["friction_force_N"] = friction.force(v)
     name, unit, load = ("theta", "rad", "torque_Nm") if body.torsional else ("x", "m", "force_N")
     out[f"{name}_{unit}"] = pos
     out[f"{name}_dot_{unit}_s"] = vel

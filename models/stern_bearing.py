@@ -150,13 +150,11 @@ def switch_friction(x, y, vx, k11, kc, c1, k2, k_nl, mu, v_b, m, eta, tau, xp=NU
     (force, sticks)
         The friction force (N) and the stick flag (bool for numpy; 1.0/0.0 symbolic).
     """
-    limit = mu * contact_force(y, k2, k_nl, xp)
-    v_rel = v_b - vx
-    hold = holding_force(x, y, vx, k11, kc, c1) + m * v_rel / tau
-    in_band = xp.abs(v_rel) < eta
-    sticks = in_band * (xp.abs(hold) <= limit)  # both conditions
-    slide_sign = xp.where(in_band, xp.sign(hold), xp.sign(v_rel))
-    return xp.where(sticks, hold, limit * slide_sign), sticks
+    from models.friction_laws import Switch  # the one formula (slip and forces with the laws' sign)
+
+    friction, sticks = Switch(mu, eta, tau).force_and_stick(vx - v_b, contact_force(y, k2, k_nl, xp), xp,
+                                                            -holding_force(x, y, vx, k11, kc, c1), m)
+    return -friction, sticks    # the belt's drag on the slider: the same bits as +F(v_b - x') (IEEE negation)
 
 
 @dataclass(frozen=True)

@@ -7,6 +7,8 @@ Examples
 ``rig show case4 --set k1=400 --save my.toml`` writes a parameter file
 ``rig run case4 --set k1=400 --duration 10``   one run into ``runs/case4/<time>-k1=400/``
 ``rig run case4 --params my.toml``             the same set-up from a file
+``rig run case3 --set friction=lugre``         another friction law (``rig show case3`` lists them)
+``rig run case3 --friction mylaw.py:coulomb``  a friction law of one's own (or curve.csv, fit.json)
 ``rig run --all --out runs``                   every experiment, with progress; Ctrl-C keeps
                                                the folders already finished
 ``rig run case4 --viewer live``                watch it grow in a viewer on 127.0.0.1 (or a
@@ -109,7 +111,7 @@ def _cmd_run(args) -> int:
     setups = []
     for exp in chosen:
         try:
-            setups.append(exp.setup(settings, args.params, args.duration))
+            setups.append(exp.setup(settings, args.params, args.duration, args.friction))
         except ParameterError as e:
             raise ParameterError(f"{exp.name}: {e}") from None
     done = []
@@ -208,6 +210,13 @@ def _add_settings(p: argparse.ArgumentParser) -> None:
                    "(`rig show NAME --save FILE` writes one); --set wins over it")
 
 
+def add_friction(p: argparse.ArgumentParser) -> None:
+    """The ``--friction`` argument of ``rig run`` and ``rig sweep``."""
+    p.add_argument("--friction", metavar="LAW", help="a friction law of one's own: FILE.py:NAME (a function "
+                   "(v_rel, N, xp) -> F or a state class; the file's code runs: trust it), FILE.csv (a measured "
+                   "mu(v)), or a `rig fit` result (fit.json or its folder); docs/friction_laws.md")
+
+
 def _add_viewer(p: argparse.ArgumentParser, modes: bool = True) -> None:
     from rig.viewer import MODES
 
@@ -240,6 +249,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--group", help="with --all: only this rig (lab-stand, stern-bearing, lugre)")
     r.add_argument("--with-long", action="store_true", help="with --all: include the long experiments")
     _add_settings(r)
+    add_friction(r)
     r.add_argument("--duration", type=float, help="simulated time in s (time simulations only)")
     r.add_argument("--out", default="runs", help="output directory (default: runs)")
     r.add_argument("--quick", action="store_true", help="reduced resolution, for smoke tests")

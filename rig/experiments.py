@@ -71,7 +71,8 @@ def run_experiment(setup: Setup, out: str | Path = "runs", quick: bool = False,
     parent = check_target(Path(out) / exp.name)  # before any work
     session = viewers.session(viewer)
     stream = session.stream(exp.rig) if session else None
-    req = RunRequest(setup.params, setup.options, setup.duration, quick, progress, parent / ".cache", stream)
+    req = RunRequest(setup.params, setup.options, setup.duration, quick, progress, parent / ".cache", stream,
+                     setup.friction)
     t0 = time.perf_counter()
     with run_folder(parent, run_folder_name(changes, quick)) as folder:
         result = exp.run(req)
@@ -89,9 +90,10 @@ def run_experiment(setup: Setup, out: str | Path = "runs", quick: bool = False,
 def run(experiment: str | Experiment, settings: Mapping[str, object] | None = None, *,
         params_file: str | Path | None = None, duration: float | None = None,
         out: str | Path = "runs", quick: bool = False, progress=progress_to_stderr,
-        viewer=None) -> Outcome:
+        viewer=None, friction=None) -> Outcome:
     """Prepare and run an experiment by name (as ``rig run``); see :func:`run_experiment`
-    (``viewer``: ``"live"``, ``"serve"`` or a :class:`rig.viewer.Session`).
+    (``viewer``: ``"live"``, ``"serve"`` or a :class:`rig.viewer.Session`; ``friction``: a law
+    of one's own, as ``--friction``).
 
     >>> import tempfile
     >>> outcome = run("case3", {"k1": 400}, duration=0.5, out=tempfile.mkdtemp(), progress=None)
@@ -99,5 +101,5 @@ def run(experiment: str | Experiment, settings: Mapping[str, object] | None = No
     (True, {'k1': 400.0})
     """
     exp = get(experiment) if isinstance(experiment, str) else experiment
-    return run_experiment(exp.setup(settings, params_file, duration), out, quick, progress or (lambda f, m: None),
-                          viewer)
+    return run_experiment(exp.setup(settings, params_file, duration, friction), out, quick,
+                          progress or (lambda f, m: None), viewer)

@@ -66,6 +66,10 @@ class RunRequest:
     stream : callable or None
         The live hook of a viewer (:class:`rig.viewer.LiveStream`): an experiment that runs
         one simulation passes it to the rig's ``simulate(..., stream=)``; None: no viewer.
+    friction : str, law or None
+        A friction law of one's own (``--friction FILE.py:NAME``, ``FILE.csv``, a fit; or a law
+        from Python), passed to the rig's ``simulate(..., friction=)`` by an experiment that
+        takes one (:attr:`Experiment.takes_friction`); None: the option ``friction``.
     """
 
     params: ParameterSet
@@ -75,6 +79,7 @@ class RunRequest:
     progress: Callable[[float, str], None] = progress_to_stderr
     cache: Path | None = None
     stream: Callable | None = None
+    friction: object = None
 
     def duration_or(self, default: float, quick: float | None = None) -> float:
         """The asked duration, else ``quick`` (with ``--quick``), else ``default`` (s)."""
@@ -127,6 +132,9 @@ class Experiment:
     wall_s : float
         Typical wall time of a full (not ``--quick``) run on 2 cores, s: ``rig list`` marks
         experiments of more than :data:`LONG_S` as long.
+    takes_friction : bool
+        It passes a friction law of one's own (``--friction``, :attr:`RunRequest.friction`) to
+        its runs; the others refuse one.
     """
 
     name: str
@@ -139,6 +147,7 @@ class Experiment:
     wall_s: float = 1.0
     min_duration: float = 0.0
     min_duration_why: str = ""
+    takes_friction: bool = False
 
     @property
     def long(self) -> bool:
@@ -146,7 +155,7 @@ class Experiment:
         return self.wall_s > LONG_S
 
     def setup(self, settings: Mapping[str, object] | None = None, params_file: str | os.PathLike | None = None,
-              duration: float | None = None) -> Setup:
+              duration: float | None = None, friction=None) -> Setup:
         """The validated set-up of a run of this experiment, checked before any work.
 
         Parameters
@@ -157,6 +166,10 @@ class Experiment:
             A parameter file (``rig show --save``, ``rig calibrate``), applied first.
         duration : float, optional
             Simulated seconds; refused for an experiment that is not a time simulation.
+        friction : str or law, optional
+            A friction law of one's own (``FILE.py:NAME``, ``FILE.csv``, a ``rig fit`` result, or
+            a law from Python): loaded here, so that a bad file is refused before any work; the
+            option ``friction`` becomes ``user``.
         """
         check_duration(duration, "--duration", minimum=self.min_duration, why=self.min_duration_why)
         if duration is not None and self.default_duration is None:
@@ -167,7 +180,18 @@ class Experiment:
         if params_file is not None:
             params, options = read_parameter_file(params_file).apply(params, options)
         p_changes, o_changes = split_settings(settings or {}, params, options)
-        return Setup(self, params.updated(p_changes), options.updated(o_changes), duration)
+        params, options = params.updated(p_changes), options.updated(o_changes)
+        if friction is not None:
+            if not self.takes_friction or "friction" not in options:
+                raise ParameterError(f"{self.name} runs its own friction laws: --friction applies to the experiments "
+                                     "of one run (case1-case8, shaft-run, lugre-run)")
+            if options["friction"] not in ("user", options.option("friction").default):
+                raise ParameterError(f"friction is given twice (--set friction={options['friction']} and "
+                                     "--friction); keep one")
+            from rig.friction import given_law
+            given_law(friction, params)    # loaded (and refused) before any work
+            options = options.updated(friction="user")
+        return Setup(self, params, options, duration, friction)
 
 
 @dataclass(frozen=True)
@@ -178,6 +202,7 @@ class Setup:
     params: ParameterSet
     options: Options
     duration: float | None
+    friction: object = None
 
     def changes(self) -> dict:
         """What differs from the experiment's defaults (parameters, then options)."""

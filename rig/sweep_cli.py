@@ -144,9 +144,19 @@ def experiment_point(spec: dict, point: dict) -> dict:
     raises (``RunFailed``: a diverged run fails its point)."""
     from rig.study import RunRequest
     exp = experiments.get(spec["experiment"])
-    setup = exp.setup({**spec["settings"], **point}, spec["params_file"], spec["duration"])
-    result = exp.run(RunRequest(setup.params, setup.options, setup.duration, False, _quiet, None, None))
+    setup = exp.setup({**spec["settings"], **point}, spec["params_file"], spec["duration"], spec.get("friction"))
+    result = exp.run(RunRequest(setup.params, setup.options, setup.duration, False, _quiet, None, None,
+                                setup.friction))
     return _flat(result.summary())
+
+
+def friction_key(text: str) -> dict:
+    """What a sweep's store is keyed by for ``--friction``: the text and the SHA-256 of the file
+    it names (a changed file starts a new store)."""
+    import hashlib
+    path = Path(text.rsplit(":", 1)[0] if text.rsplit(":", 1)[0].endswith(".py") else text)
+    path = path / "fit.json" if path.is_dir() else path
+    return {"text": text, "sha256": hashlib.sha256(path.read_bytes()).hexdigest() if path.is_file() else None}
 
 
 def resolve_measures(names: list[str], row: dict) -> list[str]:
@@ -181,6 +191,8 @@ def add_parser(sub) -> None:
                    help="a figure of the run's summary to keep and plot (default: every measured figure)")
     s.add_argument("--set", action="append", metavar="NAME=VALUE", help="a fixed change (repeatable)")
     s.add_argument("--params", metavar="FILE", help="parameters and options from a TOML file")
+    from rig.cli import add_friction
+    add_friction(s)
     s.add_argument("--duration", type=float, help="simulated time of each run, s")
     s.add_argument("--workers", type=int, help="local worker processes (default: all cores; 1: in this process)")
     s.add_argument("--scheduler", metavar="ADDR", help="a running Dask scheduler, tcp://HOST:PORT")
@@ -207,16 +219,19 @@ def plan(args) -> dict:
     points = sweep_points(axes, zipped=args.zip)
     if len(points) > MAX_POINTS and not args.yes:
         raise ParameterError(f"{len(points)} points (more than {MAX_POINTS}); add --yes to run them all")
-    base = exp.setup(settings, args.params, args.duration)
+    friction = getattr(args, "friction", None)
+    base = exp.setup(settings, args.params, args.duration, friction)
     params = []
     for p in points:  # every point's values in their ranges, before any runs
         try:
-            params.append(exp.setup({**settings, **p}, args.params, args.duration).params.as_dict())
+            params.append(exp.setup({**settings, **p}, args.params, args.duration, friction).params.as_dict())
         except ParameterError as e:
             raise ParameterError(f"point {p}: {e}") from None
-    spec = {"experiment": exp.name, "settings": settings, "params_file": args.params, "duration": args.duration}
+    # a file's law cannot be pickled: each point carries its text and each worker loads it
+    spec = {"experiment": exp.name, "settings": settings, "params_file": args.params, "duration": args.duration,
+            "friction": friction}
     context = {"experiment": exp.name, "duration": args.duration, "params": base.params.as_dict(),
-               "options": base.options.as_dict()}
+               "options": base.options.as_dict(), **({"friction": friction_key(friction)} if friction else {})}
     parent = Path(args.out) / f"sweep-{exp.name}"
     return {"exp": exp, "axes": axes, "points": points, "params": params, "spec": spec, "context": context,
             "store": store_path(parent / ".store", exp.name, context, STORE_VERSION), "parent": parent}

@@ -60,9 +60,9 @@ def test_a_chosen_step_runs_sound():
 
 def test_the_stern_bearing_names_the_spring_and_refuses_absurd_steps():
     p = rig_sb.parameters()
-    with pytest.raises(ParameterError, match=r"h = 0.001 s is too coarse: the springs .*the oblique spring k "
-                                             r"dominates.*set by 'k'"):
-        rig_sb.simulate(p.updated(k=1e9, h=1e-3), duration=1.0)        # a step the user set: refused
+    with pytest.raises(ParameterError, match=r"h = 0.0025 s is too coarse: the springs .*the oblique spring k "
+                                             r"dominates.*set by 'k'"):   # (h = 1e-3 is the default's value)
+        rig_sb.simulate(p.updated(k=1e9, h=2.5e-3), duration=1.0)      # a step the user set: refused
     run = rig_sb.simulate(p.updated(k=1e9), duration=0.05)            # the default step: replaced, and said
     assert "set by 'k'" in run.notes[0] and run.params["h"] < 1e-4
     with pytest.raises(ParameterError, match=r"no step down to 1e-05 s resolves the dampers"):

@@ -40,7 +40,7 @@ COMPARE_S = 1.0             # s: the pointwise comparison window from t = 0
 #: equations moves the section values by a few percent of it (docs/batched_engine.md).
 TOLERANCE = {"pointwise_rel": 0.01, "section_range_rel": 0.10}
 #: Options the reduced equations model only at these values.
-MODELLED_OPTIONS = {"noise": "off", "belt": "constant", "frame": "rigid"}
+MODELLED_OPTIONS = {"noise": "off", "belt": "constant", "frame": "rigid", "friction": "eq9"}
 FRAME_PARAMETERS = ("m_f", "k_fx", "k_fy", "c_fx", "c_fy")
 #: The version of a stored chunk (:func:`chunk_point`) and rig check (:func:`rig_point`), part of
 #: their stores' keys (rig.sweep_store).

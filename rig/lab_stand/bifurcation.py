@@ -84,7 +84,7 @@ ENGINE = Option("engine", ("exudyn", "batched"), "exudyn",
                 "exudyn: every (model, k1) one run of the Exudyn stand; batched: the reduced equations of "
                 "models.lab_stand for chunks of k1 in one compiled loop (numba), checked against the rig on "
                 "sampled points (rig.lab_stand.batched)")
-STAND_OPTIONS = ("noise", "belt", "frame")   # the stand's options the study passes on (its model is swept)
+STAND_OPTIONS = ("noise", "belt", "frame", "friction")   # the stand's options the study passes on (model is swept)
 
 
 def study_options() -> Options:

@@ -83,11 +83,12 @@ class Table2Case:
         duration = req.duration_or(self.default_duration, QUICK_DURATION)
         req.progress(0.0, f"{self.name}: simulating {duration:g} s")
         run = simulate(p, options, duration, progress=lambda f: req.progress(
-            0.6 * f, f"{self.name}: {f * duration:.1f} of {duration:g} s simulated"), stream=req.stream)
+            0.6 * f, f"{self.name}: {f * duration:.1f} of {duration:g} s simulated"), stream=req.stream,
+            friction=req.friction)
         req.progress(0.6, f"{self.name}: {run.stats.wall_s:.2f} s solve "
                           f"({run.stats.real_time_factor:.0f}x real time); measuring")
         run.title = self.title
-        run.context = {**self.context(), "chosen_values": {
+        run.context = {**run.context, **self.context(), "chosen_values": {
             k: p.parameter(k).source for k in p if p.parameter(k).source.startswith("not given")}}
         modes = ls.linearized_modes(p)
         run.measured = {**measure(run), "linearized_eigenfrequencies_hz": {
@@ -106,7 +107,7 @@ def experiment(case: Table2Case) -> Experiment:
     """The runnable experiment of ``case`` (``rig run case4``)."""
     return Experiment(case.name, case.title, "lab-stand", case.measured_run, case.parameters, case.options,
                       case.default_duration, wall_s=2.0 * case.default_duration / 10.0,
-                      min_duration=MIN_DURATION, min_duration_why=MIN_DURATION_WHY)
+                      min_duration=MIN_DURATION, min_duration_why=MIN_DURATION_WHY, takes_friction=True)
 
 
 

@@ -13,6 +13,7 @@ import numpy as np
 
 from models import lab_stand as ls
 from models.drive_programs import belt_speed_from_pulley
+from models.parameters import ParameterError
 from rig import signals as an
 from rig.lab_stand.cases import CASES
 from rig.lab_stand.measures import settle_time, stick_threshold
@@ -49,6 +50,9 @@ def reference_readings_study(req: RunRequest) -> StudyResult:
     """The ``reference-readings`` experiment."""
     from rig.lab_stand.rig import simulate
     p, options = req.params, req.options
+    if options["friction"] != "eq9":
+        raise ParameterError(f"reference-readings compares the rig with the reduced equations of eq. (9): option "
+                             f"'friction' must be 'eq9', got {options['friction']!r}")
     duration = req.duration_or(CASES[3].default_duration, QUICK_DURATION_S)
     check_duration(duration)
     v_b = belt_speed_from_pulley(ls.pulley_speed_deg_s(p), p["r_bp"])

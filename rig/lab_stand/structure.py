@@ -113,6 +113,9 @@ def run_sweep_study(req: RunRequest) -> StudyResult:
     if req.options["frame"] != "compliant":
         raise ParameterError("frame-mode-sweep sweeps the mount of the compliant frame: option 'frame' must be "
                              f"'compliant', got {req.options['frame']!r}")
+    if req.options["friction"] != "eq9":
+        raise ParameterError("frame-mode-sweep runs cases 1 and 2 with their own law: option 'friction' must be "
+                             f"'eq9', got {req.options['friction']!r}")
     if req.quick:
         mine = p.differences(sweep_parameters())
         p = p.updated({k: v for k, v in QUICK_SWEEP.items() if k not in mine},

@@ -13,9 +13,9 @@ from rig.study import Experiment, no_options
 
 
 def _experiment(name, run, params, default_duration=None, wall_s=1.0, options=no_options, min_duration=0.0,
-                why=""):
+                why="", takes_friction=False):
     return Experiment(name, studies.TITLES[name], "lugre", run, lambda: params, options,
-                      default_duration, wall_s, min_duration, why)
+                      default_duration, wall_s, min_duration, why, takes_friction)
 
 
 def _sec5(name, study, params, default_duration=None, wall_s=1.0):
@@ -33,5 +33,5 @@ EXPERIMENTS = [
     _experiment("lugre-vs-stribeck", studies.lugre_vs_stribeck, p.COMPARE_SET, 60.0, wall_s=6.0, min_duration=0.2,
                 why="the dominant frequency (0.02-10 Hz) is read on the last half, which needs 10 Hz bins"),
     _experiment("lugre-linings", studies.linings, p.LININGS_SET, 40.0, wall_s=25.0),
-    _experiment("lugre-run", studies.lugre_run, p.RUN_SET, 20.0, wall_s=1.0, options=run_options),
+    _experiment("lugre-run", studies.lugre_run, p.RUN_SET, 20.0, wall_s=1.0, options=run_options, takes_friction=True),
 ]

@@ -20,7 +20,8 @@ def measure(run: Run) -> dict:
     out = {"stick_fraction": stick_fraction(run.time_s, run["sliding_velocity_m_s"], v_ref),
            "peak_friction_N": float(np.max(np.abs(run["friction_force_N"])))}
     if "z_m" in run.signals:
-        out["max_abs_z_over_bound"] = float(np.max(np.abs(run["z_m"])) / model_of(ps, options)[0].z_bound())
+        bound = run.context.get("z_bound_m") or model_of(ps, options)[0].z_bound()
+        out["max_abs_z_over_bound"] = float(np.max(np.abs(run["z_m"])) / bound)
     return out
 
 

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import math
 
-from models.friction_materials import UNITS_NOTE, material_set
+from models.friction_materials import TABLE1, UNITS_NOTE, material_set
+from models.friction_sets import law_entries
 from models.parameters import Parameter, ParameterSet
 
 PAPER = "MarineShaftLuGre2023"
@@ -121,6 +122,16 @@ LININGS_SET = ParameterSet(f"{PAPER} linings on the shaft", [
     "Table 1's four linings with the same sigma0, sigma1 and load. " + UNITS_NOTE)
 
 
+#: The built-in laws the rig takes (its option ``friction``; the first is its own).
+FRICTION_LAWS = ("lugre", "dahl", "stribeck", "coulomb", "coulomb-viscous", "eq9")
+_STICK = ("not built: the LuGre rig has no stick band (its implicit default solver takes no step-set band); the "
+          "stick laws run on the stern bearing")
+#: Built-in laws the rig does not take, and why.
+FRICTION_UNFIT = (("karnopp", f"Karnopp's law: {_STICK}"), ("switch", f"the switch model: {_STICK}"),
+                  ("tabulated", "a table needs its points: give --friction FILE.csv (or "
+                                "simulate(friction=Tabulated(...)))"))
+_COULOMB = {"mu": (TABLE1["NBR"][0], "chosen: Table 1's Fc of the NBR lining (its Coulomb level)")}
+
 #: The parameters of one run of either body with any drive (``rig run lugre-run``).
 RUN_SET = study_set("lugre-run", [
     *MASS,
@@ -142,5 +153,6 @@ RUN_SET = study_set("lugre-run", [
        "regularization velocity (friction = stribeck)"),
     _P("h", 2e-4, "s", "measured: accurate to ~1e-6 m on the pull test (docs/findings_lugre.md)",
        "step of GeneralizedAlpha / RK44"),
-    _P("rtol", 1e-7, "-", "chosen", "relative tolerance of DOPRI5 (absolute: rtol * 1e-3)", high=1.0)])
+    _P("rtol", 1e-7, "-", "chosen", "relative tolerance of DOPRI5 (absolute: rtol * 1e-3)", high=1.0),
+    *law_entries(FRICTION_LAWS, {*material_set("NBR"), "v_eps"}, _COULOMB)])
 

@@ -27,10 +27,13 @@ from dataclasses import fields
 
 import numpy as np
 
-from models.friction_materials import lugre_from_set
-from models.lugre import StaticStribeck, dahl
+from models.friction_laws import LuGre as LuGreLaw
+from models.friction_laws import Stribeck
+from models.friction_sets import USER, friction_option
+from models.lugre import LuGre, StaticStribeck
 from models.lugre_oscillator import (
     DRIVES,
+    AtLoad,
     Drive,
     Oscillator,
     coordinate_names,
@@ -42,9 +45,10 @@ from models.lugre_oscillator import (
 from models.lugre_oscillator import signals as lugre_signals
 from models.options import Option, Options
 from models.parameters import Parameter, ParameterError, ParameterSet, check_value
+from rig import friction as fr
 from rig import simulate as skeleton
 from rig.engine import Model, SolveStats
-from rig.lugre.parameters import RUN_SET
+from rig.lugre.parameters import FRICTION_LAWS, FRICTION_UNFIT, RUN_SET
 from rig.run import Run
 from rig.simulate import Bound
 from rig.study import check_duration
@@ -63,9 +67,7 @@ OPTIONS = (
     Option("solver", SOLVERS, "GeneralizedAlpha",
            "GeneralizedAlpha: implicit, fixed step h (trapezoidal on ODE1); DOPRI5: adaptive, "
            "steps at most dt_out; RK44: explicit, fixed step h"),
-    Option("friction", ("lugre", "dahl", "stribeck"), "lugre",
-           "lugre: eq. (4); dahl: eq. (6) (sigma1 = sigma2 = 0, Fs = Fc); stribeck: the static "
-           "law eq. (5), sgn(v) regularized by v_eps"),
+    friction_option(FRICTION_LAWS, "lugre", FRICTION_UNFIT),
 )
 
 #: The solvers of the scipy reference (:func:`solve_scipy`).
@@ -82,19 +84,59 @@ def parameters() -> ParameterSet:
     return RUN_SET
 
 
-def model_of(params: ParameterSet, options: Options):
-    """``(friction, body, drive)`` of a parameter set and options (see :data:`OPTIONS`)."""
-    lugre = lugre_from_set(params)
-    law = options["friction"]
-    friction = (lugre if law == "lugre" else dahl(lugre.sigma0, lugre.Fc) if law == "dahl"
-                else StaticStribeck.of(lugre, params["v_eps"]))
+def model_of(params: ParameterSet, options: Options, friction=None):
+    """``(friction, body, drive)`` of a parameter set and options (see :data:`OPTIONS`): the law
+    of the option ``friction`` (lugre: eq. (4); dahl: eq. (6); stribeck: eq. (5), sgn(v)
+    regularized by v_eps; models/friction_laws.py) or ``friction`` (a law of one's own, or a
+    :class:`rig.friction.Contact`), under the load Fn (:class:`models.lugre_oscillator.AtLoad`)."""
+    contact = contact_of(params, options, friction)
     body = (Oscillator.shaft(params["j"], params["c_s"], params["k_s"], params["r"])
             if options["body"] == "shaft" else Oscillator.mass_spring(params["m"], params["k"], params["xi"]))
     kind = options["drive"]
     drive = Drive(kind, Omega=params["Omega"] if kind == "pull" else 0.0, u0=params["u0"],
                   u_amp=params["u_amp"], u_rate=params["u_rate"], v_mean=params["v_mean"],
                   v_amp=params["v_amp"], n_rpm=params["n_rpm"])
-    return friction, body, drive
+    return at_load(contact, params["Fn"]), body, drive
+
+
+def at_load(contact: fr.Contact, N: float) -> AtLoad:
+    """The law of ``contact`` under the load ``N`` (N), as the oscillator calls it."""
+    return AtLoad(contact.law, N, contact.report.max_ratio * N, fr.bristle_limit(contact) / 10.0)
+
+
+#: The kinds of law the LuGre rig does not run, and why (rig.lugre.parameters).
+REFUSE = fr.kind_refusals(stick=dict(FRICTION_UNFIT)["karnopp"].split(": ", 1)[-1])
+
+
+def _speed(params: ParameterSet) -> float:
+    """The slip speed scale (m/s) of a run: the drive's sliding or spring-end speed, at least 1 cm/s."""
+    lever = params["r"] if "r" in params else 1.0
+    return max(abs(params["v_mean"]) + abs(params["v_amp"]), abs(params["Omega"]) * lever, 0.01)
+
+
+def contact_of(params: ParameterSet, options: Options, friction=None, friction_mode: str = "auto") -> fr.Contact:
+    """The friction law of a run (:func:`rig.friction.resolve`), probed at the load Fn and the
+    drive's speed; a resolved ``friction`` is returned as it is."""
+    if isinstance(friction, fr.Contact):
+        return friction
+    law, source = fr.chosen_law(NAME, "lugre", params, options, friction)
+    return fr.resolve(NAME, law, source, params["Fn"], _speed(params), mode=friction_mode, refuse=REFUSE)
+
+
+def as_law(friction) -> tuple:
+    """``(law, N)``: the law of models.friction_laws and the load a rig's ``friction`` runs at
+    (for its probe and its rates): an :class:`AtLoad` as it is; a :class:`models.lugre.LuGre`
+    or :class:`models.lugre.StaticStribeck` in absolute forces (the studies' models, which the
+    run itself evaluates) as coefficients of its stiction force Fs taken for the load."""
+    if isinstance(friction, AtLoad):
+        return friction.law, friction.N
+    if isinstance(friction, StaticStribeck):
+        f, n = friction, friction.Fs
+        return Stribeck(f.Fc / n, 1.0, f.vs, f.sigma2 / n, f.v_eps), n
+    if isinstance(friction, LuGre):
+        f, n = friction, friction.Fs
+        return LuGreLaw(f.sigma0, f.sigma1, f.sigma2 / n, f.Fc / n, 1.0, f.vs, n), n
+    raise ParameterError(f"friction must be a models.lugre.LuGre, StaticStribeck or AtLoad, got {friction!r}"[:200])
 
 
 # --- the rig contract (rig.simulate) -----------------------------------------------------
@@ -107,79 +149,104 @@ def solver(options: Options) -> str:
     return options["solver"]
 
 
-def _models(params: ParameterSet, options: Options, models=None):
+def _models(params: ParameterSet, options: Options, models=None, friction=None):
     """``(friction, body, drive)``: the given ``models``, else those of the set (:func:`model_of`)."""
-    return model_of(params, options) if models is None else models
+    return model_of(params, options, friction) if models is None else models
 
 
-def prepare(params: ParameterSet, options: Options, duration: float, models=None, z0: float = 0.0) -> tuple:
+def _contact(params, options, models, friction, friction_mode) -> fr.Contact:
+    """The run's contact: of the law the set and options name (or ``friction``), or of the
+    ``models`` given (their law at its load, probed there)."""
+    if isinstance(friction, fr.Contact):
+        return friction
+    if models is None:
+        return contact_of(params, options, friction, friction_mode)
+    law, N = as_law(models[0])
+    drive, body = models[2], models[1]
+    speed = max(abs(drive.v_mean) + abs(drive.v_amp), abs(drive.Omega) * body.lever, 0.01)
+    return fr.resolve(NAME, law, "models", N, speed, mode=friction_mode, refuse=REFUSE)
+
+
+def prepare(params: ParameterSet, options: Options, duration: float, models=None, z0: float = 0.0,
+            friction=None, friction_mode: str = "auto") -> tuple:
     """The rig's own checks and its step for a fixed-step solver: ``h`` at most the sample period
     and dividing it (the sensor grid is exact only then); RK44 at the default ``h`` (which is set
     for the implicit solver) starts from the sample period, so that the step check picks the
-    largest step that passes."""
-    _models(params, options, models)
+    largest step that passes. The friction law is resolved once (fits, probed)."""
+    contact = _contact(params, options, models, friction, friction_mode)
+    models = _models(params, options, models, contact)
+    n_states(models[0], models[2])          # the drive takes the law
     check_value("z0", z0, unit="m")
+    extra = {"models": models, "z0": z0, "friction": contact, "friction_mode": friction_mode}
+    own = contact.source in ("option", "models") and "friction" in options and options["friction"] in (
+        "lugre", "dahl", "stribeck")
+    notes = [] if own else [f"friction law {contact.law.name!r} ({contact.law.kind}, "
+                            f"{'compiled' if contact.compiled else 'python callback'})"]
     if options["solver"] == "DOPRI5":
-        return params, []
+        return params, notes, extra
     period = 1.0 / params["sample_rate"]
     source = params.parameter("h").source
     h = period if options["solver"] == "RK44" and source == RUN_SET.parameter("h").source else params["h"]
     h = min(h, period)
-    return params.updated(h=period / math.ceil(period / h - 1e-9), source=source), []
+    return params.updated(h=period / math.ceil(period / h - 1e-9), source=source), notes, extra
 
 
-def stiff_rates(params: ParameterSet, options: Options, models=None, **_) -> dict[str, float]:
+def stiff_rates(params: ParameterSet, options: Options, models=None, friction=None, **_) -> dict[str, float]:
     """The fastest rate (1/s) of each stiff part (:func:`model_rates`), the bristles taken at
     the drive's sliding speed."""
-    friction, body, drive = _models(params, options, models)
+    friction, body, drive = _models(params, options, models, friction)
     v_scale = max(abs(drive.v_mean) + abs(drive.v_amp), abs(drive.Omega) * body.lever, 0.01)
     return model_rates(friction, body, drive, v_scale)
 
 
 def model_rates(friction, body: Oscillator, drive: Drive, v_scale: float) -> dict[str, float]:
     """The fastest rate (1/s) of each stiff part, keyed by the parameter that sets it, for the
-    RK44 step check (:func:`rig.engine.choose_step`): the static law's regularized sign
-    (slope Fs / v_eps); the bristles' relaxation |v| / g(v) at the sliding speed ``v_scale``
-    (m/s) and, unless the velocity is imposed, their oscillation sqrt((sigma0 r^2 + k) / I)
-    and damping (sigma1 + sigma2) r^2 / I on the body's inertia I; the body's own damping."""
+    RK44 step check (:func:`rig.engine.choose_step`): the law's own rates (its ``stiff_rates``
+    at its load and the sliding speed ``v_scale``, m/s, on the equivalent mass I / r^2 at the
+    contact; none with an imposed velocity but the bristles' relaxation), the body's spring
+    sqrt(k / I) and damping c / I."""
+    law, N = as_law(friction)
     I, r2 = body.inertia, body.lever ** 2
-    if isinstance(friction, StaticStribeck):
-        return {"v_eps": friction.Fs * r2 / (friction.v_eps * I), "c": body.damping / I}
-    rates = {"sigma0": friction.relaxation_rate(max(v_scale, 1e-6))}
-    if drive.kind != "velocity":
-        rates["sigma0"] = max(rates["sigma0"], math.sqrt((friction.sigma0 * r2 + body.stiffness) / I))
-        rates["sigma1"] = (friction.sigma1 + friction.sigma2) * r2 / I
+    velocity = drive.kind == "velocity"
+    rates = dict(law.stiff_rates(N, max(v_scale, 1e-6), None if velocity else I / r2))
+    if not velocity:
+        rates["k"] = math.sqrt(body.stiffness / I)
         rates["c"] = body.damping / I
     return rates
 
 
 #: What sets each rate of :func:`model_rates`, for the step check's message.
-PARTS = {"v_eps": "static law's sign regularization (Fs / v_eps on the inertia m or j)",
+PARTS = {"v_eps": "static law's sign regularization (its slope at v = 0 on the inertia m or j)",
          "sigma0": "bristles (sigma0 on the inertia m or j, relaxing at |v| / g(v))",
          "sigma1": "bristle damping (sigma1 + sigma2 on the inertia m or j)",
+         "alpha": "creep branch of eq. (9) on the inertia m or j", "table": "tabulated law's steepest slope",
+         "k": "body's spring (k or k_s on the inertia m or j)",
          "c": "body's damping (xi or c_s on the inertia m or j)"}
 
 
-def build(params: ParameterSet, options: Options | None = None, models=None, z0: float = 0.0) -> Model:
+def build(params: ParameterSet, options: Options | None = None, models=None, z0: float = 0.0, friction=None,
+          friction_mode: str = "auto") -> Model:
     """The Exudyn system: one NodeGenericODE1 [q, q', z] and one ObjectGenericODE1 whose
-    symbolic right-hand side (:func:`models.lugre_oscillator.rhs`) is recorded once and kept
-    alive with ``mbs`` (:func:`rig.engine.install_symbolic_generic_ode1_rhs`). ``models``:
-    ``(friction, body, drive)`` instead of those of the set; ``z0``: the initial bristle
-    deflection (m)."""
+    right-hand side (:func:`models.lugre_oscillator.rhs`) is recorded once on the symbolic
+    engine and kept alive with ``mbs`` (:func:`rig.engine.install_symbolic_generic_ode1_rhs`),
+    or, a law that does not record, a Python callback. ``models``: ``(friction, body, drive)``
+    instead of those of the set; ``z0``: the initial bristle deflection (m); ``friction``: a law
+    of one's own (:func:`contact_of`)."""
     import exudyn as exu
     import exudyn.itemInterface as eii
 
-    from rig.engine import ESYM, install_symbolic_generic_ode1_rhs, new_system
+    from rig.engine import new_system
 
     options = run_options() if options is None else options
-    friction, body, drive = _models(params, options, models)
+    contact = _contact(params, options, models, friction, friction_mode)
+    friction, body, drive = _models(params, options, models, contact)
     n = n_states(friction, drive)
     sc, mbs = new_system()
     node = mbs.AddNode(eii.NodeGenericODE1(referenceCoordinates=[0.0] * n,
                                            initialCoordinates=initial_state(friction, drive, z0),
                                            numberOfODE1Coordinates=n))
     obj = mbs.AddObject(eii.ObjectGenericODE1(nodeNumbers=[node]))
-    install_symbolic_generic_ode1_rhs(mbs, obj, lambda t, q: rhs(t, q, friction, body, drive, ESYM), n)
+    contact.install(mbs, obj, lambda xp: (lambda t, q: rhs(t, q, friction, body, drive, xp)), n, ode=1)
     sensor = mbs.AddSensor(eii.SensorNode(nodeNumber=node, storeInternal=True,
                                           outputVariableType=exu.OutputVariableType.Coordinates))
     mbs.Assemble()
@@ -190,15 +257,20 @@ def build(params: ParameterSet, options: Options | None = None, models=None, z0:
                                "rtol": None if fixed else params["rtol"]}}
     if drive.kind != "velocity":
         context["coordinate"] = coordinate_names(body)[0]
-    return Model(sc, mbs, params, options, {"state": sensor}, {"state": node},
-                 dict(friction=friction, body=body, drive=drive, z0=z0), context)
+    context["friction"] = contact.record()
+    if friction.has_state:
+        context["z_bound_m"] = friction.z_bound()
+    ran = options if contact.source in ("option", "models") else options.updated(friction=USER)
+    return Model(sc, mbs, params, ran, {"state": sensor}, {"state": node},
+                 dict(friction=friction, body=body, drive=drive, z0=z0, contact=contact), context,
+                 [lambda stats: contact.note(stats.wall_s)])
 
 
 def bristle_bound(friction, z0: float = 0.0) -> float | None:
     """Largest |z| (m) a sound run can reach: the LuGre z equation keeps |z| within
-    max(|z0|, Fs / sigma0); beyond 10 times that the integration has gone wrong (None for the
+    max(|z0|, Fs / sigma0); beyond 10 times that the integration has gone wrong (None for a
     static law, which has no z)."""
-    if isinstance(friction, StaticStribeck):
+    if not friction.has_state:
         return None
     return 10.0 * max(abs(z0), friction.z_bound())
 
@@ -249,14 +321,18 @@ def title(model: Model, duration: float) -> str:
 
 
 def simulate(params: ParameterSet, options: Options | None = None, duration: float = DEFAULT_DURATION,
-             stream=None, progress=None) -> Run:
+             stream=None, progress=None, friction=None, friction_mode: str = "auto") -> Run:
     """One run of the rig (:func:`rig.simulate.simulate`): ``params``
     (:data:`rig.lugre.parameters.RUN_SET`; ``sample_rate`` the output rate, ``h`` the step of
     the fixed-step solvers), ``options`` (:data:`OPTIONS`), ``duration`` in s; ``stream``: a
     viewer's live hook (:class:`rig.viewer.LiveStream`); ``progress(fraction)`` is called as
-    the solve advances (not inside an implicit solve). Returns a :class:`rig.run.Run`
-    (``rig="lugre"``)."""
-    return skeleton.simulate(sys.modules[__name__], params, options, duration, progress=progress, stream=stream)
+    the solve advances (not inside an implicit solve); ``friction``: a law of one's own in place
+    of the option's (a function ``(v_rel, N, xp) -> F``, a state class, a law object,
+    ``"FILE.py:NAME"``, ``"FILE.csv"``, a ``rig fit`` result: :mod:`rig.friction`), run at the
+    load Fn; ``friction_mode``: ``auto``, ``compiled`` or ``callback``. Returns a
+    :class:`rig.run.Run` (``rig="lugre"``)."""
+    return skeleton.simulate(sys.modules[__name__], params, options, duration, progress=progress, stream=stream,
+                             friction=friction, friction_mode=friction_mode)
 
 
 def simulate_model(friction, body: Oscillator, drive: Drive, duration: float,
@@ -337,7 +413,10 @@ def solve_scipy(friction, body: Oscillator, drive: Drive, duration: float,
 
 
 def _model_options(friction, body, drive, solver: Option, value: str) -> Options:
-    law = "stribeck" if isinstance(friction, StaticStribeck) else "lugre"
+    if isinstance(friction, AtLoad):
+        law = friction.name if friction.name in OPTIONS[3].choices else USER
+    else:
+        law = "lugre" if friction.has_state else "stribeck"
     return Options("lugre", (*OPTIONS[:2], solver, OPTIONS[3]),
                    {"body": "shaft" if body.torsional else "mass", "drive": drive.kind,
                     "solver": value, "friction": law})
@@ -354,7 +433,11 @@ def model_parameters(friction, body: Oscillator, drive: Drive) -> ParameterSet:
     """The values of the models as a parameter set (absolute forces; what a run records when
     it was given models rather than a parameter set)."""
     entries = []
-    for obj in (friction, body, drive):
+    if isinstance(friction, AtLoad):    # a law's own values (per N of load) and the load
+        own = friction.law.parameters()
+        entries = [own.parameter(k) for k in own if k != "Fn"]
+        entries.append(Parameter("Fn", friction.N, "N", "given (AtLoad)", description="normal load of the law"))
+    for obj in (body, drive) if isinstance(friction, AtLoad) else (friction, body, drive):
         for f in fields(obj):
             value = getattr(obj, f.name)
             if isinstance(value, str):

@@ -427,10 +427,11 @@ def lugre_run(req: RunRequest) -> Run:
     ps, measured, notes = req.params, {}, _notes(req)
     if req.quick:
         ps = ps.updated(sample_rate=ps["sample_rate"] / 5, source="--quick: a fifth of the output rate")
-    _friction(ps, measured, notes)
+    if req.options["friction"] == "lugre":
+        _friction(ps, measured, notes)
     duration = req.duration_or(20.0)
     run = simulate(ps, req.options, duration, stream=req.stream, progress=lambda f: req.progress(
-        0.9 * f, f"lugre-run: {f * duration:.3g} of {duration:g} s simulated"))
+        0.9 * f, f"lugre-run: {f * duration:.3g} of {duration:g} s simulated"), friction=req.friction)
     run.notes = notes + run.notes   # the step check says which step it chose
     run.title = TITLES["lugre-run"]
     measured.update(measure(run))

@@ -4,16 +4,18 @@
 """
 from rig.stern_bearing import basin
 from rig.stern_bearing import studies as s
-from rig.stern_bearing.rig import default_options
+from rig.stern_bearing.rig import default_options, study_options
 from rig.study import Experiment
 
 GROUP = "stern-bearing"
 
 
 def _exp(name, run, parameters, default_duration, wall_s, min_duration=0.0, why="") -> Experiment:
+    """A study of the paper's switch model; ``shaft-run`` (one run) takes any friction law."""
     title = basin.TITLE if name == basin.NAME else s.TITLES[name]
-    return Experiment(name, title, GROUP, run, parameters, default_options, default_duration, wall_s,
-                      min_duration, why)
+    one_run = name == "shaft-run"
+    return Experiment(name, title, GROUP, run, parameters, default_options if one_run else study_options,
+                      default_duration, wall_s, min_duration, why, takes_friction=one_run)
 
 
 EXPERIMENTS = [

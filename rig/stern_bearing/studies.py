@@ -171,7 +171,7 @@ def shaft_run(req: RunRequest) -> Run:
     p = req.params
     t_end = req.duration_or(300.0, 30.0)
     req.progress(0.0, f"simulating {t_end:g} s")
-    run = _released(p, t_end, req.stream)
+    run = simulate(p, req.options, t_end, release=(p["dx0"], 0.0), stream=req.stream, friction=req.friction)
     t_steady = 0.8 * t_end
     amp = steady_amplitudes(run, t_steady)
     w = run.window(t_steady)
