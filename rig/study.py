@@ -168,8 +168,10 @@ class Experiment:
             Simulated seconds; refused for an experiment that is not a time simulation.
         friction : str or law, optional
             A friction law of one's own (``FILE.py:NAME``, ``FILE.csv``, a ``rig fit`` result, or
-            a law from Python): loaded here, so that a bad file is refused before any work; the
-            option ``friction`` becomes ``user``.
+            a law from Python), for an experiment that takes one; the option ``friction``
+            becomes ``user``. A law given, or chosen by the option, is loaded, fitted to the rig
+            and probed here (the rig builder's ``contact_of``), so that a bad one is refused
+            before any work.
         """
         check_duration(duration, "--duration", minimum=self.min_duration, why=self.min_duration_why)
         if duration is not None and self.default_duration is None:
@@ -188,9 +190,11 @@ class Experiment:
             if options["friction"] not in ("user", options.option("friction").default):
                 raise ParameterError(f"friction is given twice (--set friction={options['friction']} and "
                                      "--friction); keep one")
-            from rig.friction import given_law
-            given_law(friction, params)    # loaded (and refused) before any work
             options = options.updated(friction="user")
+        if self.takes_friction and (friction is not None or "friction" in options.changed()):
+            from rig.rigs import get
+            builder = get(self.rig).load("builder")   # the law loaded, fitted to the rig, probed: before any work
+            builder.contact_of(params, options, friction)
         return Setup(self, params, options, duration, friction)
 
 

@@ -15,11 +15,18 @@ def column_name(key: str) -> str:
     return key.removeprefix("measured.")
 
 
+#: The friction law's record in a point's result (a run's ``context.friction``, flattened).
+FRICTION = "context.friction."
+
+
 def rows(plan: dict, res: SweepResult, measures: list[str]) -> list[dict]:
-    """One row per point: swept values, measures, error, wall time, every parameter of the run."""
+    """One row per point: swept values, measures, error, wall time, the friction law (its name,
+    how it ran, its file's hash: ``friction.*``, where the runs record one), every parameter."""
     out = []
     for point, result, err, wall, params in zip(res.points, res.results, res.errors, res.wall_s, plan["params"]):
         row = {**point, **{column_name(m): (result or {}).get(m) for m in measures}, "error": err, "wall_s": wall}
+        row.update({f"friction.{k.removeprefix(FRICTION)}": v for k, v in (result or {}).items()
+                    if k.startswith(FRICTION) and not isinstance(v, (dict, list))})
         out.append({**row, **{k: v for k, v in params.items() if k not in row}})
     return out
 
@@ -145,6 +152,7 @@ def write(plan: dict, res: SweepResult, measures: list[str], args, wall_s: float
             "experiment": plan["exp"].name, "swept": {n: {"values": len(v), "min": v[0], "max": v[-1]}
                                                       for n, v in plan["axes"].items()},
             "mode": "zip" if args.zip else "grid", "settings": plan["spec"]["settings"],
+            "friction": plan["context"].get("friction"),
             "duration_s": args.duration, "measures": [column_name(m) for m in measures],
             "plotted": [column_name(m) for m in shown],
             "points": len(res.points), "computed": res.computed, "from_store": res.resumed,

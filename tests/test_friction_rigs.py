@@ -29,18 +29,18 @@ def coulomb_math(v, N, xp):
 
 
 class Bristles:
-    """Dahl-like bristles with xp (compiled): 0.5 N per N of load in sliding."""
+    """Dahl-like bristles with xp (compiled): 1 mm deep, 0.3 N per N of load in sliding."""
     def rate(self, z, v, N, xp):
-        return v - xp.abs(v) * z / 5e-6
+        return v - xp.abs(v) * z / 1e-3
 
     def force(self, z, v, N, xp):
-        return N * 1e5 * z
+        return N * 300.0 * z
 
 
 class BristlesMath(Bristles):
     """The same bristles with Python's abs (a callback)."""
     def rate(self, z, v, N, xp):
-        return v - abs(v) * z / 5e-6
+        return v - abs(v) * z / 1e-3
 
 
 def wrong_way(v, N, xp):
@@ -194,19 +194,25 @@ def test_coulomb_on_the_stern_bearing_is_the_switch_model_in_pure_slip():
 
 
 def test_karnopp_on_the_stern_bearing_is_the_switch_model_at_mu_k_in_pure_slip():
-    p = _bearing()
+    """Outside their bands both are mu N sgn(v): Karnopp at mu_k = 0.3 is the switch model at
+    mu = 0.3, bit for bit, while the slider slips."""
+    p = _bearing().updated(mu_k=0.3, mu_s=0.35)
     karnopp = bearing.simulate(p, bearing.default_options().updated(friction="karnopp"), 20.0)
-    switch = bearing.simulate(p.updated(mu=p["mu_k"]), None, 20.0)
-    assert np.array_equal(karnopp["x_m"], switch["x_m"])
+    switch = bearing.simulate(p, None, 20.0)
+    assert np.min(np.abs(switch["vx_m_s"] - p["v_b"])) > 0.05
+    assert np.array_equal(karnopp["x_m"], switch["x_m"]) and karnopp.context["friction"]["law"] == "karnopp"
 
 
-def test_lugre_on_the_stern_bearing_in_steady_slip_reaches_its_stribeck_curve():
-    p = _bearing()
+def test_lugre_on_the_stern_bearing_in_steady_slip_reaches_its_steady_force():
+    """A flat curve (Fs = Fc = mu) with a viscous term, below the critical mu: the slider
+    slips, the bristles settle at g = Fc Fn / sigma0 and the force is the law's steady force
+    at every sample, exactly."""
+    p = _bearing().updated(Fc=0.3, Fs=0.3, sigma2=0.2)
     run = bearing.simulate(p, bearing.default_options().updated(friction="lugre"), 40.0)
     late = run.time_s >= 35.0
-    law = fl.LuGre.of(p)
     v, N = run["vx_m_s"][late] - p["v_b"], run["normal_force_N"][late]
-    assert np.max(np.abs(-run["friction_force_N"][late] / law.steady_force(v, N) - 1.0)) < 1e-3
+    assert np.ptp(v) > 1e-4     # the slip still varies
+    assert np.max(np.abs(-run["friction_force_N"][late] / fl.LuGre.of(p).steady_force(v, N) - 1.0)) < 1e-12
     assert run.params["h"] == p["h"]      # the bristles' relaxation is resolved by the rig's step
 
 

@@ -9,23 +9,19 @@ residuals, weights) and ``residuals.csv``.
 """
 from __future__ import annotations
 
-import csv
-import io
 import os
-from pathlib import Path
 
 import numpy as np
 
 from models.friction_fit import FitError, FitResult, fit_stribeck
 from models.friction_materials import material_set
+from models.friction_table import read_curve
 from models.lugre import steady_friction
 from models.parameters import ParameterError
 from rig.output import atomic_write_bytes, check_replaceable, save_figure, staged_folder, write_json
 
 #: What a fit writes: an output folder holding only these is an earlier fit (replaced).
 FILES = ("fit.json", "fit.png", "residuals.csv")
-V_NAMES = ("v", "velocity", "v_m_s", "velocity_m_s", "speed", "sliding_velocity")
-F_NAMES = ("f", "friction", "force", "f_n", "friction_force", "mu", "friction_coefficient", "cof")
 
 
 class FitFileError(ParameterError):
@@ -33,52 +29,22 @@ class FitFileError(ParameterError):
 
 
 def read_points(path: str | os.PathLike, columns: tuple[str, str] | None = None):
-    """Read (v, F) from a CSV file; clear :class:`FitFileError` on bad input.
+    """Read (v, F) from a CSV file (:func:`models.friction_table.read_curve`, the one reader of a
+    measured curve); a clear :class:`FitFileError` on bad input.
 
     Returns
     -------
     v, F : arrays; names : (velocity column, friction column)
     """
-    path = Path(path)
-    if not path.is_file():
-        raise FitFileError(f"{path}: no such file")
-    text = path.read_text(encoding="utf-8-sig", errors="replace")
-    rows = [r for r in csv.reader(io.StringIO(text)) if any(c.strip() for c in r)]
-    if not rows:
-        raise FitFileError(f"{path}: the file is empty")
-    header = [h.strip() for h in rows[0]]
-    lower = [h.lower() for h in header]
-    if columns is not None:
-        missing = [c for c in columns if c.lower() not in lower]
-        if missing:
-            raise FitFileError(f"{path}: column(s) {', '.join(missing)} not found; the header "
-                               f"has: {', '.join(header)}")
-        iv, iF = (lower.index(c.lower()) for c in columns)
-    else:
-        iv = next((lower.index(n) for n in V_NAMES if n in lower), None)
-        iF = next((lower.index(n) for n in F_NAMES if n in lower), None)
-        if iv is None or iF is None:
-            raise FitFileError(f"{path}: cannot find a velocity column ({'/'.join(V_NAMES[:3])}) "
-                               f"and a friction column ({'/'.join(F_NAMES[:3])}) in the header "
-                               f"{', '.join(header)}; name them with --columns V,F")
-    v, F = [], []
-    for line_no, row in enumerate(rows[1:], start=2):
-        try:
-            v.append(float(row[iv]))
-            F.append(float(row[iF]))
-        except (IndexError, ValueError):
-            raise FitFileError(f"{path}, line {line_no}: not a number in column "
-                               f"'{header[iv]}' or '{header[iF]}': {row}") from None
-    v, F = np.array(v), np.array(F)
-    bad = ~(np.isfinite(v) & np.isfinite(F))
-    if bad.any():
-        lines = ", ".join(str(i + 2) for i in np.nonzero(bad)[0][:10])
-        raise FitFileError(f"{path}: {int(bad.sum())} row(s) hold NaN or infinite values "
-                           f"(lines {lines}); remove or fill them")
+    try:
+        v, F, names = read_curve(path, columns)
+    except ParameterError as e:
+        hint = "; name them with --columns V,F" if "cannot find a velocity column" in str(e) else ""
+        raise FitFileError(f"{e}{hint}") from None
     if v.size < 5:
         raise FitFileError(f"{path}: {v.size} data row(s); fitting Fc, Fs, vs, sigma2 needs at "
                            f"least 5")
-    return v, F, (header[iv], header[iF])
+    return v, F, names
 
 
 def _figure(v, F, robust: FitResult, plain: FitResult, names):
@@ -88,6 +54,8 @@ def _figure(v, F, robust: FitResult, plain: FitResult, names):
     fig, axes = new_figure(2, 1, width=8, height=6.5, sharex=True,
                            gridspec_kw={"height_ratios": [2, 1]})
     ax = axes[:, 0]
+    nz = v != 0.0           # the fit leaves out v = 0, where sgn(v) is not defined
+    v, F = v[nz], F[nz]
     vv = np.linspace(v.min(), v.max(), 800)
     vv = np.where(vv == 0, np.nan, vv)
     if vv[0] < 0 < vv[-1]:  # break the line at the jump of sgn(v)
