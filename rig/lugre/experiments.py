@@ -5,6 +5,7 @@ other work shared it (``rig run --all --group lugre``: 63 s in all, 2026-12-15).
 sec. 5 studies with their readings tables: measured 2026-12-18 at a load average of 16-30 on
 the 2 cores (``rig run lugre-transient ...``, docs/findings_lugre.md).
 """
+from rig import friction_study
 from rig.lugre import parameters as p
 from rig.lugre import studies
 from rig.lugre.readings import with_readings
@@ -34,4 +35,5 @@ EXPERIMENTS = [
                 why="the dominant frequency (0.02-10 Hz) is read on the last half, which needs 10 Hz bins"),
     _experiment("lugre-linings", studies.linings, p.LININGS_SET, 40.0, wall_s=25.0),
     _experiment("lugre-run", studies.lugre_run, p.RUN_SET, 20.0, wall_s=1.0, options=run_options, takes_friction=True),
+    friction_study.EXPERIMENT,      # the three rigs under three laws each
 ]
