@@ -25,11 +25,22 @@ def test_the_readme_has_commands_and_snippets():
     assert len(_rig_commands()) >= 6 and len(_blocks("python")) >= 3 and _blocks("console")
 
 
+def _file_block(name: str) -> str:
+    """The python block that is (or writes) the file ``name``: its first line is ``# name: ...``."""
+    return next(b for b in _blocks("python") if b.startswith(f"# {name}:"))
+
+
 @pytest.mark.parametrize("args", _rig_commands(), ids=" ".join)
 def test_command_runs(args, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     if args[:2] == ["run", "case2"] and "--params" in args:   # the file the tour's `show --save` wrote
         assert cli.main(["show", "case4", "--set", "k1=400", "--save", "my_stand.toml"]) == 0
+    if any("mylaw.py" in a for a in args):                    # the law of one's own the README shows
+        (tmp_path / "mylaw.py").write_text(_file_block("mylaw.py"))
+    if "curve.csv" in args or "fit" in args:                  # the curve the README writes, and its fit
+        exec(compile(_file_block("curve.csv"), "README curve.csv", "exec"), {})
+        if "fit" in args and args[0] != "fit":
+            assert cli.main(["fit", "curve.csv", "--out", "fit"]) == 0
     assert cli.main(args) == 0
 
 
