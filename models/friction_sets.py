@@ -101,8 +101,7 @@ class FrictionOption(Option):
 
 def friction_option(laws: tuple[str, ...], default: str, unfit: tuple = ()) -> FrictionOption:
     """The ``friction`` option of a rig taking the built-in ``laws`` (``default`` its own law)."""
-    names = ", ".join(laws)
     return FrictionOption("friction", tuple(laws) + (USER,), default,
-                          f"the friction law ({names}: models/friction_laws.py, parameters below); user: a law "
-                          "of one's own, --friction FILE.py:NAME | FILE.csv | fit.json (docs/friction_laws.md)",
-                          unfit)
+                          f"the friction law ({default}: the rig's own; models/friction_laws.py, parameters below); "
+                          "user: a law of one's own, --friction FILE.py:NAME | FILE.csv | fit.json "
+                          "(docs/friction_laws.md)", unfit)

@@ -23,15 +23,17 @@ Parts (global frame: x along the belt, y up; block node at the origin at rest):
   DC motor and braked by the friction force (full model, eq. 1);
 * **interaction**: an ``ObjectGenericODE2`` over the block, rotor, pulley (and frame) nodes
   whose symbolic force function gives the base's normal force (unilateral, k_by/c_by), the
-  friction force of eq. (9) times that normal force, its reaction on the pulley (and on the
-  frame), the imbalance force and the two motor torques (one symbolic function per step: a
-  symbolic connector per motor cost 40% more time);
+  friction force of the law (option ``friction``: eq. (9) times that normal force by default,
+  or another that fits, models/lab_stand_friction.py; rig/lab_stand/interaction.py), its
+  reaction on the pulley (and on the frame), the imbalance force and the two motor torques
+  (one symbolic function per step: a symbolic connector per motor cost 40% more time); a law
+  with a state adds the node ``bristles``, whose velocity is z;
 * **lasers** stand on the floor (sec. 4): the block laser reads the block's x, the arm laser
   the x of the arm end T1, both relative to the room.
 
 Everything that depends on parameters is built from a ``ParameterSet``
 (``models.lab_stand.machine_driven_chain_table1``) and the options
-(``models.lab_stand.lab_stand_options``: model, noise, belt, frame); the speed programs default to
+(``models.lab_stand.lab_stand_options``: model, noise, belt, frame, friction); the speed programs default to
 ``models.lab_stand.default_programs`` and may be any ``f(t, xp)``. :func:`simulate` returns a
 :class:`rig.run.Run`; :func:`build` (``parts=``) lets a user add parts of their own.
 """

@@ -10,9 +10,12 @@ is held by
   :func:`models.stern_bearing.contact_force`: contact is lost where N would turn negative;
 * ``CoordinateSpringDamper`` c2 (vertical damper) and ``LoadCoordinate`` F (preload);
 * a friction-only ``ObjectGenericODE2`` (zero mass matrix) whose symbolic force function sees
-  x, y, x' and returns :func:`models.stern_bearing.switch_friction` (a switch model inside a
-  velocity band). All user functions are symbolic (evaluated in C++, docs/engine_notes.md):
-  no Python runs in the time loop.
+  x, y, x' and returns the friction law of the option ``friction``: by default
+  :func:`models.stern_bearing.switch_friction` (a switch model inside a velocity band), or any
+  law that fits (models/bearing_friction.py; a law with a state adds a coordinate whose
+  velocity is z, rig.friction). All user functions are symbolic (evaluated in C++,
+  docs/engine_notes.md): no Python runs in the time loop, except for a law of one's own that
+  does not record (a timed callback, the run says so).
 
 Explicit RK4 with the fixed step ``h``; sensors at ``sample_rate``. :func:`simulate`
 returns a :class:`rig.run.Run`; :mod:`rig.stern_bearing.measures` measures it.
