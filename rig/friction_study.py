@@ -28,7 +28,7 @@ LAWS = {"lab-stand": ("eq9", "stribeck", "lugre"), "stern-bearing": ("switch", "
 SHOWN = {"lab-stand": ("block_x_m", "block x (mm)", "v_rel_m_s"), "stern-bearing": ("x_m", "slider x (mm)", None),
          "lugre": ("x_m", "mass x (mm)", "sliding_velocity_m_s")}
 COLORS = ((31, 119, 180), (214, 39, 40), (44, 160, 44))
-QUICK = {"case3_s": 1.0, "bearing_s": 20.0, "pull_s": 5.0}
+QUICK = {"case3_s": 0.5, "bearing_s": 10.0, "pull_s": 3.0}
 
 
 def parameters() -> ParameterSet:

@@ -115,7 +115,8 @@ def simulate(builder: ModuleType, params: ParameterSet, options: Options | None 
     -------
     Run
         Signals on the grid ``k / sample_rate`` (s), the parameters actually used (a step the
-        check chose says so in its source and in ``notes``), the options, the solve's cost.
+        check chose says so in its source and in ``notes``), the options the model ran with
+        (``model.options``: a law handed to the run reads ``friction = user``), the solve's cost.
 
     Raises
     ------

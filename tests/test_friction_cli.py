@@ -84,12 +84,17 @@ def test_a_law_that_cannot_run_is_refused_in_one_line(tmp_path, law_file, capsys
 def test_rig_sweep_with_a_law_from_a_file(tmp_path, law_file, workers):
     """A file's law cannot be pickled: each point carries the file and the name, and each worker
     (its own process with 2) loads it."""
+    from rig import sweep
     out = tmp_path / "runs"
-    assert main(["sweep", "case3", "--param", "k1=360,370", "--friction", f"{law_file}:coulomb", "--workers", workers,
-                 "--duration", "0.3", "--measure", "block_dominant_hz", "--out", str(out)]) == 0
+    k1 = [360.0, 370.0] if workers == "1" else [350.0, 360.0, 370.0]   # two left after the first: the cluster
+    assert main(["sweep", "case3", "--param", "k1=" + ",".join(f"{k:g}" for k in k1), "--friction",
+                 f"{law_file}:coulomb", "--workers", workers, "--duration", "0.3", "--measure", "block_dominant_hz",
+                 "--out", str(out)]) == 0
+    assert workers == "1" or sweep._LOCAL.get("workers") == 2          # the points ran on 2 worker processes
     table = pq.read_table(next((out / "sweep-case3").glob("2*/sweep.parquet"))).to_pydict()
-    assert table["error"] == [None, None] and table["k1"] == [360.0, 370.0]
+    assert table["error"] == [None] * len(k1) and table["k1"] == k1
     sha = hashlib.sha256(law_file.read_bytes()).hexdigest()
-    assert table["friction.name"] == ["mylaw.py:coulomb"] * 2 and table["friction.source_sha256"] == [sha] * 2
+    assert table["friction.name"] == ["mylaw.py:coulomb"] * len(k1)
+    assert table["friction.source_sha256"] == [sha] * len(k1)
     summary = json.loads(next((out / "sweep-case3").glob("2*/summary.json")).read_text())
     assert summary["friction"] == {"text": f"{law_file}:coulomb", "sha256": sha}

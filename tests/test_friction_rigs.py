@@ -216,6 +216,17 @@ def test_lugre_on_the_stern_bearing_in_steady_slip_reaches_its_steady_force():
     assert run.params["h"] == p["h"]      # the bristles' relaxation is resolved by the rig's step
 
 
+def test_the_tabulated_law_on_the_stern_bearing_is_the_coulomb_law_it_tabulates():
+    """A constant coefficient tabulated (two points) is Coulomb's law with the same v_eps: the
+    same run to round-off (the products are formed in another order)."""
+    p = _bearing()
+    coulomb = bearing.simulate(p, bearing.default_options().updated(friction="coulomb"), 10.0)
+    table = fl.Tabulated(v=(0.0, 1.0), mu=(p["mu"], p["mu"]), v_eps=p["v_eps"])
+    tabulated = bearing.simulate(p, None, 10.0, friction=table)
+    assert np.max(np.abs(tabulated["x_m"] - coulomb["x_m"])) < 1e-12
+    assert tabulated.context["friction"]["law"] == "tabulated"
+
+
 @pytest.mark.parametrize("law", ["coulomb-viscous", "eq9", "stribeck", "dahl"])
 def test_every_law_runs_on_the_stern_bearing(law):
     run = bearing.simulate(_bearing(), bearing.default_options().updated(friction=law), 3.0)

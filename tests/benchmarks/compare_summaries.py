@@ -6,8 +6,9 @@
 
 For each experiment it reads ``<out>/<experiment>/latest/summary.json`` and compares every
 number, list and text (lists of named records, the parameters and the options, by name);
-times of the solve and of the run (``wall_s``, ``real_time_factor``, ``wall_time_s``, the
-folder) are left out; ``--allow-added`` lists entries only in after (a new parameter or
+times of the solve, of the run and of a study's parts (``wall_s``, ``real_time_factor``,
+``wall_time_s``, ``map_time_s``, ... :data:`SKIP`) and the folder are left out, and the output
+folders read as ``<out>`` in texts; ``--allow-added`` lists entries only in after (a new parameter or
 option) without counting them. It prints, per experiment, "equal to the last digit",
 "equal within round-off" (relative 1e-12) or the keys that differ with their largest relative
 difference, and exits 1 if any number differs by more than ``--rtol``.
@@ -20,7 +21,10 @@ import math
 import sys
 from pathlib import Path
 
-SKIP = {"wall_s", "real_time_factor", "wall_time_s", "folder", "solve_s", "elapsed_s"}
+SKIP = {"wall_s", "real_time_factor", "wall_time_s", "folder", "solve_s", "elapsed_s",
+        # the studies' own timings
+        "map_time_s", "cpu_time_in_points_s", "sweep_wall_s", "run_wall_time_summed_s", "mean_solve_wall_s",
+        "computation_time_s", "points_per_s", "solve_wall_s", "sim_wall_s"}
 
 
 def _walk(a, b, path: str, out: list) -> None:
@@ -33,7 +37,7 @@ def _walk(a, b, path: str, out: list) -> None:
                 out.append((f"{path}.{k}", "only in " + ("after" if k not in a else "before")))
             else:
                 _walk(a[k], b[k], f"{path}.{k}", out)
-    elif isinstance(a, list) and isinstance(b, list) and _records(a) and _records(b):
+    elif isinstance(a, list) and isinstance(b, list) and (a or b) and _records(a, True) and _records(b, True):
         _walk({r["name"]: r for r in a}, {r["name"]: r for r in b}, path, out)   # parameters, options: by name
     elif isinstance(a, list) and isinstance(b, list):
         if len(a) != len(b):
@@ -50,10 +54,11 @@ def _walk(a, b, path: str, out: list) -> None:
         out.append((path, f"{str(a)[:60]!r} -> {str(b)[:60]!r}"))
 
 
-def _records(items: list) -> bool:
-    """A list of records named by their ``name`` (a summary's parameters and options)."""
+def _records(items: list, empty: bool = False) -> bool:
+    """A list of records named by their ``name`` (a summary's parameters and options); with
+    ``empty``, an empty list counts as one."""
     names = [r.get("name") for r in items if isinstance(r, dict)]
-    return bool(items) and len(names) == len(items) and None not in names and len(set(names)) == len(names)
+    return (bool(items) or empty) and len(names) == len(items) and None not in names and len(set(names)) == len(names)
 
 
 def compare(before: Path, after: Path, rtol: float, allow_added: bool = False) -> int:
@@ -67,7 +72,10 @@ def compare(before: Path, after: Path, rtol: float, allow_added: bool = False) -
             bad += 1
             continue
         diffs: list = []
-        _walk(json.loads(b_file.read_text()), json.loads(a_file.read_text()), "", diffs)
+        # the output folders themselves appear in paths (a checkpoint's): read both as <out>
+        b_text = b_file.read_text().replace(str(before), "<out>")
+        a_text = a_file.read_text().replace(str(after), "<out>")
+        _walk(json.loads(b_text), json.loads(a_text), "", diffs)
         added = [p for p, d in diffs if d == "only in after"]
         if allow_added:
             diffs = [(p, d) for p, d in diffs if d != "only in after"]
