@@ -22,6 +22,7 @@ symbolic ODE2 function; docs/friction_laws.md measures both ways).
 """
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -118,8 +119,8 @@ class Contact:
         s, wall = self.timer.seconds, solve_wall_s
         ratio = f"; the solve took about {wall / (wall - s):.1f} x as long as without it" if wall > s else ""
         return (f"friction law {self.law.name!r} ran as a Python callback ({self.why}): {self.timer.calls} calls "
-                f"took {s:.2f} s of the {wall:.2f} s solve{ratio} (measured inside the callback; a compiled "
-                "contact costs a few percent, docs/friction_laws.md)")
+                f"took {s:.2f} s of the {wall:.2f} s solve{ratio} (timed inside the callback: Exudyn's call "
+                "overhead comes on top; compiled and callback side by side: docs/friction_laws.md)")
 
 
 def given_law(friction, params, v_eps_key: str = "v_eps") -> tuple[FrictionLaw, str]:
@@ -205,7 +206,8 @@ def bristle_limit(contact: Contact, z0: float = 0.0) -> float:
     and 10 |z0|."""
     law = contact.law
     bound = law.z_bound() if hasattr(law, "z_bound") else max((abs(s[2]) for s in contact.report.steady), default=0.0)
-    return 10.0 * max(bound, abs(z0))
+    bound = max(bound, abs(z0))
+    return 10.0 * bound if bound > 0.0 else math.inf     # a state that stays at 0: no bound but finiteness
 
 
 def kind_refusals(**why: str) -> dict:

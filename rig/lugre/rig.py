@@ -258,7 +258,7 @@ def build(params: ParameterSet, options: Options | None = None, models=None, z0:
     if drive.kind != "velocity":
         context["coordinate"] = coordinate_names(body)[0]
     context["friction"] = contact.record()
-    if friction.has_state:
+    if friction.has_state and math.isfinite(friction.z_bound()):
         context["z_bound_m"] = friction.z_bound()
     ran = options if contact.source in ("option", "models") else options.updated(friction=USER)
     return Model(sc, mbs, params, ran, {"state": sensor}, {"state": node},
