@@ -287,3 +287,26 @@ def test_a_users_law_on_the_lugre_rig_compiled_and_as_a_callback(laws_py):
 def test_the_lugre_rig_refuses_what_it_cannot_run(options, match):
     with pytest.raises(ParameterError, match=match):
         lugre_rig.simulate(lugre_rig.parameters(), lugre_rig.run_options(**options), 0.5)
+
+
+# --- the rigs' chosen values are what their sources say --------------------------------------------
+
+def test_the_stands_laws_are_matched_to_eq9_as_their_sources_say():
+    from models.friction import mu_eq9
+    from models.lab_stand_friction import MATCHED, matched_stribeck
+    p = ls.machine_driven_chain_table1()
+    fitted, error = matched_stribeck(p["mu0"], p["alpha"], p["beta"], p["gamma"])
+    assert {k: round(v, 4 if k != "vs" else 5) for k, v in fitted.items()} == MATCHED and round(error, 3) == 0.046
+    v_b = ls.pulley_speed_deg_s(p) * np.pi / 180 * p["r_bp"]
+    assert p["mu"] == round(float(mu_eq9(v_b, p["mu0"], p["alpha"], p["beta"], p["gamma"])), 4)
+    assert p["v_eps"] == 1.0 / p["alpha"] and p["sigma0"] * ls.BaseContact.of(p).normal_force(
+        -(p["m"] + p["m_s"]) * p["g"] / p["k_by"], 0.0) == pytest.approx(2.35e5, rel=3e-3)   # "2.35e5 N/m"
+
+
+def test_the_stern_bearings_curve_reads_its_mu_at_the_belts_speed():
+    from models.bearing_friction import MU, V_B, matched_nbr
+    p = run_parameters()
+    assert (p["mu"], p["v_b"]) == (MU, V_B)
+    assert fl.Stribeck.of(p).force(-V_B, 1.0) == pytest.approx(-MU, rel=2e-4)      # rounded to 4 digits
+    scaled = matched_nbr(0.3, 0.2)
+    assert fl.Stribeck(**scaled, v_eps=1e-9).force(0.2, 1.0) == pytest.approx(0.3, rel=1e-12)
