@@ -66,6 +66,10 @@ class RunRequest:
     stream : callable or None
         The live hook of a viewer (:class:`rig.viewer.LiveStream`): an experiment that runs
         one simulation passes it to the rig's ``simulate(..., stream=)``; None: no viewer.
+    friction : str, law or None
+        A friction law of one's own (``--friction FILE.py:NAME``, ``FILE.csv``, a fit; or a law
+        from Python), passed to the rig's ``simulate(..., friction=)`` by an experiment that
+        takes one (:attr:`Experiment.takes_friction`); None: the option ``friction``.
     """
 
     params: ParameterSet
@@ -75,6 +79,7 @@ class RunRequest:
     progress: Callable[[float, str], None] = progress_to_stderr
     cache: Path | None = None
     stream: Callable | None = None
+    friction: object = None
 
     def duration_or(self, default: float, quick: float | None = None) -> float:
         """The asked duration, else ``quick`` (with ``--quick``), else ``default`` (s)."""
@@ -136,6 +141,9 @@ class Experiment:
         What makes the experiment what its title says (a Table 2 case: the forcing on or off,
         the belt constant or swept), from its parameters and options: a parameter file that
         changes it is refused (:meth:`setup`).
+    takes_friction : bool
+        It passes a friction law of one's own (``--friction``, :attr:`RunRequest.friction`) to
+        its runs; the others refuse one.
     """
 
     name: str
@@ -151,6 +159,7 @@ class Experiment:
     min_sample_rate: float = 0.0
     min_sample_rate_why: str = ""
     fixed: Callable[[ParameterSet, Options], dict] | None = None
+    takes_friction: bool = False
 
     @property
     def long(self) -> bool:
@@ -158,7 +167,7 @@ class Experiment:
         return self.wall_s > LONG_S
 
     def setup(self, settings: Mapping[str, object] | None = None, params_file: str | os.PathLike | None = None,
-              duration: float | None = None, force: bool = False) -> Setup:
+              duration: float | None = None, force: bool = False, friction=None) -> Setup:
         """The validated set-up of a run of this experiment, checked before any work.
 
         Parameters
@@ -173,6 +182,12 @@ class Experiment:
             Simulated seconds; refused for an experiment that is not a time simulation.
         force : bool
             Apply such a file anyway; the set-up says so (:attr:`Setup.forced`, in the title).
+        friction : str or law, optional
+            A friction law of one's own (``FILE.py:NAME``, ``FILE.csv``, a ``rig fit`` result, or
+            a law from Python), for an experiment that takes one; the option ``friction``
+            becomes ``user``. A law given, or chosen by the option, is loaded, fitted to the rig
+            and probed here (the rig builder's ``contact_of``), so that a bad one is refused
+            before any work.
         """
         check_duration(duration, "--duration", minimum=self.min_duration, why=self.min_duration_why)
         if duration is not None and self.default_duration is None:
@@ -186,7 +201,20 @@ class Experiment:
             params, options = pf.apply(params, options)
             forced = self._foreign(pf, str(params_file), params, options, force)
         p_changes, o_changes = split_settings(settings or {}, params, options)
-        setup = Setup(self, params.updated(p_changes), options.updated(o_changes), duration, forced)
+        params, options = params.updated(p_changes), options.updated(o_changes)
+        if friction is not None:
+            if not self.takes_friction or "friction" not in options:
+                raise ParameterError(f"{self.name} runs its own friction laws: --friction applies to the experiments "
+                                     "of one run (case1-case8, shaft-run, lugre-run)")
+            if options["friction"] not in ("user", options.option("friction").default):
+                raise ParameterError(f"friction is given twice (--set friction={options['friction']} and "
+                                     "--friction); keep one")
+            options = options.updated(friction="user")
+        if self.takes_friction and (friction is not None or "friction" in options.changed()):
+            from rig.rigs import get
+            builder = get(self.rig).load("builder")   # the law loaded, fitted to the rig, probed: before any work
+            builder.contact_of(params, options, friction)
+        setup = Setup(self, params, options, duration, forced, friction)
         self._check_sampling(setup.params, duration or self.default_duration)
         return setup
 
@@ -233,6 +261,7 @@ class Setup:
     options: Options
     duration: float | None
     forced: str = ""   # a parameter file of another experiment applied with force=True: what it did
+    friction: object = None   # a law of one's own (--friction): the text or the law
 
     def changes(self) -> dict:
         """What differs from the experiment's defaults (parameters, then options)."""

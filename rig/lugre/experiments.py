@@ -21,14 +21,16 @@ TITLES = {
     "lugre-vs-stribeck": "002 sec. 4: LuGre against the static Stribeck law, shaft",
     "lugre-linings": "The four linings of Table 1 on the same shaft: stick-slip vs speed",
     "lugre-run": "LuGre rig (mass or shaft), any drive and parameter set",
+    "friction-laws": "Three friction laws on each rig: Table 2 case 3, the stern bearing at its critical mu, "
+                     "the LuGre pull test",
 }
 
 
 def _experiment(name, study, params, default_duration=None, wall_s=1.0, options=no_options, min_duration=0.0,
-                why=""):
+                why="", takes_friction=False):
     run = study if isinstance(study, Lazy) else Lazy(f"rig.lugre.studies:{study}")
     return Experiment(name, TITLES[name], "lugre", run, lambda: params, options, default_duration, wall_s,
-                      min_duration, why)
+                      min_duration, why, takes_friction=takes_friction)
 
 
 def _sec5(name, study, params, default_duration=None, wall_s=1.0):
@@ -47,5 +49,8 @@ EXPERIMENTS = [
     _experiment("lugre-vs-stribeck", "lugre_vs_stribeck", p.COMPARE_SET, 60.0, wall_s=6.0, min_duration=0.2,
                 why="the dominant frequency (0.02-10 Hz) is read on the last half, which needs 10 Hz bins"),
     _experiment("lugre-linings", "linings", p.LININGS_SET, 40.0, wall_s=25.0),
-    _experiment("lugre-run", "lugre_run", p.RUN_SET, 20.0, wall_s=1.0, options=Lazy("rig.lugre.rig:run_options")),
+    _experiment("lugre-run", "lugre_run", p.RUN_SET, 20.0, wall_s=1.0, options=Lazy("rig.lugre.rig:run_options"),
+                takes_friction=True),
+    Experiment("friction-laws", TITLES["friction-laws"], "lugre", Lazy("rig.friction_study:study"),   # three rigs,
+               Lazy("rig.friction_study:parameters"), no_options, wall_s=65.0),                  # three laws each
 ]

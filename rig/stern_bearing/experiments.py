@@ -22,10 +22,13 @@ TITLES = {
 
 def _exp(name, study, parameters, default_duration, wall_s, min_duration=0.0, why="", min_rate=0.0,
          rate_why="") -> Experiment:
+    """A study of the paper's switch model; ``shaft-run`` (one run) takes any friction law."""
     module = "rig.stern_bearing.basin" if name == "shaft-basin" else "rig.stern_bearing.studies"
+    one_run = name == "shaft-run"
+    options = "default_options" if one_run else "study_options"
     return Experiment(name, TITLES[name], GROUP, Lazy(f"{module}:{study}"),
-                      Lazy(f"rig.stern_bearing.study_sets:{parameters}"), Lazy("rig.stern_bearing.rig:default_options"),
-                      default_duration, wall_s, min_duration, why, min_rate, rate_why)
+                      Lazy(f"rig.stern_bearing.study_sets:{parameters}"), Lazy(f"rig.stern_bearing.rig:{options}"),
+                      default_duration, wall_s, min_duration, why, min_rate, rate_why, takes_friction=one_run)
 
 
 EXPERIMENTS = [
