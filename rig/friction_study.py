@@ -58,7 +58,7 @@ def critical_point() -> tuple[ParameterSet, float]:
     """The stern bearing's amplitude set at the critical mu of the linear analysis, with the
     Stribeck and LuGre levels scaled to read it at the belt's speed; and that mu."""
     from models import stern_bearing as sb
-    from rig.stern_bearing.studies import run_parameters
+    from rig.stern_bearing.study_sets import run_parameters
     p = run_parameters()
     mu = round(sb.critical_mu(p), 4)
     return p.updated(mu=mu, **matched_nbr(mu, p["v_b"]), source="friction-laws: the critical mu of the linear "

@@ -145,7 +145,7 @@ def simulate(builder: ModuleType, params: ParameterSet, options: Options | None 
                    why=f"one sample period, 1 / sample_rate{aka('sample_rate')}")
     notes: list[str] = []
     if hasattr(builder, "prepare"):
-        prepared = builder.prepare(params, options, duration, **extra)
+        prepared = _prepared(builder, params, options, duration, extra)
         params, notes = prepared[:2]
         extra = prepared[2] if len(prepared) > 2 else extra   # e.g. a friction law resolved once
     solver = builder.solver(options) if hasattr(builder, "solver") else "RK44"
@@ -165,6 +165,17 @@ def simulate(builder: ModuleType, params: ParameterSet, options: Options | None 
     notes = notes + [n for n in (after(stats) for after in model.after_solve) if n]
     return Run(name, t, builder.signals(model, t, data), params, model.options, stats, builder.title(model, duration),
                context=dict(model.context), notes=notes)
+
+
+def _prepared(builder: ModuleType, params: ParameterSet, options: Options, duration: float, extra: dict) -> tuple:
+    """``builder.prepare``; a friction law the probe refuses names the parameters changed from
+    the defaults (the law's values, its load and speed come from the set)."""
+    from models.friction_probe import LawRefused
+
+    try:
+        return builder.prepare(params, options, duration, **extra)
+    except LawRefused as e:
+        raise LawRefused(f"{e} ({changed_from_defaults(builder, params)})") from None
 
 
 def _duration(duration) -> float:

@@ -176,7 +176,7 @@ def new_command_cases() -> list[Case]:
         ("sweep inverted", [*sweep, "--param", "k1=88:83:1"], ("k1",)),
         ("sweep nan", [*sweep, "--param", "k1=nan,1"], ("k1",)),
         ("sweep unknown", [*sweep, "--param", "zz_nope=1,2"], ("zz_nope",)),
-        ("sweep other rig", [*sweep, "--param", "sigma0=1,2"], ("sigma0",)),
+        ("sweep other rig", [*sweep, "--param", "k_nl=1,2"], ("k_nl",)),   # the stern bearing's
         ("sweep out of range", [*sweep, "--param", "m=-1,1"], ("m",)),
         ("sweep too many", [*sweep, "--param", "k1=83:88:0.0001"], ("points",)),
         ("sweep no =", [*sweep, "--param", "k1"], ("k1",)),

@@ -12,7 +12,7 @@ from models.parameters import ParameterError
 from rig.lab_stand import rig as stand
 from rig.lugre import rig as lugre_rig
 from rig.stern_bearing import rig as bearing
-from rig.stern_bearing.studies import run_parameters
+from rig.stern_bearing.study_sets import run_parameters
 
 LAWS_PY = '''
 import math

@@ -216,27 +216,33 @@ def model_rates(friction, body: Oscillator, drive: Drive, v_scale: float) -> dic
 
 
 #: Where Exudyn's implicit GeneralizedAlpha step stops converging on the LuGre system, measured
-#: on 2 s pull tests of the mass rig at h = 2e-4 s (docs/lugre.md): the velocity the friction
-#: force Fs gives the body in one step, over vs, ran at 0.054 and 0.22 and failed at 0.27, 0.36
-#: and above (singular Jacobian, or the step size reduced to its minimum); the bristles' rate x h
-#: ran at 1.2e6 (sigma0 = 1e10 N/m) and failed at 1.2e7 and 1.2e8 (sigma0 = 1e11, 1e12).
-IMPLICIT_VELOCITY_STEP = 0.2
+#: on pull tests of the mass rig at h = 2e-4 s (docs/lugre.md): the velocity change the friction
+#: force Fs gives the body in one step, over vs, ran at 0.054, 0.22 and 0.3 (the Canudas 1995
+#: pull test, to 2e-5 m of its reference) and failed at 0.27, 0.36, 0.54: no sharp limit below 1,
+#: and every run tried at 1.1 and above failed, so the refusal is at 1 (between, a failing run
+#: stops with Exudyn's words, exit 3); the bristles' rate x h ran at 1.2e6 (sigma0 = 1e10 N/m)
+#: and failed at 1.2e7 and 1.2e8 (sigma0 = 1e11, 1e12).
+IMPLICIT_VELOCITY_STEP = 1.0
 IMPLICIT_RATE_STEP = 1e6
 
 
-def implicit_limits(params: ParameterSet, options: Options, models=None, **_) -> dict:
+def implicit_limits(params: ParameterSet, options: Options, models=None, friction=None, **_) -> dict:
     """The implicit step's limits (:data:`IMPLICIT_VELOCITY_STEP`, :data:`IMPLICIT_RATE_STEP`)
-    as ``{parameter: (value, limit, what)}`` (:func:`rig.simulate.check_work`)."""
-    friction, body, drive = _models(params, options, models)
+    as ``{parameter: (value, limit, what)}`` (:func:`rig.simulate.check_work`), for a law with
+    bristles (a static law has neither)."""
+    fm, body, drive = _models(params, options, models, friction)
+    law, N = as_law(fm)
     h, out = params["h"], {}
-    if isinstance(friction, StaticStribeck):
+    if not law.has_state:
         return out
-    rates = stiff_rates(params, options, models)
-    out["sigma0"] = (rates["sigma0"] * h, IMPLICIT_RATE_STEP, "the bristles' fastest rate x h")
-    if drive.kind != "velocity" and friction.vs < math.inf and not friction.Fs == friction.Fc:
+    rates = stiff_rates(params, options, models, friction)
+    if "sigma0" in rates:
+        out["sigma0"] = (rates["sigma0"] * h, IMPLICIT_RATE_STEP, "the bristles' fastest rate x h")
+    vs, Fs, Fc = (getattr(law, k, None) for k in ("vs", "Fs", "Fc"))
+    if drive.kind != "velocity" and vs is not None and vs < math.inf and Fs is not None and Fs != Fc:
         inertia = ("j" if body.torsional else "m") if "m" in params else "inertia"   # the models' own names
-        dv = friction.Fs * body.lever ** 2 / body.inertia * h
-        out[inertia] = (dv / friction.vs, IMPLICIT_VELOCITY_STEP,
+        dv = Fs * N * body.lever ** 2 / body.inertia * h
+        out[inertia] = (dv / vs, IMPLICIT_VELOCITY_STEP,
                         "the velocity change that Fs gives the body in one step, over vs,")
     return out
 

@@ -29,7 +29,7 @@ def _rig_runs():
     from rig.lab_stand import rig as stand
     from rig.lugre import rig as lugre
     from rig.stern_bearing import rig as bearing
-    from rig.stern_bearing.studies import run_parameters
+    from rig.stern_bearing.study_sets import run_parameters
 
     case3 = ls.machine_driven_chain_table1()
     rigid = ls.lab_stand_options()
