@@ -152,10 +152,10 @@ def figure(runs: dict):
         axes[row, 1].set_ylabel("friction force F (N)")
         axes[row, 0].set_title(rig, loc="left", fontsize=9)
         axes[row, 0].legend(fontsize=7, loc="upper right")
+        axes[row, 0].set_xlabel("time (s)")
+        axes[row, 1].set_xlabel("slip velocity v, body minus surface (m/s); F has the sign of v")
         for ax in axes[row]:
             ax.grid(alpha=0.3)
-    axes[-1, 0].set_xlabel("time (s)")
-    axes[-1, 1].set_xlabel("slip velocity v, body minus surface (m/s); F has the sign of v")
     fig.suptitle(TITLE, fontsize=9)
     fig.tight_layout()
     return fig

@@ -18,6 +18,7 @@ import math
 import os
 import re
 import shutil
+import stat
 import tempfile
 import time
 from collections.abc import Iterable, Mapping
@@ -45,12 +46,8 @@ def check_target(target: str | os.PathLike, inputs: Iterable[str | os.PathLike] 
     long = [p for p in target.parts if len(os.fsencode(p)) > _NAME_MAX]
     if long:
         raise OutputError(f"output {target}: the name {long[0][:40]}... is longer than {_NAME_MAX} bytes")
-    existing = target
-    while not existing.exists() and existing != existing.parent:
-        existing = existing.parent
-        if existing == Path(""):
-            existing = Path(".")
-    if existing.is_file() or (existing.exists() and not existing.is_dir()):
+    existing, mode = _nearest_existing(target)
+    if not stat.S_ISDIR(mode):
         raise OutputError(f"output {target}: {existing} is a file, not a folder (nothing replaced; "
                           "give another --out)")
     for folder in {existing, existing.parent if existing == target else existing}:
@@ -58,6 +55,19 @@ def check_target(target: str | os.PathLike, inputs: Iterable[str | os.PathLike] 
             raise OutputError(f"output {target}: {folder} is not writable")
     _probe(existing.parent if existing == target else existing, target)   # where the stage goes
     return target
+
+
+def _nearest_existing(target: Path) -> tuple[Path, int]:
+    """``target`` or its nearest ancestor that exists, and its mode, from one ``stat`` each (a
+    folder another run replaces at this moment is read once, not seen half-way)."""
+    existing = target
+    while True:
+        try:
+            return existing, os.stat(existing).st_mode
+        except (FileNotFoundError, NotADirectoryError):
+            if existing == existing.parent:
+                raise
+            existing = existing.parent if existing.parent != Path("") else Path(".")
 
 
 def _probe(folder: Path, target: Path) -> None:

@@ -120,9 +120,11 @@ def test_no_step_resolves_an_absurd_part():
 
 def test_a_run_that_leaves_its_physical_range_stops_and_says_when_and_where():
     from rig.engine import RunDiverged
-    p = machine_driven_chain_table1().updated(Q=5.0)   # 80 times Table 1's torque: the pendulum swings over
+    # 16 times Table 1's torque: the springs hold it within a quarter turn statically (so the
+    # check before the run passes; Q = 5 N m is refused there), but the step swings it over
+    p = machine_driven_chain_table1().updated(Q=1.0)
     with pytest.raises(RunDiverged, match=r"t = .* s: the pendulum angle is .* beyond its bound 1.57 rad .*"
-                                          r"changed from the defaults: Q = 5 N m"):
+                                          r"changed from the defaults: Q = 1 N m"):
         rl.simulate(p, duration=1.0)
 
 

@@ -182,7 +182,24 @@ _MEASURES = {
         M("linings.*.runs.*.torque_ptp_Nm", "N m", "torque peak-to-peak per run"),
         M("linings.*.runs.*", "", "per run: stick fraction, stick-slip, velocity swing over v, wall time (s)"),
         M("c_s_Nms_per_rad", "N m s/rad", "the shaft's damping"), M("example_Omega_rad_s", "rad/s", "the example run")],
+    "friction-laws": [
+        M("critical_mu", "-", "the stern bearing's critical mu of its linear analysis (the runs' mu)", "", True),
+        M("lab-stand.*.stick_slip_hz", "Hz", "case 3 per law: the block's stick-slip frequency", "", True),
+        M("lab-stand.*.block_amplitude_mm", "mm", "case 3 per law: the block's mean cycle amplitude", "", True),
+        M("lab-stand.*.mean_stick_s", "s", "case 3 per law: the mean stick phase"),
+        M("stern-bearing.*.amplitude_x_mm", "mm", "stern bearing per law: the slider's steady amplitude", "", True),
+        M("stern-bearing.*.regime", "", "stern bearing per law: the regime reached", "", True),
+        M("stern-bearing.*.growth_ratio", "-", "stern bearing per law: steady amplitude over the release"),
+        M("stern-bearing.*.envelope_slope_1_s", "1/s", "stern bearing per law: growth rate of the envelope"),
+        M("lugre.*.stick_slip_period_s", "s", "pull test per law: the stick-slip period", "", True),
+        M("lugre.*.peak_friction_N", "N", "pull test per law: the largest friction force", "", True),
+        M("*.min_friction_N", "N", "pull test per law: the smallest friction force"),
+        M("*.stick_fraction", "-", "per rig and law: the fraction of the time in stick"),
+        M("*.step_s", "s", "per rig and law: the step the run took"),
+        M("*.evaluation", "", "per rig and law: compiled or a Python callback"),
+        M("*.solve_wall_s", "s", "per rig and law: wall time of the solve")],
 }
 
 #: Every experiment's measures (rig.readout); the studies report the common figures too.
-MEASURES = {name: listed + ([] if name == "lugre-stribeck-curves" else _COMMON) for name, listed in _MEASURES.items()}
+MEASURES = {name: listed + ([] if name in ("lugre-stribeck-curves", "friction-laws") else _COMMON)
+            for name, listed in _MEASURES.items()}
