@@ -64,9 +64,10 @@ def test_sample_grid_is_exact_past_the_drift(T, h, P):
 
 
 def test_longest_allowed_duration_in_steps():
-    """3600 s (the longest --duration) at the lab stand's h = 0.25 ms and 2000 Hz: 14.4 million
-    steps of a one-coordinate node, every sample on its grid."""
-    T, h, P = 3600.0, 2.5e-4, 5e-4
+    """3600 s (the longest --duration) sampled at the lab stand's 2000 Hz: 7.2 million samples of
+    a one-coordinate node, every sample on its grid (one step per sample: the grid is what
+    drifts over a long run; several steps per sample are the test above)."""
+    T, h, P = 3600.0, 5e-4, 5e-4
     sc, mbs, s = oscillator(stiffness=0.0, x0=0.0, v0=1.0)
     fixed_step(mbs, T, h, P)
     t, x = engine.samples(mbs, s, P, T, h)
