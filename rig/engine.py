@@ -73,8 +73,8 @@ def install_symbolic(mbs, item, function, user_function_name: str) -> None:
 
 
 def _install_vector_function(mbs, item, name: str, vector_args: tuple, function, n: int) -> None:
-    """Record ``function(t, *vectors)`` (each vector a list of n symbolic components) as the
-    user function ``name`` of ``item`` and install it.
+    """Record ``function(t, *vectors)`` (each vector a list of n symbolic components; it returns
+    a list or a symbolic ``Vector``) as the user function ``name`` of ``item`` and install it.
 
     ``CreateSymbolicUserFunction`` records vector arguments of generic objects as empty
     vectors (docs/engine_notes.md section 2), so they are built here with the right size.
@@ -89,7 +89,8 @@ def _install_vector_function(mbs, item, name: str, vector_args: tuple, function,
         esym.SetRecording(was)
     fn_dict = {"functionName": name, "argList": [mbs, t, esym.Real("itemNumber", 0), *vectors],
                "argTypeList": ["MainSystem", "Real", "Index"] + ["StdVector"] * len(vectors),
-               "returnValue": esym.Vector(list(out)), "returnType": "StdVector"}
+               "returnValue": out if isinstance(out, esym.Vector) else esym.Vector(list(out)),
+               "returnType": "StdVector"}
     sym = esym.UserFunction()
     sym.SetUserFunctionFromDict(mbs, fn_dict, name, item, "None")
     keep_alive(mbs, sym)

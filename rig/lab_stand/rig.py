@@ -49,14 +49,11 @@ from exudyn.itemInterface import (
     LoadCoordinate,
     LoadForceVector,
     MarkerBodyPosition,
-    MarkerKinematicTreeRigid,
     MarkerNodeCoordinate,
     Node1D,
-    NodeGenericODE2,
     NodePointGround,
     NodeRigidBody2D,
     ObjectGenericODE2,
-    ObjectKinematicTree,
     ObjectRigidBody2D,
     ObjectRotationalMass1D,
     SensorMarker,
@@ -72,6 +69,7 @@ from models.options import Options
 from models.parameters import ParameterError, ParameterSet, check_value
 from rig import simulate as skeleton
 from rig.engine import ESYM, Model, install_symbolic_generic_ode2_force, new_system
+from rig.lab_stand import frame as fr
 from rig.run import Run
 from rig.simulate import Bound
 
@@ -122,6 +120,21 @@ def _rotor(mbs, inertia, position, w0):
     return node
 
 
+def _block(mbs, p, st, ground_coord):
+    """The block on the rigid frame: a planar rigid body, rotation locked (the beams keep it
+    level), its weight, and k1 to the room; returns its node and body."""
+    M = p["m"] + p["m_s"]
+    nb = mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[0, 0, 0], initialCoordinates=[st["x1"], st["y_b"], 0.0],
+                                     initialVelocities=[st["x1_t"], st["y_b_t"], 0.0]))
+    block = mbs.AddObject(ObjectRigidBody2D(nodeNumber=nb, mass=M, inertia=M * (4 * BLOCK_HALF[0] ** 2) / 12))
+    mbs.AddObject(CoordinateConstraint(markerNumbers=[ground_coord, _marker_coordinate(mbs, nb, 2)]))
+    mbs.AddObject(CoordinateSpringDamper(markerNumbers=[ground_coord, _marker_coordinate(mbs, nb, 0)],
+                                         stiffness=p["k1"], damping=0.0))
+    block_centre = mbs.AddMarker(MarkerBodyPosition(bodyNumber=block, localPosition=[0, 0, 0]))
+    mbs.AddLoad(LoadForceVector(markerNumber=block_centre, loadVector=[0.0, -M * p["g"], 0.0]))
+    return nb, block
+
+
 def build(params: ParameterSet, options: Options | None = None, programs: ls.Programs | None = None,
           state0=None, parts=None, seed: int = 0) -> Model:
     """Assemble the stand (not yet solved).
@@ -159,40 +172,28 @@ def build(params: ParameterSet, options: Options | None = None, programs: ls.Pro
     st = dict(zip(ls.STATE, s0))
     geo = geometry(p)
     full = options["model"] == "full"
-    M, g = p["m"] + p["m_s"], p["g"]
     compliant = options["frame"] == "compliant"
     sc, mbs = new_system()
     ground_coord = _marker_coordinate(mbs, mbs.AddNode(NodePointGround()))
-    nodes, sensors = {}, {}
-    frame = _frame(mbs, p, geo, st, ground_coord) if compliant else None
-    y_frame = ls.frame_rest_y(p) if compliant else 0.0
-
-    # block: planar rigid body, rotation locked (the beams keep it level)
-    nb = mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[0, 0, 0],
-                                     initialCoordinates=[st["x1"], st["y_b"] + y_frame, 0.0],
-                                     initialVelocities=[st["x1_t"], st["y_b_t"], 0.0]))
-    block = mbs.AddObject(ObjectRigidBody2D(nodeNumber=nb, mass=M,
-                                            inertia=M * (4 * BLOCK_HALF[0] ** 2) / 12))
-    mbs.AddObject(CoordinateConstraint(markerNumbers=[ground_coord, _marker_coordinate(mbs, nb, 2)]))
-    anchor = ground_coord if frame is None else _marker_coordinate(mbs, frame.node, 0)   # k1's fixed end
-    mbs.AddObject(CoordinateSpringDamper(markerNumbers=[anchor, _marker_coordinate(mbs, nb, 0)],
-                                         stiffness=p["k1"], damping=0.0))
-    block_centre = mbs.AddMarker(MarkerBodyPosition(bodyNumber=block, localPosition=[0, 0, 0]))
-    mbs.AddLoad(LoadForceVector(markerNumber=block_centre,
-                                loadVector=[0.0, -M * g, 0.0]))
-    nodes["block"] = nb
-
-    if p["m_a"] > 0.0 and frame is None:
-        nodes["pendulum"] = _pendulum(mbs, p, geo, block, st, sensors)
-    elif p["m_a"] > 0.0:
-        _springs_on_frame(mbs, p, geo, block, frame, sensors)
-
+    nodes, sensors, frame = {}, {}, None
+    if compliant:   # frame and pendulum one rigid body (rig.lab_stand.frame)
+        y_frame = ls.frame_rest_y(p)
+        nodes["block"], block = fr.add_block(mbs, p, st, y_frame)
+        frame = fr.add_frame(mbs, p, geo, st, y_frame)
+        if p["m_a"] > 0.0:
+            _pendulum_springs(mbs, p, geo, block, fr.on_pendulum(mbs, frame))
+        nodes["frame"] = frame.node
+    else:
+        nodes["block"], block = _block(mbs, p, st, ground_coord)
+        if p["m_a"] > 0.0:
+            nodes["pendulum"] = _pendulum(mbs, p, geo, block, st, sensors)
     nodes["rotor"] = _rotor(mbs, p["J_u"], geo.block_A, st["w_u"])
     if full:
         nodes["pulley"] = _rotor(mbs, p["J_m"], (-0.3, -0.05), st["w_p"])
-    if frame is not None:
-        nodes["frame"] = frame.node
-    interaction = _interaction(mbs, p, programs, nodes, full)
+    if compliant:
+        interaction = fr.install(mbs, p, programs, nodes, full, frame, lambda xp: _contact_law(p, programs, full, xp))
+    else:
+        interaction = _interaction(mbs, p, programs, nodes, full)
 
     for name, node in nodes.items():
         sensors[name] = mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True,
@@ -240,83 +241,14 @@ def _pendulum(mbs, p, geo, block, st, sensors):
     return n
 
 
-def _springs_on_frame(mbs, p, geo, block, frame, sensors) -> None:
-    """The pendulum's springs and the arm laser's point on the compliant frame's pendulum link
-    (its weight and the torque Q are the tree's own: :func:`_frame`)."""
-    def on_pendulum(local):
-        return mbs.AddMarker(MarkerKinematicTreeRigid(objectNumber=frame.tree, linkNumber=frame.pendulum_link,
-                                                      localPosition=list(local) + [0.0]))
-    t1 = _pendulum_springs(mbs, p, geo, block, on_pendulum)
-    sensors["arm"] = mbs.AddSensor(SensorMarker(markerNumber=t1, storeInternal=True, outputVariableType=OVT.Position))
-
-
-@dataclass(frozen=True)
-class Frame:
-    """The compliant frame: one ``ObjectKinematicTree`` whose node holds the frame's x and y
-    (two prismatic joints on the mount) and, with the pendulum, its angle (a revolute joint at
-    the pivot: the hinge is exact, in minimal coordinates, which an explicit solver accepts).
-    Markers on the frame: ``MarkerKinematicTreeRigid(tree, frame_link)``, on the pendulum
-    ``(tree, pendulum_link)``; coordinates: ``MarkerNodeCoordinate(node, 0 | 1 | 2)``."""
-
-    node: int
-    tree: int
-    frame_link: int
-    pendulum_link: int | None
-
-
-def _frame(mbs, p, geo, st, ground_coord) -> Frame:
-    """The frame on its mount (springs-dampers k_fx/c_fx, k_fy/c_fy to the room) with the
-    pendulum hinged to it at the pivot O; gravity on both, the torque Q on the hinge."""
-    eye, zero = np.eye(3), np.zeros((3, 3))
-    types, masses, coms, inertias = [exu.JointType.PrismaticX, exu.JointType.PrismaticY], [0.0, p["m_f"]], \
-        [[0.0, 0.0, 0.0]] * 2, [zero, zero]     # link 0 a massless carriage in x, link 1 the frame
-    offsets, q0, v0, forces = [[0.0, 0.0, 0.0]] * 2, [0.0, ls.frame_rest_y(p)], [0.0, 0.0], [0.0, 0.0]
-    pendulum = None
-    if p["m_a"] > 0.0:
-        bar = angle_bar_inertia(p["a"], p["b"], p["m_a"])
-        pendulum = 2
-        types.append(exu.JointType.RevoluteZ)
-        masses.append(p["m_a"])
-        coms.append(list(geo.cg) + [0.0])
-        inertias.append(np.diag([0.0, 0.0, bar.J - p["m_a"] * bar.l ** 2]))   # about the c.g.: J about O
-        offsets.append(list(geo.pivot) + [0.0])
-        q0.append(-st["y1"] / p["r"])
-        v0.append(-st["y1_t"] / p["r"])
-        forces.append(p["Q"])                                                  # CCW = -y1 direction
-    n = len(types)
-    node = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0] * n, initialCoordinates=q0,
-                                       initialCoordinates_t=v0, numberOfODE2Coordinates=n))
-    tree = mbs.AddObject(ObjectKinematicTree(
-        nodeNumber=node, jointTypes=types, linkParents=list(range(-1, n - 1)),
-        jointTransformations=exu.Matrix3DList([eye] * n), jointOffsets=exu.Vector3DList(offsets),
-        linkInertiasCOM=exu.Matrix3DList(inertias), linkCOMs=exu.Vector3DList(coms), linkMasses=masses,
-        gravity=[0.0, -p["g"], 0.0], jointForceVector=forces))
-    for i, (k, c) in enumerate(((p["k_fx"], p["c_fx"]), (p["k_fy"], p["c_fy"]))):
-        mbs.AddObject(CoordinateSpringDamper(markerNumbers=[ground_coord, _marker_coordinate(mbs, node, i)],
-                                             stiffness=k, damping=c))
-    return Frame(node, tree, 1, pendulum)
-
-
 def _interaction(mbs, p, programs, nodes, full):
-    """The forces that couple block, rotor, pulley (and frame), as symbolic ObjectGenericODE2s:
-    one on the rigid frame; on the compliant frame two, the contact (block, pulley, frame) and
-    the motors (block, rotor, pulley), since Exudyn's symbolic vectors hold at most 7
-    coordinates (8 abort: docs/engine_notes.md). Returns the objects and their nodes."""
-    if "frame" not in nodes:
-        order = ["block", "rotor"] + (["pulley"] if full else [])
-        objects = [(order, interaction_force(p, programs, full))]
-    else:
-        n_frame = len(np.atleast_1d(mbs.GetNode(nodes["frame"])["referenceCoordinates"]))
-        objects = [(["block"] + (["pulley"] if full else []) + ["frame"], framed_contact_force(p, programs, full,
-                                                                                            n_frame)),
-                   (["block", "rotor"] + (["pulley"] if full else []), motor_force(p, programs, full))]
-    made = []
-    for order, force in objects:
-        obj = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[nodes[k] for k in order]))
-        n = sum(len(np.atleast_1d(mbs.GetNode(nodes[k])["referenceCoordinates"])) for k in order)
-        install_symbolic_generic_ode2_force(mbs, obj, force, n)
-        made.append((obj, order))
-    return made
+    """The forces that couple block, rotor (and pulley) on the rigid frame, as one symbolic
+    ObjectGenericODE2 (:func:`interaction_force`). Returns ``[(object, node names)]``."""
+    order = ["block", "rotor"] + (["pulley"] if full else [])
+    obj = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[nodes[k] for k in order]))
+    n = sum(len(np.atleast_1d(mbs.GetNode(nodes[k])["referenceCoordinates"])) for k in order)
+    install_symbolic_generic_ode2_force(mbs, obj, interaction_force(p, programs, full), n)
+    return [(obj, order)]
 
 
 def _contact_law(p, programs, full, xp):
@@ -352,38 +284,6 @@ def interaction_force(p, programs, full: bool, xp=ESYM):
         out = [f_x - friction, normal + f_y, 0.0 * t, motors.exciter_torque(rotor(t, xp), q_t[3])]
         if full:
             out.append(motors.drive_torque(belt(t, xp) / r_bp, q_t[4]) + r_bp * friction)
-        return out
-
-    return force
-
-
-def framed_contact_force(p, programs, full: bool, n_frame: int, xp=ESYM):
-    """The contact on the compliant frame, ``f(t, q, q_t) -> list`` on q = (block x, y, angle
-    [, pulley angle], frame x, frame y [, pendulum angle]) (``n_frame`` frame coordinates):
-    the base and the belt sit on the frame, so N and V_rel are taken relative to it, and the
-    frame takes the contact's reaction (the belt's drive is on it too)."""
-    law, r_bp = _contact_law(p, programs, full, xp), p["r_bp"]
-    f = 4 if full else 3                                   # the frame's x among the coordinates
-
-    def force(t, q, q_t):
-        normal, friction = law(t, q[1] - q[f + 1], q_t[1] - q_t[f + 1], q_t[0] - q_t[f], q_t[3] if full else None)
-        return ([-friction, normal, 0.0 * t] + ([r_bp * friction] if full else [])
-                + [friction, -normal] + [0.0 * t] * (n_frame - 2))
-
-    return force
-
-
-def motor_force(p, programs, full: bool, xp=ESYM):
-    """The motors on the compliant frame, ``f(t, q, q_t) -> list`` on q = (block x, y, angle,
-    rotor angle [, pulley angle]): the imbalance force on the block, the exciter's torque on
-    the rotor, the drive's on the pulley (eqs. 1, 3, 6; ``models.lab_stand.Motors``)."""
-    motors, r_bp, belt, rotor = ls.Motors.of(p), p["r_bp"], programs.belt, programs.rotor
-
-    def force(t, q, q_t):
-        f_x, f_y = motors.imbalance_force(q[3], q_t[3], xp)
-        out = [f_x, f_y, 0.0 * t, motors.exciter_torque(rotor(t, xp), q_t[3])]
-        if full:
-            out.append(motors.drive_torque(belt(t, xp) / r_bp, q_t[4]))
         return out
 
     return force
@@ -470,7 +370,8 @@ def bounds(model: Model, duration: float) -> list[Bound]:
     * block y: 100 times the deepest press into the base, (N_max + F) / k_by, plus 10 times the
       forced motion of the free block under the imbalance, plus a lift of its own height;
     * pendulum angle: a quarter turn (its arms would turn past the springs' lines);
-    * frame x, y (compliant frame): 100 times the weight on the mount and twice F, over the mount.
+    * frame x, y (compliant frame): 100 times the weight on the mount and twice F, over the mount
+      (without a mount, 10 times the frame's travel under that load).
     """
     p, mbs, nodes = model.params, model.mbs, model.nodes
     n_max, force = force_scale(p)
@@ -496,14 +397,20 @@ def bounds(model: Model, duration: float) -> list[Bound]:
                          lambda: mbs.GetNodeOutput(nodes["pendulum"], OVT.Coordinates), pendulum, "a quarter turn"))
     if "frame" in nodes:
         def frame(i):
-            return lambda: mbs.GetNodeOutput(nodes["frame"], OVT.Coordinates)[i]
+            return lambda: fr.frame_motion(model.handles["frame"],
+                                           mbs.GetNodeOutput(nodes["frame"], OVT.Coordinates))[i]
         load = (p["m_f"] + p["m_a"] + M) * p["g"] + 2.0 * force
         mount = ("m_f", "k_fx", "k_fy", "c_fx", "c_fy")
-        why = "100 x the weight on the mount and twice the largest force on the block, over the mount"
-        out += [Bound("frame x", "m", 100.0 * load / p["k_fx"], frame(0), mount + body, why),
-                Bound("frame y", "m", 100.0 * load / p["k_fy"], frame(1), mount + ("m", "m_s", "m_a", "k_by"), why)]
+        why = ("100 x the weight on the mount and twice the largest force on the block, over the mount (a free "
+               "frame: 10 x its travel under that load)")
+
+        def reach(k):   # a mount that holds the frame, or none (a free frame)
+            return 100.0 * load / k if k > 0 else 10.0 * load * T * T / (2.0 * (p["m_f"] + p["m_a"]))
+        out += [Bound("frame x", "m", reach(p["k_fx"]), frame(0), mount + body, why),
+                Bound("frame y", "m", reach(p["k_fy"]), frame(1), mount + ("m", "m_s", "m_a", "k_by"), why)]
         if p["m_a"] > 0.0:
-            out.append(Bound("pendulum angle", "rad", math.pi / 2, frame(2), pendulum, "a quarter turn"))
+            out.append(Bound("pendulum angle", "rad", math.pi / 2,
+                             lambda: mbs.GetNodeOutput(nodes["frame"], OVT.Coordinates)[2], pendulum, "a quarter turn"))
     return out
 
 
@@ -517,7 +424,8 @@ def signals(model: Model, t, data: dict) -> dict:
     contact = ls.BaseContact.of(p)
     framed = "frame" in model.nodes
     if framed:   # the base and the belt sit on the frame
-        (xf, yf), (xft, yft) = data["frame"][:, :2].T, data["frame_t"][:, :2].T
+        moves = fr.frame_signals(model.handles["frame"], data, model.handles["geometry"])
+        xf, yf, xft, yft = (moves[k] for k in ("frame_x_m", "frame_y_m", "frame_vx_m_s", "frame_vy_m_s"))
         v_rel, normal = xt - xft - v_b, contact.normal_force(y - yf, yt - yft)
     else:
         v_rel, normal = xt - v_b, contact.normal_force(y, yt)
@@ -529,12 +437,11 @@ def signals(model: Model, t, data: dict) -> dict:
         sig.update(frame_x_m=xf, frame_y_m=yf, frame_vx_m_s=xft, frame_vy_m_s=yft)
     if p["m_a"] > 0.0:
         r = p["r"]
-        angle, rate = ((data["frame"][:, 2], data["frame_t"][:, 2]) if framed else
-                       (data["pendulum"][:, 0], data["pendulum_t"][:, 0]))
+        angle, rate = ((moves["psi"], moves["psi_t"]) if framed else (data["pendulum"][:, 0], data["pendulum_t"][:, 0]))
         sig["pendulum_y1_m"] = -r * angle
         sig["pendulum_y1_t_m_s"] = -r * rate
         geo = model.handles["geometry"]
-        sig["arm_x_m"] = data["arm"][:, 0] - (geo.pivot[0] + geo.arm_T1[0])
+        sig["arm_x_m"] = moves["arm_x_m"] if framed else data["arm"][:, 0] - (geo.pivot[0] + geo.arm_T1[0])
     noisy = model.options["noise"] == "laser"
     seed = model.handles["seed"]
     sig["laser_block_m"] = _laser(x, noisy, seed)
