@@ -32,6 +32,73 @@ def test_rigid_frame_gives_the_signals_of_the_code_before_the_frame(name):
         assert np.max(np.abs(run[signal][::every] - old)) <= 1e-12 * max(np.ptp(old), 1e-300), signal
 
 
+def _lagrange_reference(p, duration: float):
+    """The compliant stand (simplified model, exciter on) written independently of the rig: the
+    frame's own coordinates (x_f, y_f, phi) with their angle-dependent mass matrix
+    [[m_f + m_a, 0, m_a b_x], [0, m_f + m_a, m_a b_y], [m_a b_x, m_a b_y, J]] (b = R'(phi) c0) and
+    the centripetal term m_a phi'^2 R(phi) c0, solved at every evaluation; scipy's DOP853 at
+    rtol 1e-12. Returns the samples at 2000 Hz of block x, y, pendulum y1 and frame x."""
+    from scipy.integrate import solve_ivp
+
+    from models.friction import mu_eq9
+    geo, prog, options = rl.geometry(p), ls.default_programs(p, COMPLIANT), COMPLIANT
+    st = dict(zip(ls.STATE, ls.static_state(p, options, prog)))
+    M, g, m_a, m_f = p["m"] + p["m_s"], p["g"], p["m_a"], p["m_f"]
+    O, s1, s2, c0 = (np.array(v) for v in (geo.pivot, geo.arm_T1, geo.arm_T2, geo.cg))
+    b_l, a_l = np.array(geo.block_B), np.array(geo.block_A)
+
+    def rot(f, rate=False):
+        c, s = np.cos(f), np.sin(f)
+        return np.array([[-s, -c], [c, -s]]) if rate else np.array([[c, -s], [s, c]])
+
+    def spring(p0, p1, v0, v1, k, c, length):                 # Exudyn's SpringDamper: force on p1
+        d = p1 - p0
+        L = np.linalg.norm(d)
+        return -(k * (L - length) + c * (d / L) @ (v1 - v0)) * d / L
+
+    def rhs(t, s):
+        b, uf, ph, th, vb, vf, php, w = s[0:2], s[2:4], s[4], s[5], s[6:8], s[8:10], s[10], s[11]
+        n = max(-p["k_by"] * (b[1] - uf[1]) - p["c_by"] * (vb[1] - vf[1]), 0.0)
+        f = mu_eq9(vb[0] - vf[0] - prog.belt(t, np), p["mu0"], p["alpha"], p["beta"], p["gamma"]) * n
+        k1 = p["k1"] * (b[0] - uf[0])
+        imb = p["m_u"] * p["r_un"] * w * w * np.array([np.cos(th), np.sin(th)])
+        on_block = imb + np.array([-f - k1, n - M * g])
+        on_frame = np.array([f + k1 - p["k_fx"] * uf[0] - p["c_fx"] * vf[0],
+                             -n - p["k_fy"] * uf[1] - p["c_fy"] * vf[1] - (m_f + m_a) * g])
+        t1, t2 = O + uf + rot(ph) @ s1, O + uf + rot(ph) @ s2
+        f2 = spring(t1, b + b_l, vf + php * rot(ph, True) @ s1, vb, p["k2"], p["c1"], rl.L2)   # on B
+        f3 = spring(b + a_l, t2, vb, vf + php * rot(ph, True) @ s2, p["k3"], p["c2"], p["r"])  # on T2
+        on_block = on_block + f2 - f3
+        q_phi = p["Q"] + (rot(ph, True) @ s1) @ -f2 + (rot(ph, True) @ s2) @ f3 - m_a * g * (rot(ph, True) @ c0)[1]
+        bv = m_a * rot(ph, True) @ c0
+        mass = np.array([[m_f + m_a, 0.0, bv[0]], [0.0, m_f + m_a, bv[1]], [bv[0], bv[1], ls.pendulum_inertia(p)]])
+        acc = np.linalg.solve(mass, np.r_[on_frame - f2 + f3 + m_a * php ** 2 * rot(ph) @ c0, q_phi])
+        return np.r_[s[6:], on_block / M, acc, p["d_un"] * (prog.rotor(t, np) - w) / p["J_u"]]
+
+    y_f = ls.frame_rest_y(p)
+    s0 = [st["x1"], st["y_b"] + y_f, 0.0, y_f, -st["y1"] / p["r"], 0.0, st["x1_t"], st["y_b_t"], 0.0, 0.0,
+          -st["y1_t"] / p["r"], st["w_u"]]
+    t = np.arange(0.0, duration + 1e-9, 5e-4)
+    y = solve_ivp(rhs, (0.0, duration), s0, method="DOP853", rtol=1e-12, atol=1e-15, t_eval=t).y
+    return {"block_x_m": y[0], "block_y_m": y[1], "pendulum_y1_m": -p["r"] * y[4], "frame_x_m": y[2]}
+
+
+def test_frame_and_pendulum_follow_lagranges_equations_in_the_frames_coordinates():
+    """The rig's formulation (frame and pendulum one rigid body, constant mass matrix) against an
+    independent one (the frame's coordinates, the angle-dependent mass matrix): over 50 ms of case
+    2 the difference falls as RK4's h^4 (measured: pendulum 9.8e-10, 6.2e-11, 4.0e-12 m at
+    h = 0.25, 0.125, 0.0625 ms; the kinematic tree it replaced stayed 2.3e-9 m off at every h)."""
+    p = CASES[2].parameters()
+    ref = _lagrange_reference(p, 0.05)
+    errors = []
+    for h in (1.25e-4, 6.25e-5):
+        run = rl.simulate(p.updated(h=h), COMPLIANT, 0.05)
+        errors.append({k: np.max(np.abs(run[k] - ref[k])) for k in ref})
+    assert errors[1]["pendulum_y1_m"] < 1e-11 and errors[1]["block_x_m"] < 1e-11
+    assert errors[0]["pendulum_y1_m"] > 8.0 * errors[1]["pendulum_y1_m"]          # fourth order: 16 x per halving
+    assert errors[1]["block_y_m"] < 1e-11 and errors[1]["frame_x_m"] < 1e-11
+
+
 def _pendulum_cg_vx(run, p):
     """x velocity of the pendulum's centre of gravity in the room (m/s), from the signals."""
     cx, cy = rl.geometry(p).cg

@@ -3,17 +3,17 @@
 Parts (global frame: x along the belt, y up; block node at the origin at rest):
 
 * **block** C: ``RigidBody2D`` of mass M = m + m_s, rotation locked by a ground coordinate
-  constraint, free in x and y; its weight, the soft base and friction act on it;
+  constraint, free in x and y (on the compliant frame a ``MassPoint2D``); its weight, the soft
+  base and friction act on it;
 * **frame** (option ``frame``): ``rigid`` -- the pendulum's pivot, the k1 anchor, the belt base
   and the drive are fixed to the room (eq. 7); ``compliant`` -- they sit on a frame body of
-  mass m_f held by a mount (spring-dampers k_fx/c_fx, k_fy/c_fy to the room): the frame and the
-  pendulum hinged to it are one ``ObjectKinematicTree`` (two prismatic joints, then the
-  revolute hinge at O: an exact joint in minimal coordinates, which the explicit solver
-  accepts; :class:`Frame`);
+  mass m_f held by a mount (spring-dampers k_fx/c_fx, k_fy/c_fy to the room): a frame that only
+  translates moves like a point mass at the pivot, so frame and pendulum are one
+  ``RigidBody2D`` (``rig.lab_stand.frame``, :class:`rig.lab_stand.frame.Frame`);
 * **pendulum** D: inertia J about the pivot O (sec. 2.2), arms to the left (k3 end T2) and
   downward (k2 end T1), weight m_a g at its centre of gravity on the diagonal, constant torque
-  Q; on the rigid frame a ``RotationalMass1D`` about O, on the compliant one the tree's link
-  hinged to the frame (mass m_a at its centre of gravity, inertia J - m_a l^2 about it);
+  Q; on the rigid frame a ``RotationalMass1D`` about O, on the compliant one the rigid body of
+  frame and pendulum;
 * **springs**: k1 (block-frame, a coordinate spring along x, as the flat beam bends), k2/c1
   (horizontal, T1 to block point B), k3/c2 (vertical, T2 to block point A, length r) as
   ``SpringDamper`` connectors with exact geometry;
@@ -23,9 +23,10 @@ Parts (global frame: x along the belt, y up; block node at the origin at rest):
   DC motor and braked by the friction force (full model, eq. 1);
 * **interaction**: an ``ObjectGenericODE2`` over the block, rotor, pulley (and frame) nodes
   whose symbolic force function gives the base's normal force (unilateral, k_by/c_by), the
-  friction force of eq. (9) times that normal force, its reaction on the pulley (and on the
-  frame), the imbalance force and the two motor torques (one symbolic function per step: a
-  symbolic connector per motor cost 40% more time);
+  friction force of eq. (9) times that normal force, its reaction on the pulley, the imbalance
+  force and the two motor torques (one symbolic function per step: a symbolic connector per
+  motor cost 40% more time); on the compliant frame also the mount, k1, the weights and the
+  reactions on the frame (``rig.lab_stand.frame.stand_force``);
 * **lasers** stand on the floor (sec. 4): the block laser reads the block's x, the arm laser
   the x of the arm end T1, both relative to the room.
 
@@ -154,8 +155,9 @@ def build(params: ParameterSet, options: Options | None = None, programs: ls.Pro
     parts : callable(Model), optional
         Adds the user's own parts (items on ``model.mbs``, attached to the block's body
         ``model.handles["block"]``, the room's coordinate marker
-        ``model.handles["ground_coordinate"]`` and the compliant frame ``model.handles["frame"]``)
-        before the model is assembled.
+        ``model.handles["ground_coordinate"]`` and the compliant frame ``model.handles["frame"]``:
+        a force on the frame on its marker ``.pivot``, on the pendulum on a marker of its
+        ``.body``, :class:`rig.lab_stand.frame.Frame`) before the model is assembled.
     seed : int
         Draws the laser noise (option ``noise = laser``).
 

@@ -11,7 +11,14 @@ Prints medians of ``--repeat`` runs, measured side by side in this process:
   slow path that symbolic functions avoid);
 * the paper's reduced equations in scipy ``solve_ivp`` (RK45, rtol 1e-8, atol 1e-10, output
   at 2000 Hz): the baseline most researchers would write;
-* the model build and the outputs (analysis, parquet, figure, recording).
+* the model build and the outputs (analysis, parquet, figure, recording);
+* the cost of one RK4 step (CPU microseconds, the variants interleaved in one run): the rigid
+  stand, the compliant frame as it is (frame and pendulum one rigid body, ``rig.lab_stand.frame``)
+  and as it was (a kinematic tree, ``kinematic_tree_frame.py``), and Exudyn's floor for the
+  model's size (an empty system of as many coordinates, one generic object without forces, its
+  coordinates sampled as the stand's are), each with its ratio to the rigid stand;
+* ``--tree-signals T``: the largest differences of the signals of Table 2 cases 1-4 over T s
+  between the two compliant formulations (noise off).
 """
 from __future__ import annotations
 
@@ -23,6 +30,9 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import numpy as np  # noqa: E402
 
 from models.lab_stand import solve_reference  # noqa: E402
 from models.numerics import SCALAR  # noqa: E402
@@ -30,6 +40,7 @@ from rig.engine import solve, solve_settings  # noqa: E402
 from rig.lab_stand import rig as rl  # noqa: E402
 from rig.lab_stand.cases import CASES  # noqa: E402
 from rig.lab_stand.measures import measure  # noqa: E402
+from rig.simulate import sample_period  # noqa: E402
 
 
 def _median_time(fn, repeat):
@@ -66,15 +77,91 @@ def _constant_interaction(model):
                                         lambda t, q, q_t: [0.0 * t, weight + 0.0 * t] + [0.0 * t] * (n - 2), n)
 
 
+def _step_us(model, seconds) -> float:
+    """CPU microseconds per RK4 step of ``model`` solved for ``seconds`` (sensors as built)."""
+    p = model.params
+    period = sample_period(p)
+    t0 = time.process_time()
+    solve(model.mbs, solve_settings("RK44", seconds, p["h"], period), "RK44", sample_period=period)
+    return 1e6 * (time.process_time() - t0) / round(seconds / p["h"])
+
+
+def _floor(n: int, p):
+    """Exudyn's floor for n coordinates: one generic object with a constant mass matrix and no
+    forces, its coordinates and velocities sampled at the stand's rate."""
+    import exudyn as exu
+    from exudyn.itemInterface import NodeGenericODE2, ObjectGenericODE2, SensorNode
+
+    from rig.engine import Model, new_system
+    sc, mbs = new_system()
+    node = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0] * n, initialCoordinates=[1e-3] * n,
+                                       initialCoordinates_t=[0.0] * n, numberOfODE2Coordinates=n))
+    mbs.AddObject(ObjectGenericODE2(nodeNumbers=[node], massMatrix=np.eye(n)))
+    for kind in (exu.OutputVariableType.Coordinates, exu.OutputVariableType.Coordinates_t):
+        mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True, outputVariableType=kind))
+    mbs.Assemble()
+    return Model(sc, mbs, p, None, {})
+
+
+def step_costs(p, rigid, compliant, seconds: float, repeat: int) -> dict:
+    """Median CPU us per RK4 step of each variant (interleaved, ``repeat`` rounds)."""
+    import kinematic_tree_frame as tree
+    makers = {"rigid frame": lambda: rl.build(p, rigid),
+              "compliant frame, one rigid body (now)": lambda: rl.build(p, compliant),
+              "compliant frame, kinematic tree (before)": lambda: tree.build(p, compliant),
+              "Exudyn floor, 5 coordinates (the rigid stand's)": lambda: _floor(5, p),
+              "Exudyn floor, 6 coordinates (the compliant stand's)": lambda: _floor(6, p)}
+    times: dict = {k: [] for k in makers}
+    for _ in range(repeat):
+        for name, make in makers.items():
+            times[name].append(_step_us(make(), seconds))
+    return {k: statistics.median(v) for k, v in times.items()}
+
+
+def tree_signal_differences(seconds: float) -> list[tuple]:
+    """``(case, signal, largest difference, range)`` of the two compliant formulations over
+    ``seconds`` s (noise off), and at the first quarter second."""
+    import kinematic_tree_frame as tree
+
+    from rig.engine import samples
+    rows = []
+    for n in (1, 2, 3, 4):
+        case = CASES[n]
+        p, options = case.parameters(), case.options().updated(noise="off")
+        now = rl.simulate(p, options, seconds)
+        old = tree.build(p, options)
+        period = sample_period(p)
+        solve(old.mbs, solve_settings("RK44", seconds, p["h"], period), "RK44", sample_period=period)
+        data = {k: samples(old.mbs, s, period, seconds, p["h"])[1] for k, s in old.sensors.items()}
+        before = tree.signals(old, now.time_s, data)
+        quarter = now.time_s <= 0.25
+        for name, y in before.items():
+            d = np.abs(now[name] - y)
+            rows.append((n, name, float(d[quarter].max()), float(d.max()), float(np.ptp(y))))
+    return rows
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--duration", type=float, default=20.0)
+    ap.add_argument("--step-seconds", type=float, default=2.0, help="simulated s per step-cost measurement")
+    ap.add_argument("--steps-only", action="store_true", help="only the cost of one RK4 step")
+    ap.add_argument("--tree-signals", type=float, metavar="T", help="compare the two compliant frames over T s")
     a = ap.parse_args(argv)
     case = CASES[4]
     p, compliant = case.parameters(), case.options()
     options = compliant.updated(frame="rigid")
     T, R = a.duration, a.repeat
+    steps_table(p, options, compliant, a.step_seconds, R)
+    if a.tree_signals:
+        print(f"\nsignals of the compliant frame, one rigid body (now) against the kinematic tree (before), "
+              f"{a.tree_signals:g} s, noise off: largest difference (first 0.25 s | whole run), range")
+        for n, name, first, whole, rng in tree_signal_differences(a.tree_signals):
+            print(f"  case {n} {name:<16} {first:10.3e} | {whole:10.3e}   range {rng:10.3e}   "
+                  f"relative {whole / rng if rng else 0.0:8.2e}")
+    if a.steps_only:
+        return 0
 
     rows = {}
     rows["build (assembly, symbolic recording)"] = _median_time(lambda: rl.build(p, options), R)
@@ -104,6 +191,21 @@ def main(argv=None) -> int:
           f"{1e6 * (sym - floor) / steps:.2f} us ({100 * (sym - floor) / sym:.0f}%), the rest "
           f"(native items, motors, sensors, integrator) {1e6 * floor / steps:.2f} us")
     return 0
+
+
+def steps_table(p, rigid, compliant, seconds: float, repeat: int) -> None:
+    """Print the cost of one RK4 step of each variant and its ratio to the rigid stand."""
+    costs = step_costs(p, rigid, compliant, seconds, repeat)
+    base = costs["rigid frame"]
+    print(f"one RK4 step of the stand (h = {p['h']:g} s), CPU us, median of {repeat} interleaved runs of "
+          f"{seconds:g} s")
+    print(f"{'variant':<52} {'us/step':>8} {'vs rigid':>9}")
+    for name, us in costs.items():
+        print(f"{name:<52} {us:8.2f} {us / base:9.2f}")
+    now, before = costs["compliant frame, one rigid body (now)"], costs["compliant frame, kinematic tree (before)"]
+    floor = costs["Exudyn floor, 6 coordinates (the compliant stand's)"]
+    print(f"compliant/rigid: {before / base:.2f} before, {now / base:.2f} now (target <= 1.5); the compliant step "
+          f"is {now / floor:.1f}x Exudyn's floor for its 6 coordinates\n")
 
 
 if __name__ == "__main__":
