@@ -21,6 +21,10 @@ class Constant:
     def __call__(self, t, xp=NUMPY):
         return self.value + 0.0 * t
 
+    def distance(self, t, xp=NUMPY):
+        """The travel (m for the belt, rad for a rotor) from t = 0 to ``t``."""
+        return self.value * t
+
 
 @dataclass(frozen=True)
 class LinearSweep:
@@ -41,6 +45,16 @@ class LinearSweep:
     def __call__(self, t, xp=NUMPY):
         s = xp.minimum(xp.maximum((t - self.t0) / self.duration, 0.0), 1.0)
         return self.start + (self.end - self.start) * s
+
+    def distance(self, t, xp=NUMPY):
+        """The travel from t = 0 to ``t`` (t >= 0): the integral of the program.
+
+        >>> LinearSweep(2.0, 0.0, 1.0).distance(3.0)
+        1.0
+        """
+        s = xp.minimum(xp.maximum((t - self.t0) / self.duration, 0.0), 1.0)
+        past = xp.maximum(t - self.t0 - self.duration, 0.0)
+        return self.start * t + (self.end - self.start) * (0.5 * self.duration * s * s + past)
 
 
 def belt_speed_from_pulley(deg_per_s: float, r_bp: float) -> float:

@@ -52,6 +52,15 @@ from models.lab_stand_equations import (  # noqa: F401  (re-exported: the laws o
     normal_force_law,
     reduced_rates,
 )
+from models.lab_stand_frame import (  # noqa: F401 (re-exported: the frame's parameters)
+    FRAME_DAMPING_RATIO,
+    FRAME_MASS,
+    FRAME_MODE_HZ,
+    frame_parameters,
+    mount,
+    one_body_frame,
+    post_rates,
+)
 from models.numerics import NUMPY, SCALAR
 from models.options import Option, Options
 from models.parameters import Parameter, ParameterError, ParameterSet, check_instance
@@ -63,30 +72,6 @@ _INF = math.inf
 
 def _p(name, value, unit, source, low=0.0, high=_INF, low_open=False, description=""):
     return Parameter(name, value, unit, source, low, high, low_open, False, description)
-
-
-#: The default frame (option ``frame = compliant``): mass (kg), mount mode (Hz), damping ratio.
-FRAME_MASS, FRAME_MODE_HZ, FRAME_DAMPING_RATIO = 2.0, 210.0, 0.05
-
-
-def mount(mass: float, mode_hz: float, damping_ratio: float) -> tuple[float, float]:
-    """Stiffness (N/m) and damping (N s/m) of a mount that gives ``mass`` (kg) the mode
-    ``mode_hz`` (Hz) with ``damping_ratio`` (-): k = m (2 pi f)^2, c = 2 zeta sqrt(k m).
-
-    >>> k, c = mount(2.0, 210.0, 0.05)
-    >>> round(k), round(c, 1)
-    (3481996, 263.9)
-    """
-    k = mass * (2.0 * math.pi * mode_hz) ** 2
-    return k, 2.0 * damping_ratio * math.sqrt(k * mass)
-
-
-def _mount_k(mode_hz):
-    return round(mount(FRAME_MASS, mode_hz, FRAME_DAMPING_RATIO)[0], -3)
-
-
-def _mount_c(mode_hz):
-    return round(mount(FRAME_MASS, mode_hz, FRAME_DAMPING_RATIO)[1], 1)
 
 
 def machine_driven_chain_table1() -> ParameterSet:
@@ -131,21 +116,7 @@ def machine_driven_chain_table1() -> ParameterSet:
            low_open=True, description="normal stiffness of the soft base"),
         _p("c_by", 98.0, "N s/m", "not given; damping ratio 0.1 of the vertical mode", description="normal damping "
                                                                                                    "of the base"),
-        _p("m_f", FRAME_MASS, "kg", "not given; the part of the stand that moves on its mount (frame, belt base, "
-           "drive, pendulum support), the order of a table-top aluminium frame", low_open=True,
-           description="frame mass (option frame = compliant)"),
-        _p("k_fx", _mount_k(FRAME_MODE_HZ), "N/m", f"not given; mount mode sqrt(k_fx/m_f) = {FRAME_MODE_HZ:g} Hz: "
-           "the stand stands on polystyrene boards (sec. 5), a few kg on foam ring at some hundred Hz (Fig. 7: "
-           "structure lines at 300-850 Hz); put near the exciter's 200 Hz so that the pendulum shows the exciter "
-           "as in Fig. 8 (the level against the mode: docs/lab_stand_frame.md)",
-           description="mount stiffness along the belt (option frame = compliant)"),
-        _p("k_fy", _mount_k(FRAME_MODE_HZ), "N/m", f"not given; as k_fx (vertical mount mode {FRAME_MODE_HZ:g} Hz)",
-           low_open=True, description="mount stiffness normal to the belt (option frame = compliant)"),
-        _p("c_fx", _mount_c(FRAME_MODE_HZ), "N s/m", f"not given; damping ratio {FRAME_DAMPING_RATIO:g} of the "
-           "mount mode (foam boards: loss factor ~0.1)",
-           description="mount damping along the belt (option frame = compliant)"),
-        _p("c_fy", _mount_c(FRAME_MODE_HZ), "N s/m", f"not given; damping ratio {FRAME_DAMPING_RATIO:g}, as c_fx",
-           description="mount damping normal to the belt (option frame = compliant)"),
+        *frame_parameters(),
         _p("r_bp", 0.1, "m", "not given; chosen so that 7.2 deg/s gives 12.6 mm/s, on the falling branch of eq. (9)",
            low_open=True, description="pulley radius"),
         _p("omega_p", 7.2, "deg/s", "Table 2 / Figs. 7-14", description="pulley speed (program start)"),
@@ -208,6 +179,9 @@ def lab_stand_options(**defaults: str) -> Options:
                "off: exact laser signals; laser: the lasers' errors of sec. 4 (0.8 um noise, 12 um bow)"),
         Option("belt", ("constant", "sweep"), "constant",
                "belt speed program: constant (omega_p or steps_per_s), or a linear sweep to 0 in t_sweep"),
+        Option("drive", ("smooth", "stepper"), "smooth",
+               "smooth: the belt's drive shakes nothing; stepper: its jolt once per electrical cycle of the stepper "
+               "motor shakes the frame's bed (drive_jolt_Ns, drive_jolt_deg, cycle_microsteps; frame = compliant)"),
         Option("frame", ("rigid", "compliant"), "rigid",
                "rigid: pendulum pivot, k1 anchor, belt base and drive fixed to the room (eq. 7); compliant: they sit "
                "on a frame of mass m_f held by a mount k_fx, k_fy, c_fx, c_fy (the structure-borne path)"),
@@ -341,6 +315,11 @@ def stiff_rates(p, options: Options | None = None) -> dict[str, float]:
         stiffer = "k_by" if p["k_by"] >= p["k_fy"] else "k_fy"
         rates[stiffer] = max(rates.get(stiffer, 0.0), vertical)
         rates["c_fx"], rates["c_fy"] = p["c_fx"] / p["m_f"], (p["c_fy"] + p["c_by"]) / p["m_f"]
+        for key, rate in post_rates(p).items():   # a post on the bed (models.lab_stand_frame)
+            rates[key] = max(rates.get(key, 0.0), rate)
+        if options["drive"] == "stepper" and p["drive_jolt_Ns"] > 0.0:   # the jolt: sigma = 1 / (8 f_microstep)
+            f_micro = pulley_speed_deg_s(p) * p["gear_ratio"] / p["microstep_deg"]
+            rates["microstep_deg"] = 8.0 * f_micro
     if p["m_a"] > 0.0:
         bar = angle_bar_inertia(p["a"], p["b"], p["m_a"])
         J = bar.J - p["m_a"] * bar.l ** 2 if compliant else bar.J    # about the c.g. when the pivot moves
@@ -359,12 +338,12 @@ def _largest_eigenvalue(a) -> float:
 
 def frame_rest_y(p) -> float:
     """The compliant frame's height at rest (m, from the unloaded mount): its mount carries
-    the frame, the pendulum and the block, -(m_f + m_a + M) g / k_fy.
+    the frame (its bed), the post, the pendulum and the block, -(m_f + m_post + m_a + M) g / k_fy.
 
     >>> round(1e6 * frame_rest_y(machine_driven_chain_table1()), 2)
     -6.53
     """
-    return -(p["m_f"] + p["m_a"] + p["m"] + p["m_s"]) * p["g"] / p["k_fy"]
+    return -(p["m_f"] + p["m_post"] + p["m_a"] + p["m"] + p["m_s"]) * p["g"] / p["k_fy"]
 
 
 def pendulum_inertia(p) -> float:

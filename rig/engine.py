@@ -19,7 +19,7 @@ esym = exu.symbolic
 
 #: Symbolic namespace for the formulas of ``models`` (see ``models.numerics``).
 ESYM = SimpleNamespace(abs=esym.abs, sin=esym.sin, cos=esym.cos, exp=esym.exp, tanh=esym.tanh, cosh=esym.cosh,
-                       sqrt=esym.sqrt, minimum=esym.min, maximum=esym.max, sign=esym.sign,
+                       sqrt=esym.sqrt, minimum=esym.min, maximum=esym.max, sign=esym.sign, mod=esym.mod,
                        where=esym.IfThenElse)
 
 

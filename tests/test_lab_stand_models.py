@@ -76,8 +76,10 @@ def test_parameter_set_has_units_and_sources_for_every_value():
     missing = [r["name"] for r in records if not (r["unit"] and r["source"])]
     assert missing == []
     chosen = [r["name"] for r in records if r["source"].startswith("not given")]
-    frame = {"m_f", "k_fx", "k_fy", "c_fx", "c_fy"}
+    calibrated = [r["name"] for r in records if r["source"].startswith("calibrated")]
+    frame = {"m_f", "k_fx", "c_fx", "c_fy", "m_post", "c_px", "c_py", "drive_jolt_deg"}
     assert {"m_s", "r_un", "m_a", "k_by", "r_bp", "b_m", "T_l", "d_m"} | frame <= set(chosen)
+    assert set(calibrated) == {"k_fy", "k_px", "k_py", "drive_jolt_Ns"}   # to Fig. 7, by rig calibrate
 
 
 def test_chosen_values_do_what_their_sources_say():
@@ -92,9 +94,10 @@ def test_chosen_values_do_what_their_sources_say():
     assert math.radians(p["omega_p"]) * p["r_bp"] == pytest.approx(12.6e-3, rel=0.005)    # r_bp: "12.6 mm/s"
     assert p["J_u"] == pytest.approx(0.5 * 0.14 * 0.01**2, rel=1e-12)                      # J_u: "0.14 kg, 10 mm"
     assert p["d_un"] == pytest.approx(2 * 0.21e-3 / 1267, rel=0.01)                        # d_un: "two MT68"
-    for k, c in (("k_fx", "c_fx"), ("k_fy", "c_fy")):                 # the frame: "mount mode 210 Hz", "ratio 0.05"
-        assert math.sqrt(p[k] / p["m_f"]) / (2 * math.pi) == pytest.approx(210.0, rel=1e-3)
-        assert p[c] / (2 * math.sqrt(p[k] * p["m_f"])) == pytest.approx(0.05, rel=1e-3)
+    assert math.sqrt(p["k_fx"] / p["m_f"]) / (2 * math.pi) == pytest.approx(1050.0, rel=1e-3)   # k_fx: "1050 Hz"
+    for k, c, m, zeta in (("k_fx", "c_fx", "m_f", 0.05), ("k_fy", "c_fy", "m_f", 0.05),   # "ratio 0.05", "0.02"
+                          ("k_px", "c_px", "m_post", 0.02), ("k_py", "c_py", "m_post", 0.02)):
+        assert p[c] / (2 * math.sqrt(p[k] * p[m])) == pytest.approx(zeta, rel=2e-3)   # dampers to 0.1 N s/m
 
 
 @pytest.mark.parametrize("change, match", [({"m": -0.1}, r"'m'.*\(0, inf\)"), ({"k1": math.nan}, "'k1'"),
@@ -111,7 +114,7 @@ def test_bad_parameters_name_the_parameter(change, match):
     ({"model": "ful"}, r"did you mean 'full'"),
     ({"noise": "1"}, r"not one of: off, laser"),
     ({"belt": "pull"}, r"not one of: constant, sweep"),
-    ({"drive": "sweep"}, r"unknown option 'drive'.*Known: model, noise, belt, frame"),
+    ({"drive": "sweep"}, r"not one of: smooth, stepper"),
     ({"frame": "soft"}, r"not one of: rigid, compliant"),
 ])
 def test_bad_options_name_the_choices(change, match):
@@ -123,7 +126,7 @@ def test_bad_options_name_the_choices(change, match):
 
 def test_options_set_an_experiments_defaults():
     o = lab_stand_options(noise="laser", belt="sweep")
-    assert o.as_dict() == {"model": "simplified", "noise": "laser", "belt": "sweep", "frame": "rigid"}
+    assert o.as_dict() == {"model": "simplified", "noise": "laser", "belt": "sweep", "drive": "smooth", "frame": "rigid"}
     assert o.changed() == {} and o.updated(noise="off").changed() == {"noise": "off"}
 
 

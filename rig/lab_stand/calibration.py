@@ -4,6 +4,10 @@ A Table 2 case is simulated at points of the free parameters (:func:`rig.calibra
 and its figures are measured as ``rig run`` measures them (:func:`rig.lab_stand.measures.measure`,
 the names of ``summary.json``), plus:
 
+* the structure's lines (``rig.lab_stand.measures.structure_lines``): ``laser_line_1_hz`` ...
+  ``_3_hz``, the frequencies of the three strongest lines of 250-1000 Hz in the observed laser,
+  rising (``clean_line_k_hz`` in the noise-free signal behind it), their levels ``..._db`` and
+  the levels at 100, 200, 300, 600 and 850 Hz above the floor (``laser_level_300hz_db``, ...);
 * ``linearized_eigenfrequency_1_hz``, ``_2_hz``: the conservative system linearized
   (``models.lab_stand.linearized_modes``; needs no simulation: a calibration to these alone
   runs none);
@@ -48,8 +52,12 @@ MEASURED = ("analysed_from_s", "block_dominant_hz", "observed_dominant_hz", "sti
             "laser_line_100hz_above_floor_db", "laser_line_200hz_above_floor_db", "laser_imbalance_line_hz",
             "clean_line_100hz_above_floor_db", "clean_line_200hz_above_floor_db", "clean_imbalance_line_hz",
             "block_x_synchronous_amplitude_um", "block_y_synchronous_amplitude_um", "arm_x_synchronous_amplitude_um",
-            "frame_x_synchronous_amplitude_um", "frame_y_synchronous_amplitude_um", "rotor_frequency_hz",
-            "contact_lost_fraction")
+            "frame_x_synchronous_amplitude_um", "frame_y_synchronous_amplitude_um", "post_x_synchronous_amplitude_um",
+            "post_y_synchronous_amplitude_um", "rotor_frequency_hz",
+            "contact_lost_fraction") + tuple(
+    f"{reading}_{name}" for reading in ("laser", "clean") for name in
+    [f"level_{f}hz_db" for f in (100, 200, 300, 600, 850)] + [f"line_{k}_{u}" for k in (1, 2, 3) for u in ("hz", "db")]
+    + ["band_peak_db"])
 STATIC = ("linearized_eigenfrequency_1_hz", "linearized_eigenfrequency_2_hz")
 MAX_PLATEAUS = 5
 LASER = ("laser_dominant_hz", "laser_mean_cycle_amplitude_mm", "laser_cycle_amplitude_std_mm", "laser_peak_to_peak_mm")

@@ -65,8 +65,9 @@ class Table2Case:
 
     def options(self) -> Options:
         """The stand's options with this case's set-up: laser errors on, belt swept or constant,
-        the stand on its compliant frame (the experiments' structure; ``frame = rigid`` is
-        the paper's eq. 7)."""
+        the stand on its compliant frame (the experiments' structure; ``frame = rigid`` is the
+        paper's eq. 7; ``drive = stepper`` shakes it with the drive's jolts, a what-if:
+        docs/lab_stand_frame.md)."""
         return ls.lab_stand_options(noise="laser", belt="sweep" if self.sweep else "constant", frame="compliant")
 
     def context(self) -> dict:

@@ -58,6 +58,59 @@ def _lines(t, y, reading: str, f_rot: float) -> dict:
     return out
 
 
+#: The band of the structure's lines (Hz): Fig. 7's high-frequency panel above the exciter's lines.
+STRUCTURE_BAND_HZ = (250.0, 1000.0)
+#: The frequencies the contrast table reads (Hz): the exciter's lines (Figs. 8, 10) and Fig. 7's.
+TABLE_LINES_HZ = (100.0, 200.0, 300.0, 600.0, 850.0)
+#: How many of the strongest lines in the band a run reports (Fig. 7 reads three).
+STRONGEST = 3
+#: Spectrum segments of the structure's lines (s): 4 Hz bins, so that an 8 s record averages 32
+#: segments and the laser's noise alone reads at most 1.5 dB above the band's median (1 s
+#: segments: 3.3 dB; measured on case 1 on the rigid frame, 10 s).
+STRUCTURE_SEGMENT_S = 0.25
+
+
+def structure_lines(t, y, reading: str) -> dict:
+    """The structure's lines in ``y`` (a magnitude spectrum averaged over segments of
+    :data:`STRUCTURE_SEGMENT_S`):
+
+    * ``{reading}_level_{f}hz_db`` for f in :data:`TABLE_LINES_HZ`: the highest level within
+      10 % of f above the floor, the median level of :data:`STRUCTURE_BAND_HZ` (for 100 and
+      200 Hz the median of the 50 Hz on either side: the exciter's lines are sharp, the
+      structure's broad, and a window of 10 % is where the paper's "approximately" puts them);
+    * ``{reading}_line_{k}_hz``, ``{reading}_line_{k}_db`` (k = 1 .. :data:`STRONGEST`): the
+      frequencies of the strongest lines in the band, in rising frequency, and their levels above
+      the band's floor: the highest bin, then the highest more than 10 % of its frequency away
+      from those found (a mode rung by a comb of lines reads as one line, as a magnitude plot
+      shows it), until :data:`STRONGEST`;
+    * ``{reading}_band_peak_db``: the highest level in the band above its floor.
+    """
+    segment = min(STRUCTURE_SEGMENT_S, max(LINE_SEGMENT_S, math.floor((t[-1] - t[0]) / 4 / LINE_SEGMENT_S) *
+                                           LINE_SEGMENT_S))
+    spec = an.magnitude_spectrum_db(t, y, segment_s=segment)
+    f, level = spec.freqs_hz, spec.level_db
+    lo, hi = STRUCTURE_BAND_HZ
+    band = (f >= lo) & (f <= hi)
+    floor = float(np.median(level[band]))
+    out = {}
+    for fc in TABLE_LINES_HZ:
+        window = np.abs(f - fc) <= 0.1 * fc
+        local = floor if fc >= lo else float(np.median(level[(np.abs(f - fc) <= 50.0) & ~window]))
+        out[f"{reading}_level_{int(fc)}hz_db"] = float(level[window].max()) - local
+    free, found = band.copy(), []
+    for _ in range(STRONGEST):
+        i = int(np.flatnonzero(free)[np.argmax(level[free])])
+        found.append((float(f[i]), float(level[i]) - floor))
+        free &= np.abs(f - f[i]) > 0.1 * f[i]
+        if not free.any():
+            break
+    for k, (fk, dk) in enumerate(sorted(found), start=1):
+        out[f"{reading}_line_{k}_hz"] = fk
+        out[f"{reading}_line_{k}_db"] = dk
+    out[f"{reading}_band_peak_db"] = float(level[band].max()) - floor
+    return out
+
+
 def synchronous_amplitude(t: np.ndarray, y: np.ndarray, theta: np.ndarray, f_rot: float) -> float:
     """Amplitude of the part of ``y`` that turns with the rotor angle ``theta`` (rad) at the
     rotor frequency ``f_rot`` (Hz): ``y`` band-passed around ``f_rot``, then locked in on
@@ -93,7 +146,9 @@ def measure(run: Run) -> dict:
     floor in the observed laser signal and in the noise-free signal behind it, the amplitude
     of the motion synchronous with the rotor (band-passed, ``*_synchronous_amplitude_um``),
     and (for belt-speed sweeps, option ``belt = sweep``) the plateaus of the block's
-    frequency track, which ends where stick-slip ends.
+    frequency track, which ends where stick-slip ends; the structure's lines
+    (:func:`structure_lines`: the levels at 100, 200, 300, 600, 850 Hz and the strongest lines of
+    250-1000 Hz) where the sample rate is at least 2000 Hz.
     """
     p, t = run.params, run.time_s
     t0 = settle_time(t[-1])
@@ -119,8 +174,10 @@ def measure(run: Run) -> dict:
     clean = run[CLEAN[sig_name]][keep]
     for reading, y in (("laser", obs), ("clean", clean)):
         out.update(_lines(tk, y, reading, f_rot))
+        if tk[-1] - tk[0] >= 4 * LINE_SEGMENT_S and 1.0 / (tk[1] - tk[0]) >= 2.0 * STRUCTURE_BAND_HZ[1] * (1 - 1e-9):
+            out.update(structure_lines(tk, y, reading))
     theta = run["rotor_angle_rad"][keep]
-    for name in ("block_x_m", "block_y_m", "arm_x_m", "frame_x_m", "frame_y_m"):
+    for name in ("block_x_m", "block_y_m", "arm_x_m", "frame_x_m", "frame_y_m", "post_x_m", "post_y_m"):
         if name in run.signals and f_rot > 1.0:
             out[f"{name[:-2]}_synchronous_amplitude_um"] = 1e6 * synchronous_amplitude(tk, run[name][keep], theta,
                                                                                         f_rot)

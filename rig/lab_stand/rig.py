@@ -178,13 +178,14 @@ def build(params: ParameterSet, options: Options | None = None, programs: ls.Pro
     sc, mbs = new_system()
     ground_coord = _marker_coordinate(mbs, mbs.AddNode(NodePointGround()))
     nodes, sensors, frame = {}, {}, None
-    if compliant:   # frame and pendulum one rigid body (rig.lab_stand.frame)
-        y_frame = ls.frame_rest_y(p)
-        nodes["block"], block = fr.add_block(mbs, p, st, y_frame)
-        frame = fr.add_frame(mbs, p, geo, st, y_frame)
+    if compliant:   # the pendulum and its carrier one rigid body (rig.lab_stand.frame)
+        nodes["block"], block = fr.add_block(mbs, p, st, ls.frame_rest_y(p))
+        frame = fr.add_frame(mbs, p, geo, st)
         if p["m_a"] > 0.0:
             _pendulum_springs(mbs, p, geo, block, fr.on_pendulum(mbs, frame))
         nodes["frame"] = frame.node
+        if frame.post:
+            nodes["bed"] = frame.bed
     else:
         nodes["block"], block = _block(mbs, p, st, ground_coord)
         if p["m_a"] > 0.0:
@@ -193,7 +194,8 @@ def build(params: ParameterSet, options: Options | None = None, programs: ls.Pro
     if full:
         nodes["pulley"] = _rotor(mbs, p["J_m"], (-0.3, -0.05), st["w_p"])
     if compliant:
-        interaction = fr.install(mbs, p, programs, nodes, full, frame, lambda xp: _contact_law(p, programs, full, xp))
+        interaction = fr.install(mbs, p, programs, nodes, full, frame, lambda xp: _contact_law(p, programs, full, xp),
+                                 drive=options["drive"] == "stepper")
     else:
         interaction = _interaction(mbs, p, programs, nodes, full)
 
@@ -329,6 +331,11 @@ def prepare(params: ParameterSet, options: Options, duration: float, programs=No
     """The stand's own input checks: the speed programs over the run (``models.lab_stand.check_programs``)."""
     if programs is not None:
         ls.check_programs(programs, duration)
+    if (options["drive"] == "stepper" and options["model"] == "simplified" and programs is not None
+            and not hasattr(programs.belt, "distance")):
+        raise ParameterError("option drive = stepper times the drive's jolts by the belt's travel: the belt program "
+                             "needs a method distance(t, xp) (models.drive_programs.Constant, LinearSweep), or use "
+                             "model = full (the pulley's turn)")
     return params, []
 
 
@@ -337,7 +344,10 @@ PARTS = {"k_by": "soft base", "c_by": "soft base's damping", "alpha": "creep bra
          "k1": "block springs", "d_un": "exciter motor", "k2": "pendulum springs",
          "c1": "pendulum damping", "d_m": "drive motor", "J_m": "friction feedback on the drive",
          "k_fx": "frame's mount along the belt", "k_fy": "frame's mount normal to the belt (with the base)",
-         "c_fx": "frame's mount damping along the belt", "c_fy": "frame's mount damping normal to the belt"}
+         "c_fx": "frame's mount damping along the belt", "c_fy": "frame's mount damping normal to the belt",
+         "k_px": "post on the bed along the belt", "k_py": "post on the bed normal to the belt",
+         "c_px": "post's damping along the belt", "c_py": "post's damping normal to the belt",
+         "microstep_deg": "stepper drive's jolt (an eighth of a micro-step long)"}
 
 
 def stiff_rates(params: ParameterSet, options: Options, **_) -> dict[str, float]:
@@ -437,6 +447,7 @@ def signals(model: Model, t, data: dict) -> dict:
            "friction_force_N": friction, "rotor_angle_rad": th, "rotor_speed_rad_s": wu}
     if framed:
         sig.update(frame_x_m=xf, frame_y_m=yf, frame_vx_m_s=xft, frame_vy_m_s=yft)
+        sig.update({k: moves[k] for k in ("post_x_m", "post_y_m", "post_vx_m_s", "post_vy_m_s") if k in moves})
     if p["m_a"] > 0.0:
         r = p["r"]
         angle, rate = ((moves["psi"], moves["psi_t"]) if framed else (data["pendulum"][:, 0], data["pendulum_t"][:, 0]))

@@ -64,9 +64,12 @@ def _measured(run: Run, context: dict) -> dict:
 # --- frame-mode-sweep ------------------------------------------------------------------------
 
 def sweep_parameters() -> ParameterSet:
-    """Case 2's parameters (Table 1, exciter on, the frame's mass) and the sweep of the mount
-    mode; the mount's stiffness and damping are the sweep's (not parameters of the study)."""
+    """Case 2's parameters (Table 1, exciter on) on the one-body frame of the what-if (2 kg, no
+    post: ``models.lab_stand_frame.one_body_frame``) and the sweep of its mount mode; the
+    mount's stiffness and damping are the sweep's (not parameters of the study)."""
     p, _, _ = _case(2)
+    p = p.updated({k: v for k, v in ls.one_body_frame().items() if k not in MOUNT},
+                  source="frame-mode-sweep: one body carries belt base, drive, pendulum and k1 (no post)")
     return ParameterSet("MachineDrivenChain_FrameModeSweep", [p.parameter(k) for k in p if k not in MOUNT] + [
         Parameter("mode_min_hz", 100.0, "Hz", "chosen: an octave below the exciter's 200 Hz", 10.0, 2000.0,
                   description="lowest mount mode sqrt(k_f / m_f) / 2 pi of the sweep"),
@@ -244,9 +247,8 @@ def mechanisms(p) -> dict:
     """The variants of case 2 tried for the 100 Hz line: name -> (parameter changes, programs
     change, parts). Each says what it changes."""
     w_un, half = p["omega_un"], 0.5 * p["m_u"] * p["r_un"]
-    k100, c100 = ls.mount(p["m_f"], 100.0, ls.FRAME_DAMPING_RATIO)
     ripple = lambda t, xp: w_un * (1.0 + xp.sin(2.0 * math.pi * 100.0 * t))  # noqa: E731
-    frame100 = {"k_fx": k100, "k_fy": k100, "c_fx": c100, "c_fy": c100}
+    frame100 = ls.one_body_frame(100.0)
     return {
         "case 2 as it is": ({}, None, None),
         "two rotors at near speeds (200 and 201 Hz, half the imbalance each)":
