@@ -126,7 +126,8 @@ def test_bad_options_name_the_choices(change, match):
 
 def test_options_set_an_experiments_defaults():
     o = lab_stand_options(noise="laser", belt="sweep")
-    assert o.as_dict() == {"model": "simplified", "noise": "laser", "belt": "sweep", "drive": "smooth", "frame": "rigid"}
+    assert o.as_dict() == {"model": "simplified", "noise": "laser", "belt": "sweep", "drive": "smooth",
+                           "frame": "rigid"}
     assert o.changed() == {} and o.updated(noise="off").changed() == {"noise": "off"}
 
 

@@ -40,7 +40,8 @@ def test_case_writes_the_four_files(runs, number):
         "case": number, "figure": number + 6, "observed": case.observed, "forcing": case.forcing,
         "sweep": case.sweep}
     assert {o["name"]: o["value"] for o in s["options"]} == {
-        "model": "simplified", "noise": "laser", "belt": "sweep" if case.sweep else "constant", "drive": "smooth", "frame": "compliant"}
+        "model": "simplified", "noise": "laser", "belt": "sweep" if case.sweep else "constant", "drive": "smooth",
+        "frame": "compliant"}
     m = s["measured"]
     assert 1.0 < m["block_dominant_hz"] < 20.0
     # the solve's cost is recorded (its speed is the benchmark's business: a shared machine can be slow)
