@@ -39,11 +39,11 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from models.angle_bar import TABLE1_J, angle_bar_inertia, mass_for_inertia
 from models.drive_programs import Constant, LinearSweep, belt_speed_from_pulley
 from models.friction import mu_eq9
+from models.friction_sets import friction_option
 from models.lab_stand_equations import (  # noqa: F401  (re-exported: the laws of the stand)
     RATE_CONSTANTS,
     imbalance_force_law,
@@ -61,6 +61,9 @@ from models.lab_stand_frame import (  # noqa: F401 (re-exported: the frame's par
     one_body_frame,
     post_rates,
 )
+from models.lab_stand_friction import LAWS as FRICTION_LAWS
+from models.lab_stand_friction import UNFIT as FRICTION_UNFIT
+from models.lab_stand_friction import entries as friction_entries
 from models.numerics import NUMPY, SCALAR
 from models.options import Option, Options
 from models.parameters import Parameter, ParameterError, ParameterSet, check_instance
@@ -141,10 +144,12 @@ def machine_driven_chain_table1() -> ParameterSet:
            description="sensor sample rate (alias sensor_rate)"),
         _p("h", 2.5e-4, "s", "fixed RK4 step of the rig: 20 steps per 200 Hz rotor turn, 2 per 2000 Hz sample; "
            "0.13 um from h = 5e-5 over 4 s with the exciter on", low=1e-6, high=1e-3),
+        *friction_entries(("mu0", "alpha", "beta", "gamma")),
     ], note=("Paper 001 (authors and year not in the seed text): 'Influence of weak structural vibrations on a "
              "machine-driven "
              "chain of mechanical oscillators with friction under varying normal forces' (seed 001). "
-             "k_bx is not modelled: with the regularized law (9) the belt surface is taken rigid along x. "
+             "k_bx is not modelled: with the regularized law (9) the belt surface is taken rigid along x (the "
+             "bristles of friction = lugre, dahl play it). "
              "The lasers (sec. 4) stand on the floor and read x relative to the room: the block laser the block's "
              "centre, the arm laser the pendulum arm's k2 end T1 (r below the pivot); with frame = compliant the "
              "frame's motion is in both readings."))
@@ -162,7 +167,9 @@ def lab_stand_options(**defaults: str) -> Options:
     * ``frame``: ``rigid`` (the pendulum's pivot, the k1 anchor, the belt base and the drive are
       fixed to the room, as eq. 7 has it) or ``compliant`` (they sit on a frame body of mass
       ``m_f`` on a mount ``k_fx``, ``k_fy``, ``c_fx``, ``c_fy``: the exciter's vibration reaches
-      the pendulum through the structure, docs/lab_stand_frame.md).
+      the pendulum through the structure, docs/lab_stand_frame.md);
+    * ``friction``: the law of the block on the belt, ``eq9`` (the paper's) or another that fits
+      (models/lab_stand_friction.py; ``user``: a law of one's own, docs/friction_laws.md).
 
     ``defaults`` makes other choices the defaults (an experiment's own set-up), e.g.
     ``lab_stand_options(noise="laser")``; a wrong choice fails with the list of choices.
@@ -185,6 +192,7 @@ def lab_stand_options(**defaults: str) -> Options:
         Option("frame", ("rigid", "compliant"), "rigid",
                "rigid: pendulum pivot, k1 anchor, belt base and drive fixed to the room (eq. 7); compliant: they sit "
                "on a frame of mass m_f held by a mount k_fx, k_fy, c_fx, c_fy (the structure-borne path)"),
+        friction_option(FRICTION_LAWS, "eq9", FRICTION_UNFIT),
     ]
     unknown = set(defaults) - {o.name for o in options}
     if unknown:
@@ -352,10 +360,31 @@ def pendulum_inertia(p) -> float:
 
 
 def check_pendulum(p) -> None:
-    """A detached pendulum (m_a = 0) requires k2 = k3 = 0 (a massless arm with springs is ill-posed)."""
+    """The pendulum a run can take, refused before the run otherwise (ParameterError naming the
+    parameters): a detached one (m_a = 0) requires k2 = k3 = 0 (a massless arm with springs is
+    ill-posed); the angle bar needs 0 < b < a and a finite inertia (sec. 2.2); an attached one's
+    springs must hold its torque Q and its weight within a quarter turn, the angle at which a run
+    is stopped (``rig.lab_stand.rig.bounds``): (k2 + k3) r^2 pi/2 > |Q| + m_a g l."""
     if p["m_a"] == 0.0 and (p["k2"] != 0.0 or p["k3"] != 0.0):
         raise ParameterError("m_a = 0 detaches the pendulum: then k2 and k3 must be 0 too "
                              f"(got k2={p['k2']:g} N/m, k3={p['k3']:g} N/m)")
+    a, b = p["a"], p["b"]
+    try:
+        bar = angle_bar_inertia(a, b, p["m_a"])
+        finite = math.isfinite(bar.J) and math.isfinite(bar.l)
+    except (ValueError, OverflowError):
+        finite = False
+    if not (0.0 < b < a) or not finite:
+        raise ParameterError(f"the angle bar of a = {a:g} m, b = {b:g} m has no finite inertia (sec. 2.2 needs "
+                             "0 < b < a, and lengths of a pendulum)")
+    if p["m_a"] > 0.0:
+        hold = (p["k2"] + p["k3"]) * p["r"] * p["r"] * math.pi / 2   # r * r: inf, not OverflowError
+        load = abs(p["Q"]) + p["m_a"] * p["g"] * bar.l
+        if not hold > load:
+            raise ParameterError(f"the pendulum's springs cannot hold it: (k2 + k3) r^2 pi/2 = {hold:.3g} N m at a "
+                                 f"quarter turn (k2 = {p['k2']:g}, k3 = {p['k3']:g} N/m, r = {p['r']:g} m) against "
+                                 f"|Q| + m_a g l = {load:.3g} N m (Q = {p['Q']:g} N m, m_a = {p['m_a']:g} kg, a = "
+                                 f"{a:g} m): a run would turn it past its bound")
 
 
 @dataclass(frozen=True)
@@ -533,6 +562,8 @@ def solve_reference(p, options: Options | None = None, t_end: float = 10.0, prog
     t : ndarray, s
     states : ndarray (len(t), len(STATE)), SI units in :data:`STATE` order
     """
+    from scipy.integrate import solve_ivp  # only where a reference runs (it costs a second to import)
+
     programs = default_programs(p, options) if programs is None else programs
     s0 = static_state(p, options, programs, reading=reading) if state0 is None else np.asarray(state0, float)
     t_eval = np.arange(0.0, t_end + 0.5 / rate_hz, 1.0 / rate_hz)

@@ -7,6 +7,8 @@ Examples
 ``rig show case4 --set k1=400 --save my.toml`` writes a parameter file
 ``rig run case4 --set k1=400 --duration 10``   one run into ``runs/case4/<time>-k1=400/``
 ``rig run case4 --params my.toml``             the same set-up from a file
+``rig run case3 --set friction=lugre``         another friction law (``rig show case3`` lists them)
+``rig run case3 --friction mylaw.py:coulomb``  a friction law of one's own (or curve.csv, fit.json)
 ``rig run --all --out runs``                   every experiment, with progress; Ctrl-C keeps
                                                the folders already finished
 ``rig run case4 --viewer live``                watch it grow in a viewer on 127.0.0.1 (or a
@@ -24,17 +26,20 @@ Examples
 from __future__ import annotations
 
 import argparse
+import importlib
+import os
 import sys
 from pathlib import Path
 
-from models.parameter_files import write_parameter_file
-from models.parameters import ParameterError, parse_assignments, plain_table
 from rig import __version__
-from rig.study import LONG_S
+
+# Only the standard library is imported here: every command imports what it uses, so that
+# `rig --version`, `rig list` and `rig show` answer at once (tests/test_cli_imports.py).
 
 
 def _cmd_list(args) -> int:
     from rig import experiments
+    from rig.study import LONG_S
 
     for group, items in experiments.by_rig().items():
         print(f"{group}:")
@@ -48,11 +53,17 @@ def _cmd_list(args) -> int:
 
 
 def _cmd_show(args) -> int:
+    from models.parameter_files import write_parameter_file
+    from models.parameters import parse_assignments, plain_table
     from rig import experiments
 
     exp = experiments.get(args.name)
-    setup = exp.setup(parse_assignments(args.set or []), args.params)
-    print(f"{exp.name}: {exp.title}\n")
+    if args.measures:
+        from rig.readout import measures_table
+        print(f"{exp.name}: {exp.title}\n\nmeasures:\n{measures_table(exp)}")
+        return 0
+    setup = exp.setup(parse_assignments(args.set or []), args.params, force=args.force)
+    print(f"{exp.name}: {exp.title}" + (f" [{setup.forced}]" if setup.forced else "") + "\n")
     print(f"parameters ({setup.params.name}):")
     print(setup.params.to_table())
     if setup.params.note:
@@ -75,6 +86,7 @@ def _cmd_show(args) -> int:
 
 
 def _chosen(args) -> list:
+    from models.parameters import ParameterError
     from rig import experiments
 
     if args.all:
@@ -101,6 +113,10 @@ def _cmd_run(args) -> int:
     if args.scheduler:  # the studies' sweeps run there (checked before anything runs)
         from rig.sweep import use_scheduler
         use_scheduler(args.scheduler)
+    if args.yes:
+        from rig.limits import allow_large
+        allow_large()
+    from models.parameters import ParameterError, parse_assignments
     from rig import experiments
 
     settings = parse_assignments(args.set or [])
@@ -109,24 +125,24 @@ def _cmd_run(args) -> int:
     setups = []
     for exp in chosen:
         try:
-            setups.append(exp.setup(settings, args.params, args.duration))
+            setups.append(exp.setup(settings, args.params, args.duration, args.force, args.friction))
         except ParameterError as e:
             raise ParameterError(f"{exp.name}: {e}") from None
-    done = []
+    from rig.readout import RunReport
+
+    report = RunReport(len(setups), args.verbose)   # a table for one, a line each for several
     session = _session(args, args.viewer)
     try:
         for i, setup in enumerate(setups, 1):
-            exp = setup.experiment
-            print(f"[{i}/{len(setups)}] {exp.name}: {exp.title}", file=sys.stderr, flush=True)
-            outcome = experiments.run_experiment(setup, args.out, quick=args.quick, viewer=session)
-            done.append(exp.name)
-            for note in outcome.summary.get("notes", []):
-                print(f"    note: {note}", file=sys.stderr)
-            print(f"    wrote {outcome.folder}/ in {outcome.summary['wall_time_s']:.1f} s", file=sys.stderr)
+            report.started(i, setup.experiment)
+            outcome = experiments.run_experiment(setup, args.out, args.quick, report.progress, session)
+            report.finished(setup.experiment, outcome)
+        report.close()
         if session:
             session.wait()
     except KeyboardInterrupt:
-        kept = f"finished and kept: {', '.join(done)}" if done else "nothing written"
+        report.close(interrupted=True)
+        kept = f"finished and kept: {', '.join(report.done)}" if report.done else "nothing written"
         print(f"\ninterrupted; {kept}", file=sys.stderr)
         return 130
     finally:
@@ -151,12 +167,17 @@ def _cmd_view(args) -> int:
 
 def _cmd_compare(args) -> int:
     from rig.compare import compare_folders
+    from rig.compare_tables import text
 
-    folder, comparison = compare_folders(args.runs, args.out)
-    for i, (name, source) in enumerate(zip(comparison.names, comparison.sources), 1):
+    folder, c = compare_folders(args.runs, args.out)
+    for i, (name, source) in enumerate(zip(c["names"], c["sources"]), 1):
         print(f"  {i}: {name}   ({source})")
-    print(f"wrote {folder}/ (run.rrd, overlay.png, summary.json); open it with `rig view {folder}`")
-    if args.viewer != "file":
+    print(f"\n{text(c['shown'], 30)}\n" + (f"\n{c['note']}" if c["note"] else ""))
+    more = f"; all {len(c['table'])} rows in table.csv" if len(c["shown"]) < len(c["table"]) else ""
+    files = ", ".join(p.name for p in sorted(folder.iterdir()))
+    print(f"wrote {folder}/ ({files}{more})" + (f"; open it with `rig view {folder}`" if c["kind"] == "run" and
+                                                (folder / "run.rrd").exists() else ""))
+    if args.viewer != "file" and (folder / "run.rrd").exists():
         from rig import viewer
 
         session = viewer.view(folder, web=args.viewer == "serve", port=args.port, web_port=args.web_port,
@@ -166,6 +187,7 @@ def _cmd_compare(args) -> int:
 
 
 def _cmd_fit(args) -> int:
+    from models.parameters import ParameterError
     from rig.lugre.fit import fit_file
 
     columns = None
@@ -206,6 +228,15 @@ def _add_settings(p: argparse.ArgumentParser) -> None:
                    help="change a parameter or option, named as in the paper (repeatable)")
     p.add_argument("--params", metavar="FILE", help="load parameters and options from a TOML file "
                    "(`rig show NAME --save FILE` writes one); --set wins over it")
+    p.add_argument("--force", action="store_true", help="apply a parameter file written for another experiment, "
+                   "or one that changes what the experiment fixes (its title then says so)")
+
+
+def add_friction(p: argparse.ArgumentParser) -> None:
+    """The ``--friction`` argument of ``rig run`` and ``rig sweep``."""
+    p.add_argument("--friction", metavar="LAW", help="a friction law of one's own: FILE.py:NAME (a function "
+                   "(v_rel, N, xp) -> F or a state class; the file's code runs: trust it), FILE.csv (a measured "
+                   "mu(v)), or a `rig fit` result (fit.json or its folder); docs/friction_laws.md")
 
 
 def _add_viewer(p: argparse.ArgumentParser, modes: bool = True) -> None:
@@ -222,8 +253,33 @@ def _add_viewer(p: argparse.ArgumentParser, modes: bool = True) -> None:
                    help="address viewers started here listen on (default 127.0.0.1: this machine only)")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of the ``rig`` command."""
+#: Commands whose arguments are defined by a module of their own (its ``add_arguments(parser)``),
+#: imported only when the command line names the command; their help is here, for ``rig --help``.
+MODULE_COMMANDS = {
+    "calibrate": ("rig.lab_stand.calibration",
+                  "identify parameters of a Table 2 case from measured figures or a recording"),
+    "sweep": ("rig.sweep_cli", "run an experiment over parameter ranges (on Dask, resumable)"),
+    "runs": ("rig.runs_table", "the table of kept runs, newest first"),
+}
+
+
+def _module_command(sub, name: str, command: str | None) -> None:
+    module, help_ = MODULE_COMMANDS[name]
+    p = sub.add_parser(name, help=help_)
+    if name == command:
+        importlib.import_module(module).add_arguments(p)
+
+
+def command_of(argv) -> str | None:
+    """The command an argument list names: its first word that is not an option (``rig`` has no
+    option that takes a value before the command)."""
+    return next((a for a in argv if not a.startswith("-")), None)
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser of the ``rig`` command; the arguments of a command of
+    :data:`MODULE_COMMANDS` are added only when it is ``command`` (:func:`command_of` the
+    argument list), so that no other command imports its module."""
     p = argparse.ArgumentParser(prog="rig", description="friction-rig: virtual test rig for "
                                 "friction-induced vibration")
     p.add_argument("--version", action="version", version=f"friction-rig {__version__}")
@@ -233,6 +289,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("name")
     _add_settings(s)
     s.add_argument("--save", metavar="FILE", help="write the parameters and options to a TOML file")
+    s.add_argument("--measures", action="store_true", help="list what the experiment measures: unit, meaning, "
+                   "the paper's value")
     s.set_defaults(func=_cmd_show)
     r = sub.add_parser("run", help="run experiments, each into a new folder")
     r.add_argument("names", nargs="*", help="experiment names (see `rig list`)")
@@ -240,9 +298,13 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--group", help="with --all: only this rig (lab-stand, stern-bearing, lugre)")
     r.add_argument("--with-long", action="store_true", help="with --all: include the long experiments")
     _add_settings(r)
+    add_friction(r)
     r.add_argument("--duration", type=float, help="simulated time in s (time simulations only)")
     r.add_argument("--out", default="runs", help="output directory (default: runs)")
     r.add_argument("--quick", action="store_true", help="reduced resolution, for smoke tests")
+    r.add_argument("--yes", action="store_true", help="allow large runs (up to 20x the samples and steps of "
+                   "rig.limits)")
+    r.add_argument("--verbose", action="store_true", help="with several experiments: each one's progress and notes")
     r.add_argument("--scheduler", metavar="ADDR", help="run the studies' sweeps (Fig. 4, the stern-bearing maps, ...) "
                    "on the Dask scheduler at tcp://HOST:PORT instead of a local cluster")
     _add_viewer(r)
@@ -252,22 +314,21 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--web", action="store_true", help="serve the web viewer even where there is a display")
     _add_viewer(v, modes=False)
     v.set_defaults(func=_cmd_view)
-    c = sub.add_parser("compare", help="runs of one rig side by side, named by what differs")
-    c.add_argument("runs", nargs="+", metavar="RUN_DIR", help="two or more run folders")
+    c = sub.add_parser("compare", help="kept runs, studies or sweeps side by side: their figures, differences, "
+                       "ratios; the runs' signals overlaid")
+    c.add_argument("runs", nargs="+", metavar="FOLDER", help="two or more kept folders of one kind (runs, studies "
+                   "or sweeps)")
     c.add_argument("--out", help="output folder (default: a new folder under runs/compare/)")
     _add_viewer(c)
     c.set_defaults(func=_cmd_compare)
-    from rig.lab_stand import calibration  # `rig calibrate`: its own module
-
-    calibration.add_parser(sub)
+    _module_command(sub, "calibrate", command)
     f = sub.add_parser("fit", help="fit the LuGre steady curve eq. (5) to friction-velocity points")
     f.add_argument("file", help="CSV with a header row: velocity (m/s) and friction columns")
     f.add_argument("--columns", help="VELOCITY,FRICTION column names (default: found by name)")
     f.add_argument("--out", help="output folder (default: runs/fit-<file name>)")
     f.set_defaults(func=_cmd_fit)
-    from rig import sweep_cli  # `rig sweep`: its own module
-
-    sweep_cli.add_parser(sub)
+    _module_command(sub, "sweep", command)
+    _module_command(sub, "runs", command)
     rp = sub.add_parser("report", help="rerun the studies behind docs/findings_*.md and rewrite their numbers")
     rp.add_argument("--quick", action="store_true", help="the quick runs, written to docs/findings/quick/")
     rp.add_argument("--check", action="store_true", help="write nothing; exit 1 if a stored number is stale")
@@ -282,10 +343,12 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     """Entry point of the ``rig`` command: 0 done, 2 bad input (nothing ran), 3 a run that
     started but failed (diverged, solver stopped; the message says when and why), 130 Ctrl-C."""
+    argv = sys.argv[1:] if argv is None else list(argv)
     try:   # Ctrl-C while the libraries load or a run is set up, too
-        from rig.engine import RunFailed
+        args = build_parser(command_of(argv)).parse_args(argv)
+        from models.parameters import ParameterError
+        from rig.run import RunFailed
 
-        args = build_parser().parse_args(argv)
         try:
             return args.func(args)
         except ParameterError as e:
@@ -294,6 +357,23 @@ def main(argv=None) -> int:
         except RunFailed as e:
             print(f"error: {e}", file=sys.stderr)
             return 3
+        finally:
+            if argv is None:   # the command's process ends: its workers stop here (a caller's stay)
+                _stop_workers()
     except KeyboardInterrupt:
         print("\ninterrupted; nothing written", file=sys.stderr)
         return 130
+    except BrokenPipeError:   # `rig ... | head`: the reader left; no traceback
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+
+
+def _stop_workers() -> None:
+    """Stop the local Dask cluster of a sweep here, where a Ctrl-C is caught (at exit it would
+    print a traceback and leave exit status 0)."""
+    if "rig.sweep" in sys.modules:
+        try:
+            sys.modules["rig.sweep"].close_local_cluster()
+        except KeyboardInterrupt:
+            print("\ninterrupted while the workers stopped; what was written is kept", file=sys.stderr)
+            raise SystemExit(130) from None

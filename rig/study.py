@@ -66,6 +66,10 @@ class RunRequest:
     stream : callable or None
         The live hook of a viewer (:class:`rig.viewer.LiveStream`): an experiment that runs
         one simulation passes it to the rig's ``simulate(..., stream=)``; None: no viewer.
+    friction : str, law or None
+        A friction law of one's own (``--friction FILE.py:NAME``, ``FILE.csv``, a fit; or a law
+        from Python), passed to the rig's ``simulate(..., friction=)`` by an experiment that
+        takes one (:attr:`Experiment.takes_friction`); None: the option ``friction``.
     """
 
     params: ParameterSet
@@ -75,6 +79,7 @@ class RunRequest:
     progress: Callable[[float, str], None] = progress_to_stderr
     cache: Path | None = None
     stream: Callable | None = None
+    friction: object = None
 
     def duration_or(self, default: float, quick: float | None = None) -> float:
         """The asked duration, else ``quick`` (with ``--quick``), else ``default`` (s)."""
@@ -124,9 +129,21 @@ class Experiment:
     min_duration : float
         The shortest ``--duration`` (s) its measures can be taken on; a shorter one is
         refused before anything runs, with ``min_duration_why``.
+    min_sample_rate : float
+        The lowest ``sample_rate`` (Hz) its measures can be taken at (the top of the band its
+        frequencies are read in, times two); a lower one is refused before anything runs,
+        with ``min_sample_rate_why``. Measures beyond a rate the run has are reported as not
+        available (``measured["not_available"]``), with why.
     wall_s : float
         Typical wall time of a full (not ``--quick``) run on 2 cores, s: ``rig list`` marks
         experiments of more than :data:`LONG_S` as long.
+    fixed : callable(ParameterSet, Options) -> dict, optional
+        What makes the experiment what its title says (a Table 2 case: the forcing on or off,
+        the belt constant or swept), from its parameters and options: a parameter file that
+        changes it is refused (:meth:`setup`).
+    takes_friction : bool
+        It passes a friction law of one's own (``--friction``, :attr:`RunRequest.friction`) to
+        its runs; the others refuse one.
     """
 
     name: str
@@ -139,6 +156,10 @@ class Experiment:
     wall_s: float = 1.0
     min_duration: float = 0.0
     min_duration_why: str = ""
+    min_sample_rate: float = 0.0
+    min_sample_rate_why: str = ""
+    fixed: Callable[[ParameterSet, Options], dict] | None = None
+    takes_friction: bool = False
 
     @property
     def long(self) -> bool:
@@ -146,7 +167,7 @@ class Experiment:
         return self.wall_s > LONG_S
 
     def setup(self, settings: Mapping[str, object] | None = None, params_file: str | os.PathLike | None = None,
-              duration: float | None = None) -> Setup:
+              duration: float | None = None, force: bool = False, friction=None) -> Setup:
         """The validated set-up of a run of this experiment, checked before any work.
 
         Parameters
@@ -154,9 +175,19 @@ class Experiment:
         settings : mapping
             ``--set`` items (parameter or option name to value); they win over the file.
         params_file : path, optional
-            A parameter file (``rig show --save``, ``rig calibrate``), applied first.
+            A parameter file (``rig show --save``, ``rig calibrate``), applied first. A file
+            written for another experiment, or one that changes what this experiment fixes
+            (:attr:`fixed`), is refused unless ``force``.
         duration : float, optional
             Simulated seconds; refused for an experiment that is not a time simulation.
+        force : bool
+            Apply such a file anyway; the set-up says so (:attr:`Setup.forced`, in the title).
+        friction : str or law, optional
+            A friction law of one's own (``FILE.py:NAME``, ``FILE.csv``, a ``rig fit`` result, or
+            a law from Python), for an experiment that takes one; the option ``friction``
+            becomes ``user``. A law given, or chosen by the option, is loaded, fitted to the rig
+            and probed here (the rig builder's ``contact_of``), so that a bad one is refused
+            before any work.
         """
         check_duration(duration, "--duration", minimum=self.min_duration, why=self.min_duration_why)
         if duration is not None and self.default_duration is None:
@@ -164,10 +195,61 @@ class Experiment:
                                  "(its resolution is set by its parameters, see `rig show "
                                  f"{self.name}`)")
         params, options = self.parameters(), self.options()
+        forced = ""
         if params_file is not None:
-            params, options = read_parameter_file(params_file).apply(params, options)
+            pf = read_parameter_file(params_file)
+            params, options = pf.apply(params, options)
+            forced = self._foreign(pf, str(params_file), params, options, force)
         p_changes, o_changes = split_settings(settings or {}, params, options)
-        return Setup(self, params.updated(p_changes), options.updated(o_changes), duration)
+        params, options = params.updated(p_changes), options.updated(o_changes)
+        if friction is not None:
+            if not self.takes_friction or "friction" not in options:
+                raise ParameterError(f"{self.name} runs its own friction laws: --friction applies to the experiments "
+                                     "of one run (case1-case8, shaft-run, lugre-run)")
+            if options["friction"] not in ("user", options.option("friction").default):
+                raise ParameterError(f"friction is given twice (--set friction={options['friction']} and "
+                                     "--friction); keep one")
+            options = options.updated(friction="user")
+        if self.takes_friction and (friction is not None or "friction" in options.changed()):
+            from rig.rigs import get
+            builder = get(self.rig).load("builder")   # the law loaded, fitted to the rig, probed: before any work
+            builder.contact_of(params, options, friction)
+        setup = Setup(self, params, options, duration, forced, friction)
+        self._check_sampling(setup.params, duration or self.default_duration)
+        return setup
+
+    def _check_sampling(self, params: ParameterSet, duration: float | None) -> None:
+        """The sample rate its measures need, and a run size within :mod:`rig.limits`."""
+        if "sample_rate" not in params:
+            return
+        from rig.limits import aka, check_run_size
+
+        rate = params["sample_rate"]
+        if rate < self.min_sample_rate:
+            raise ParameterError(f"parameter 'sample_rate' = {rate:g} Hz{aka('sample_rate')} is too low: its "
+                                 f"measures need at least {self.min_sample_rate:g} Hz ({self.min_sample_rate_why})")
+        if duration:
+            check_run_size(rate, float(duration))
+
+    def _foreign(self, pf, given: str, params: ParameterSet, options: Options, force: bool) -> str:
+        """What the parameter file ``pf`` (named ``given``) does that does not belong to this
+        experiment: written for another, or changing what it fixes. Refused unless ``force``;
+        then the text the title carries ("" where the file belongs)."""
+        other = pf.experiment if pf.experiment and pf.experiment != self.name else ""
+        changed = []
+        if self.fixed is not None:
+            mine, theirs = self.fixed(self.parameters(), self.options()), self.fixed(params, options)
+            changed = [f"{k} {theirs[k]} ({self.name}: {mine[k]})" for k in mine if theirs.get(k) != mine[k]]
+        if not other and not changed:
+            return ""
+        if force:
+            return f"--params {given}{f' of {other}' if other else ''}, forced" + (
+                f": {', '.join(changed)}" if changed else "")
+        what = " and ".join(([f"was written for {other}"] if other else []) + (
+            ["sets " + ", ".join(changed)] if changed else []))
+        instead = f"run `rig run {other} --params {given}`, or " if other else ""
+        raise ParameterError(f"the parameter file {given} {what}: {instead}add --force to apply it to {self.name} "
+                             "anyway (the title then says so)")
 
 
 @dataclass(frozen=True)
@@ -178,6 +260,8 @@ class Setup:
     params: ParameterSet
     options: Options
     duration: float | None
+    forced: str = ""   # a parameter file of another experiment applied with force=True: what it did
+    friction: object = None   # a law of one's own (--friction): the text or the law
 
     def changes(self) -> dict:
         """What differs from the experiment's defaults (parameters, then options)."""

@@ -12,10 +12,11 @@ run folder ``OUT/sweep-<experiment>/<time>-<ranges>/`` with
 * ``run.rrd``: the same charts in Rerun; ``summary.json``.
 
 Everything that can be checked is checked before the first point runs: the ranges (step 0,
-inverted, too many points without ``--yes``), the names (unknown, of another rig) and every
-point's values (ranges of the parameters). The measures are named by the runs' summaries, so
-an unknown ``--measure`` is refused after the first point (kept in the store), before the
-others.
+inverted, too many points without ``--yes``), the names (unknown, of another rig), every
+point's values (ranges of the parameters) and the measures (against the experiment's list,
+:mod:`rig.readout`, with the close names). For a rig that lists no measures they are named by
+the runs' summaries: an unknown ``--measure`` is then refused after the first point (kept in
+the store), before the others. The command ends with the table of the points.
 """
 from __future__ import annotations
 
@@ -28,7 +29,9 @@ from pathlib import Path
 
 from models.parameters import ParameterError, parse_assignments
 from rig import experiments
-from rig.sweep import SweepResult, check_scheduler, run_sweep
+from rig.output import check_target
+from rig.readout import check_measures
+from rig.sweep import SweepResult, probe_scheduler, run_sweep
 from rig.sweep_store import store_path
 
 MAX_POINTS = 1000            # points a sweep may have without --yes
@@ -82,6 +85,26 @@ def parse_param(text: str) -> tuple[str, list]:
     if count > HARD_MAX_POINTS:
         raise ParameterError(f"--param {name}={spec}: {count} values; at most {HARD_MAX_POINTS} (is the step right?)")
     return name, [float(start + i * step) for i in range(count)]
+
+
+def point_count(axes: dict[str, list], zipped: bool = False) -> int:
+    """How many points the axes make (the product of their lengths, or with ``zipped`` their
+    common length), from the arithmetic alone: nothing is built."""
+    lengths = {n: len(v) for n, v in axes.items()}
+    if zipped:
+        if len(set(lengths.values())) > 1:
+            raise ParameterError(f"--zip needs parameters with as many values each, got {lengths}")
+        return next(iter(lengths.values()), 0)
+    return math.prod(lengths.values())
+
+
+def check_point_count(count: int, yes: bool) -> None:
+    """Refuse more than :data:`HARD_MAX_POINTS` points, and more than :data:`MAX_POINTS`
+    without ``--yes``, before any point is built."""
+    if count > HARD_MAX_POINTS:
+        raise ParameterError(f"{count:.4g} points; a sweep has at most {HARD_MAX_POINTS} (is a step right?)")
+    if count > MAX_POINTS and not yes:
+        raise ParameterError(f"{count} points (more than {MAX_POINTS}); add --yes to run them all")
 
 
 def sweep_points(axes: dict[str, list], zipped: bool = False) -> list[dict]:
@@ -142,11 +165,24 @@ def experiment_point(spec: dict, point: dict) -> dict:
     """Run the experiment of ``spec`` (name, settings, params_file, duration) changed by
     ``point``; its summary flattened (``measured.x``, ``solve.wall_s``). Raises what the run
     raises (``RunFailed``: a diverged run fails its point)."""
+    from rig.limits import allow_large
     from rig.study import RunRequest
+    allow_large(spec.get("yes", False))   # in a worker too
     exp = experiments.get(spec["experiment"])
-    setup = exp.setup({**spec["settings"], **point}, spec["params_file"], spec["duration"])
-    result = exp.run(RunRequest(setup.params, setup.options, setup.duration, False, _quiet, None, None))
+    setup = exp.setup({**spec["settings"], **point}, spec["params_file"], spec["duration"], spec.get("force", False),
+                      spec.get("friction"))
+    result = exp.run(RunRequest(setup.params, setup.options, setup.duration, False, _quiet, None, None,
+                                setup.friction))
     return _flat(result.summary())
+
+
+def friction_key(text: str) -> dict:
+    """What a sweep's store is keyed by for ``--friction``: the text and the SHA-256 of the file
+    it names (a changed file starts a new store)."""
+    import hashlib
+    path = Path(text.rsplit(":", 1)[0] if text.rsplit(":", 1)[0].endswith(".py") else text)
+    path = path / "fit.json" if path.is_dir() else path
+    return {"text": text, "sha256": hashlib.sha256(path.read_bytes()).hexdigest() if path.is_file() else None}
 
 
 def resolve_measures(names: list[str], row: dict) -> list[str]:
@@ -168,9 +204,8 @@ def resolve_measures(names: list[str], row: dict) -> list[str]:
 
 # --- the command --------------------------------------------------------------------------------------
 
-def add_parser(sub) -> None:
-    """The ``rig sweep`` subcommand (called by :mod:`rig.cli`)."""
-    s = sub.add_parser("sweep", help="run an experiment over parameter ranges (on Dask, resumable)")
+def add_arguments(s) -> None:
+    """The arguments of ``rig sweep`` (its parser made by :mod:`rig.cli`)."""
     s.add_argument("name", help="experiment name (see `rig list`)")
     s.add_argument("--param", action="append", metavar="NAME=RANGE", required=True,
                    help="a swept parameter: NAME=START:STOP:STEP or NAME=V1,V2,... (repeatable)")
@@ -181,17 +216,22 @@ def add_parser(sub) -> None:
                    help="a figure of the run's summary to keep and plot (default: every measured figure)")
     s.add_argument("--set", action="append", metavar="NAME=VALUE", help="a fixed change (repeatable)")
     s.add_argument("--params", metavar="FILE", help="parameters and options from a TOML file")
+    s.add_argument("--force", action="store_true", help="apply a parameter file of another experiment")
+    from rig.cli import add_friction
+    add_friction(s)
     s.add_argument("--duration", type=float, help="simulated time of each run, s")
     s.add_argument("--workers", type=int, help="local worker processes (default: all cores; 1: in this process)")
     s.add_argument("--scheduler", metavar="ADDR", help="a running Dask scheduler, tcp://HOST:PORT")
     s.add_argument("--out", default="runs", help="output directory (default: runs)")
-    s.add_argument("--yes", action="store_true", help=f"allow more than {MAX_POINTS} points")
+    s.add_argument("--yes", action="store_true", help=f"allow more than {MAX_POINTS} points, and large runs "
+                   "(rig.limits)")
     s.set_defaults(func=main)
 
 
 def plan(args) -> dict:
     """Everything checked and laid out before the first point runs."""
     exp = experiments.get(args.name)
+    check_measures(args.measure, exp)   # before the first point (a rig without a list: after it)
     axes = dict(parse_param(p) for p in args.param)
     if len(axes) < len(args.param):
         raise ParameterError("a parameter is given twice in --param")
@@ -203,21 +243,27 @@ def plan(args) -> dict:
     if args.workers is not None and args.workers < 1:
         raise ParameterError(f"--workers must be >= 1, got {args.workers}")
     if args.scheduler:
-        check_scheduler(args.scheduler)
+        probe_scheduler(args.scheduler)
+    check_point_count(point_count(axes, zipped=args.zip), args.yes)
+    if args.yes:
+        from rig.limits import allow_large
+        allow_large()   # the points' set-ups are checked with it
+    parent = check_target(Path(args.out) / f"sweep-{exp.name}")   # before any work, as rig run's
+    friction = getattr(args, "friction", None)
+    base = exp.setup(settings, args.params, args.duration, args.force, friction)
     points = sweep_points(axes, zipped=args.zip)
-    if len(points) > MAX_POINTS and not args.yes:
-        raise ParameterError(f"{len(points)} points (more than {MAX_POINTS}); add --yes to run them all")
-    base = exp.setup(settings, args.params, args.duration)
     params = []
     for p in points:  # every point's values in their ranges, before any runs
         try:
-            params.append(exp.setup({**settings, **p}, args.params, args.duration).params.as_dict())
+            params.append(exp.setup({**settings, **p}, args.params, args.duration, args.force,
+                                    friction).params.as_dict())
         except ParameterError as e:
             raise ParameterError(f"point {p}: {e}") from None
-    spec = {"experiment": exp.name, "settings": settings, "params_file": args.params, "duration": args.duration}
+    # a file's law cannot be pickled: each point carries its text and each worker loads it
+    spec = {"experiment": exp.name, "settings": settings, "params_file": args.params, "duration": args.duration,
+            "yes": bool(args.yes), "force": args.force, "friction": friction}
     context = {"experiment": exp.name, "duration": args.duration, "params": base.params.as_dict(),
-               "options": base.options.as_dict()}
-    parent = Path(args.out) / f"sweep-{exp.name}"
+               "options": base.options.as_dict(), **({"friction": friction_key(friction)} if friction else {})}
     return {"exp": exp, "axes": axes, "points": points, "params": params, "spec": spec, "context": context,
             "store": store_path(parent / ".store", exp.name, context, STORE_VERSION), "parent": parent}
 
@@ -249,7 +295,8 @@ def main(args) -> int:
         print(f"interrupted; the finished points are kept in {store}: the same command resumes", file=sys.stderr)
         return 130
     folder = sweep_outputs.write(pl, res, measures, args, time.perf_counter() - t0)
-    print(f"wrote {folder}/ (sweep.parquet, sweep.png, run.rrd, summary.json)", file=sys.stderr)
+    print(f"\n{sweep_outputs.table_text(folder / 'sweep.parquet', pl, measures)}\n")
+    print(f"wrote {folder}/ (sweep.parquet, sweep.png, run.rrd, summary.json)")
     return _report_failures(res, store)
 
 

@@ -47,6 +47,11 @@ class Case:
     call: object = None
     names: tuple = ()
     files: dict = field(default_factory=dict)
+    may_run: bool = False   # an in-range value: reaching the solve is fine, crashing before it is not
+
+
+#: A file content that makes a named pipe (a reader that opens it would block).
+FIFO = "<fifo>"
 
 
 @dataclass
@@ -110,6 +115,9 @@ def cli_cases() -> list[Case]:
     cases += cross_cases()
     cases += fit_cases()
     cases += new_command_cases()
+    from fuzz_table_inputs import fit_cases_degenerate, input_cases  # the classes of issue 21
+
+    cases += input_cases() + fit_cases_degenerate(_csv)
     if os.geteuid() == 0:  # root writes into read-only folders: the EACCES test stands in for these
         cases = [c for c in cases if "read-only" not in c.label]
     return cases
@@ -151,8 +159,11 @@ def cross_cases() -> list[Case]:
     c = [("lugre-run", "Fs=0.01"), ("lugre-transient", "Fs=0.01"), ("lugre-breakaway", "rate_min=1e6"),
          ("lugre-breakaway", "n_rates=2.5"), ("lugre-linings", "Omega_min=100"), ("lugre-linings", "n_speeds=2.5"),
          ("frame-mode-sweep", "mode_min_hz=1900"), ("frame-mode-sweep", "mode_count=2.5"),
-         ("lugre-run", "dt_out=100"), ("case4", "sensor_rate=10.5"), ("case4", "sensor_rate=3000")]
-    return [Case(f"{n} {s} (cross)", ["run", n, "--set", s, "--out", "out"], names=(s.split("=")[0],)) for n, s in c]
+         ("lugre-run", "dt_out=100"), ("case4", "sample_rate=10.5"), ("case4", "sample_rate=3000"),
+         ("case4", "sensor_rate=3000")]
+    alias = {"dt_out": "sample_rate", "sensor_rate": "sample_rate"}   # an alias's error names the parameter
+    return [Case(f"{n} {s} (cross)", ["run", n, "--set", s, "--out", "out"],
+                 names=(alias.get(s.split("=")[0], s.split("=")[0]),)) for n, s in c]
 
 
 def new_command_cases() -> list[Case]:
@@ -165,7 +176,7 @@ def new_command_cases() -> list[Case]:
         ("sweep inverted", [*sweep, "--param", "k1=88:83:1"], ("k1",)),
         ("sweep nan", [*sweep, "--param", "k1=nan,1"], ("k1",)),
         ("sweep unknown", [*sweep, "--param", "zz_nope=1,2"], ("zz_nope",)),
-        ("sweep other rig", [*sweep, "--param", "sigma0=1,2"], ("sigma0",)),
+        ("sweep other rig", [*sweep, "--param", "k_nl=1,2"], ("k_nl",)),   # the stern bearing's
         ("sweep out of range", [*sweep, "--param", "m=-1,1"], ("m",)),
         ("sweep too many", [*sweep, "--param", "k1=83:88:0.0001"], ("points",)),
         ("sweep no =", [*sweep, "--param", "k1"], ("k1",)),
@@ -373,6 +384,9 @@ def _snapshot(root: Path) -> dict:
             if os.path.islink(full):
                 snap[os.path.relpath(full, root)] = "link:" + os.readlink(full)
                 continue
+            if not os.path.isfile(full):   # a named pipe: opening it would block
+                snap[os.path.relpath(full, root)] = "special"
+                continue
             with open(full, "rb") as fh:
                 snap[os.path.relpath(full, root)] = hashlib.sha1(fh.read()).hexdigest()
     return snap
@@ -384,6 +398,8 @@ def _make_files(root: Path, files: dict) -> None:
         path.parent.mkdir(parents=True, exist_ok=True)
         if content is None:
             path.mkdir(exist_ok=True)
+        elif content == FIFO:
+            os.mkfifo(path)
         elif isinstance(content, int):  # a folder with these permissions
             path.mkdir(exist_ok=True)
             path.chmod(content)
@@ -410,14 +426,16 @@ def _no_simulation(*a, **k):
 
 @contextlib.contextmanager
 def guard():
-    """Make any start of a simulation raise :class:`Ran` (building the Exudyn system is where
-    every run of the rigs begins; the scipy-based studies are held to :data:`TIMEOUT_S`)."""
+    """Make any start of a simulation raise :class:`Ran` (building the Exudyn system, or the
+    skeleton's solve, is where every run of the rigs begins; the scipy-based studies are held to
+    :data:`TIMEOUT_S`)."""
     import rig.engine
     import rig.lab_stand.rig
-    import rig.lugre.rig
+    import rig.simulate
 
+    # the LuGre and stern-bearing builders import new_system from rig.engine when they build
     saved = [(rig.engine, "new_system", rig.engine.new_system),
-             (rig.lugre.rig, "build_model", rig.lugre.rig.build_model),
+             (rig.simulate, "solve", rig.simulate.solve),
              (rig.lab_stand.rig, "new_system", rig.lab_stand.rig.new_system)]
     for mod, name, _ in saved:
         setattr(mod, name, _no_simulation)
@@ -454,7 +472,9 @@ def try_case(case: Case, root: Path) -> Outcome:
                     raise
                 code, message = 2, str(e)
     except Ran:
-        return Outcome("ran", "a simulation started")
+        if not case.may_run:
+            return Outcome("ran", "a simulation started")
+        code, message = "reached the solve", ""
     except Hang as e:
         return Outcome("hang", str(e))
     except BaseException as e:  # noqa: BLE001 - anything else is a traceback
@@ -471,6 +491,8 @@ def try_case(case: Case, root: Path) -> Outcome:
         gone = sorted(set(before) - set(after))
         changed = sorted(k for k in set(before) & set(after) if before[k] != after[k])
         return Outcome("files", f"new {new[:4]} gone {gone[:4]} changed {changed[:4]}")
+    if code == "reached the solve":
+        return Outcome("ok", code)
     if code != 2:
         return Outcome("wrong-exit", f"exit {code}: {message.strip()[-200:]}")
     if "Traceback" in message:

@@ -79,7 +79,8 @@ def test_parameter_set_has_units_and_sources_for_every_value():
     calibrated = [r["name"] for r in records if r["source"].startswith("calibrated")]
     frame = {"m_f", "k_fx", "c_fx", "c_fy", "m_post", "c_px", "c_py", "drive_jolt_deg"}
     assert {"m_s", "r_un", "m_a", "k_by", "r_bp", "b_m", "T_l", "d_m"} | frame <= set(chosen)
-    assert set(calibrated) == {"k_fy", "k_px", "k_py", "drive_jolt_Ns"}   # to Fig. 7, by rig calibrate
+    # the frame to Fig. 7 by rig calibrate; the friction laws Fc, Fs, vs to eq. (9)
+    assert set(calibrated) == {"k_fy", "k_px", "k_py", "drive_jolt_Ns", "Fc", "Fs", "vs"}
 
 
 def test_chosen_values_do_what_their_sources_say():
@@ -127,7 +128,7 @@ def test_bad_options_name_the_choices(change, match):
 def test_options_set_an_experiments_defaults():
     o = lab_stand_options(noise="laser", belt="sweep")
     assert o.as_dict() == {"model": "simplified", "noise": "laser", "belt": "sweep", "drive": "smooth",
-                           "frame": "rigid"}
+                           "frame": "rigid", "friction": "eq9"}
     assert o.changed() == {} and o.updated(noise="off").changed() == {"noise": "off"}
 
 

@@ -41,7 +41,8 @@ def test_case_writes_the_four_files(runs, number):
         "sweep": case.sweep}
     assert {o["name"]: o["value"] for o in s["options"]} == {
         "model": "simplified", "noise": "laser", "belt": "sweep" if case.sweep else "constant", "drive": "smooth",
-        "frame": "compliant"}
+        "frame": "compliant", "friction": "eq9"}
+    assert s["context"]["friction"]["law"] == "eq9" and s["context"]["friction"]["evaluation"] == "compiled"
     m = s["measured"]
     assert 1.0 < m["block_dominant_hz"] < 20.0
     # the solve's cost is recorded (its speed is the benchmark's business: a shared machine can be slow)

@@ -29,6 +29,7 @@ from models import lab_stand as ls
 from models.drive_programs import belt_speed_from_pulley
 from models.options import Option, Options
 from models.parameters import Parameter, ParameterError, ParameterSet
+from rig.lab_stand.cases import MIN_SAMPLE_RATE, MIN_SAMPLE_RATE_WHY
 from rig.lab_stand.fig4_points import MODELS, k1_values, stand_parameters, take_sections
 from rig.signals import longest_run, map_multiplier
 from rig.study import Experiment, RunRequest, StudyResult, check_duration
@@ -84,7 +85,7 @@ ENGINE = Option("engine", ("exudyn", "batched"), "exudyn",
                 "exudyn: every (model, k1) one run of the Exudyn stand; batched: the reduced equations of "
                 "models.lab_stand for chunks of k1 in one compiled loop (numba), checked against the rig on "
                 "sampled points (rig.lab_stand.batched)")
-STAND_OPTIONS = ("noise", "belt", "frame")   # the stand's options the study passes on (its model is swept)
+STAND_OPTIONS = ("noise", "belt", "frame", "friction")   # the stand's options the study passes on (model is swept)
 
 
 def study_options() -> Options:
@@ -279,7 +280,7 @@ def plot(res: SweepResult, summary: dict):
     axs[1].set_ylabel(f"$x_1$ at slip onset, $V_{{rel}}$ = -{1e3 * st['v_slip_m_s']:g} mm/s (mm)")
     axs[2].set_yscale("log")
     axs[2].set_ylim(0.5, 300)  # headroom for the legend
-    axs[2].set_ylabel(f"slip-onset values\ndistinct by > {1e6 * st['distinct_tol_m']:g} um")
+    axs[2].set_ylabel(f"slip-onset values\ndistinct by > {1e6 * st['distinct_tol_m']:g} um [count]")
     axs[2].set_xlabel("$k_1$ (N/m)")
     lo, hi = st["k1_range_n_m"]
     pad = 0.02 * (hi - lo) or 0.05
@@ -426,4 +427,5 @@ def bifurcation_study(req: RunRequest) -> StudyResult:
 
 EXPERIMENT = Experiment(
     "fig4-bifurcation", "Fig. 4: bifurcation diagrams over k1 = 83-88 N/m, simplified vs full model",
-    "lab-stand", bifurcation_study, fig4_parameters, study_options, default_duration=FIG4_DURATION_S, wall_s=300.0)
+    "lab-stand", bifurcation_study, fig4_parameters, study_options, default_duration=FIG4_DURATION_S, wall_s=300.0,
+    min_sample_rate=MIN_SAMPLE_RATE, min_sample_rate_why=MIN_SAMPLE_RATE_WHY)

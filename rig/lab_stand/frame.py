@@ -34,6 +34,7 @@ from models.angle_bar import angle_bar_inertia
 from models.lab_stand_frame import HingedBody, rotation, spring_damper, stepper_jolt, turned
 from models.numerics import NUMPY
 from rig.engine import ESYM, esym, install_symbolic_generic_ode2_force
+from rig.lab_stand.interaction import contact_law
 
 
 @dataclass(frozen=True)
@@ -147,34 +148,41 @@ def on_pendulum(mbs, frame: Frame):
 
 
 def install(mbs, p, programs, nodes: dict, full: bool, frame: Frame, contact, drive: bool = False) -> list:
-    """The symbolic generic objects of the compliant frame: over block, frame (the bed with a
-    post), rotor (and pulley) :func:`stand_force`; with a post also over block, bed and the
-    pendulum's body :func:`post_force` (one object would need 8 coordinates or more, and
-    Exudyn's symbolic vectors hold 7). ``contact(xp)`` is the stand's contact law
-    (``rig.lab_stand.rig._contact_law``); ``drive``: the stepper's jolt shakes the base (option
-    ``drive = stepper``). Returns ``[(object, node names)]``."""
+    """The generic objects of the compliant frame: over block, frame (the bed with a post),
+    rotor (and pulley, bristles) :func:`stand_force`, compiled or a callback as ``contact``
+    (:class:`rig.friction.Contact`: the law of ``rig.lab_stand.interaction.contact_law``) runs;
+    with a post also over block, bed and the pendulum's body :func:`post_force`, compiled (one
+    object would need 8 coordinates or more, and Exudyn's symbolic vectors hold 7); ``drive``:
+    the stepper's jolt shakes the base (option ``drive = stepper``). Returns
+    ``[(object, node names)]``."""
     base = "bed" if frame.post else "frame"
-    objects = [(["block", base, "rotor"] + (["pulley"] if full else []),
-                stand_force(p, programs, full, frame, contact, drive))]
-    if frame.post:
-        objects.append((["block", "bed", "frame"], post_force(p, frame)))
+    stand = ["block", base, "rotor"] + (["pulley"] if full else []) + (["bristles"] if contact.has_state else [])
     made = []
-    for order, force in objects:
+    for order, make, runs in (
+            (stand, lambda xp: stand_force(p, programs, full, frame, contact_law(p, programs, full, xp, contact.law),
+                                           drive, xp, contact.has_state), contact),
+            *([(["block", "bed", "frame"], lambda xp: post_force(p, frame, xp), None)] if frame.post else [])):
         n = sum(len(np.atleast_1d(mbs.GetNode(nodes[k])["referenceCoordinates"])) for k in order)
         obj = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[nodes[k] for k in order]))
-        install_symbolic_generic_ode2_force(mbs, obj, force, n)
+        if runs is None:
+            install_symbolic_generic_ode2_force(mbs, obj, make(ESYM), n)
+        else:
+            runs.install(mbs, obj, make, n)
         made.append((obj, order))
     return made
 
 
-def stand_force(p, programs, full: bool, frame: Frame, contact, drive: bool = False, xp=ESYM):
+def stand_force(p, programs, full: bool, frame: Frame, contact, drive: bool = False, xp=ESYM,
+                bristles: bool = False):
     """The forces on the frame's base (the frame that carries the belt: the bed with a post, else
     the frame with the pendulum) and on block, rotor and pulley but the springs k2, k3,
     ``f(t, q, q_t)`` on q = (block x, y, base (bed x, y; or the frame node's x, y, angle),
-    rotor angle [, pulley angle]), evaluated with ``xp`` (symbolic by default):
+    rotor angle [, pulley angle] [, bristles]), evaluated with ``xp`` (symbolic by default):
 
-    * between block and base: the soft base's normal force N and the friction force F of
-      eq. (9) of the block over the base and the belt it carries (``contact(xp)``), and k1 along
+    * between block and base: the soft base's normal force N and the friction force F of the
+      law of the block over the base and the belt it carries (``contact``, the callable of
+      ``rig.lab_stand.interaction.contact_law``; a law with a state: dz/dt on the bristles'
+      coordinate, whose velocity is z), and k1 along
       the belt when its anchor is on the base (no post), each on the frame at the pivot
       (:meth:`HingedBody.on_body`) or on the bed;
     * on the base its mount (k_fx/c_fx, k_fy/c_fy to the room) and its weight (with the
@@ -182,13 +190,14 @@ def stand_force(p, programs, full: bool, frame: Frame, contact, drive: bool = Fa
       and the imbalance force;
     * the exciter's torque on the rotor; full model: the drive's and the friction's on the pulley
       (eqs. 1, 3, 6; ``models.lab_stand.Motors``);
+    * with ``bristles`` (a law with a state): dz/dt on the last coordinate;
     * with ``drive``: the stepper drive's jolt on the base (``models.lab_stand_frame.stepper_jolt``)
       at the belt's travel (the program's, or the pulley's turn in the full model).
 
     Written as a sum of scalars times vectors (``(F + k1) a + N b + ...``): Exudyn's symbolic
     engine evaluates a scalar that multiplies a vector once, where a scalar in each of the
     vector's entries would be evaluated for every entry (docs/lab_stand_frame.md, "Cost")."""
-    law, motors, h = contact(xp), ls.Motors.of(p), frame.hinged
+    motors, h = ls.Motors.of(p), frame.hinged
     belt, rotor, r_bp = programs.belt, programs.rotor, p["r_bp"]
     M, g, post = p["m"] + p["m_s"], p["g"], frame.post
     n_b = 2 if post else 3                                 # the base's coordinates
@@ -196,6 +205,7 @@ def stand_force(p, programs, full: bool, frame: Frame, contact, drive: bool = Fa
     base_weight = p["m_f"] * g if post else h.mass * g
     torque = p["Q"] if p["m_a"] > 0.0 and not post else 0.0   # Q on the pendulum, CCW = -y1
     angle = math.radians(p["drive_jolt_deg"])
+    state = 3 + n_b + full                                 # the bristles' coordinate (a law with a state)
 
     def force(t, q, q_t):
         if post:
@@ -204,15 +214,18 @@ def stand_force(p, programs, full: bool, frame: Frame, contact, drive: bool = Fa
             cs = rotation(q[4], xp)
             u, u_t = h.body((q[2], q[3]), cs), h.body_velocity((q_t[2], q_t[3]), cs, q_t[4])
             fx, fy = h.on_body((1.0, 0.0), cs), h.on_body((0.0, 1.0), cs)   # per N along x, y on the frame
-        normal, friction = law(t, q[1] - u[1], q_t[1] - u_t[1], q_t[0] - u_t[0], q_t[i_pul] if full else None)
+        normal, friction, rate = contact(t, q[1] - u[1], q_t[1] - u_t[1], q_t[0] - u_t[0], q_t[i_pul] if full else None,
+                                         q_t[state] if bristles else None)
         along = friction if post else friction + p["k1"] * (q[0] - u[0])   # block -> base along the belt
         mount = (-p["k_fx"] * u[0] - p["c_fx"] * u_t[0], -p["k_fy"] * u[1] - p["c_fy"] * u_t[1])
         f_x, f_y = motors.imbalance_force(q[i_rot], q_t[i_rot], xp)
-        tail = [0.0] if full else []
+        tail = [0.0] * (full + bristles)                  # pulley, bristles
         rest = [f_x, f_y - M * g, 0.0, -base_weight] + ([torque] if not post else []) + [
             motors.exciter_torque(rotor(t, xp), q_t[i_rot])]
         if full:
             rest.append(motors.drive_torque(belt(t, xp) / r_bp, q_t[i_pul]) + r_bp * friction)
+        if bristles:
+            rest.append(rate)
         pair_x = [-1.0, 0.0] + list(fx) + [0.0] + tail              # +X on the base, -X on the block
         pair_y = [0.0, 1.0] + [-c for c in fy] + [0.0] + tail       # +Y on the block, -Y on the base
         out = (along * _vector(pair_x, xp) + normal * _vector(pair_y, xp)

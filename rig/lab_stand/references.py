@@ -13,8 +13,9 @@ import numpy as np
 
 from models import lab_stand as ls
 from models.drive_programs import belt_speed_from_pulley
+from models.parameters import ParameterError
 from rig import signals as an
-from rig.lab_stand.cases import CASES
+from rig.lab_stand.cases import CASES, MIN_SAMPLE_RATE, MIN_SAMPLE_RATE_WHY
 from rig.lab_stand.measures import settle_time, stick_threshold
 from rig.study import Experiment, RunRequest, StudyResult, check_duration
 
@@ -49,6 +50,9 @@ def reference_readings_study(req: RunRequest) -> StudyResult:
     """The ``reference-readings`` experiment."""
     from rig.lab_stand.rig import simulate
     p, options = req.params, req.options
+    if options["friction"] != "eq9":
+        raise ParameterError(f"reference-readings compares the rig with the reduced equations of eq. (9): option "
+                             f"'friction' must be 'eq9', got {options['friction']!r}")
     duration = req.duration_or(CASES[3].default_duration, QUICK_DURATION_S)
     check_duration(duration)
     v_b = belt_speed_from_pulley(ls.pulley_speed_deg_s(p), p["r_bp"])
@@ -118,4 +122,5 @@ def _record(traces: dict, m: dict, rec) -> None:
 EXPERIMENT = Experiment(
     "reference-readings", "The reduced equations (7)-(8) in the project's reading and as printed, and the rig "
     "(case 3 set-up)", "lab-stand", reference_readings_study, CASES[3].parameters, ls.lab_stand_options,
-    default_duration=CASES[3].default_duration, wall_s=15.0)
+    default_duration=CASES[3].default_duration, wall_s=15.0,
+    min_sample_rate=MIN_SAMPLE_RATE, min_sample_rate_why=MIN_SAMPLE_RATE_WHY)

@@ -27,6 +27,7 @@ from models import lab_stand as ls
 from models.angle_bar import angle_bar_inertia
 from rig.engine import ESYM, Model, install_symbolic_generic_ode2_force, new_system
 from rig.lab_stand import rig as rl
+from rig.lab_stand.interaction import contact_law
 
 OVT = exu.OutputVariableType
 
@@ -57,11 +58,11 @@ def build(p, options) -> Model:
     if full:
         nodes["pulley"] = rl._rotor(mbs, p["J_m"], (-0.3, -0.05), st["w_p"])
     nodes["frame"] = frame
-    law, motors, r_bp = rl._contact_law(p, programs, full, ESYM), ls.Motors.of(p), p["r_bp"]
+    law, motors, r_bp = contact_law(p, programs, full, ESYM), ls.Motors.of(p), p["r_bp"]
     f = 4 if full else 3
 
     def contact(t, q, q_t):
-        normal, friction = law(t, q[1] - q[f + 1], q_t[1] - q_t[f + 1], q_t[0] - q_t[f], q_t[3] if full else None)
+        normal, friction, _ = law(t, q[1] - q[f + 1], q_t[1] - q_t[f + 1], q_t[0] - q_t[f], q_t[3] if full else None)
         return ([-friction, normal, 0.0 * t] + ([r_bp * friction] if full else []) + [friction, -normal, 0.0 * t])
 
     def motor(t, q, q_t):
