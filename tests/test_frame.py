@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from models import lab_stand as ls
+from models.lab_stand_friction import MATCHED
 from models.parameters import ParameterError
 from rig.lab_stand import rig as rl
 from rig.lab_stand.cases import CASES
@@ -300,3 +301,25 @@ def test_the_drive_rings_the_structure_at_the_lines_of_fig7():
     lines = sorted(m[f"clean_line_{k}_hz"] for k in (1, 2, 3))
     for found, paper in zip(lines, (300.0, 600.0, 850.0)):
         assert abs(found - paper) < 0.1 * paper, (lines, m)
+
+
+def test_a_law_with_bristles_runs_on_the_compliant_frame():
+    """The contact of rig.lab_stand.interaction.contact_law on the frame's object: LuGre's z is
+    the last coordinate of the stand's contact object and stays within its bound."""
+    p = CASES[3].parameters()
+    model = rl.build(p, COMPLIANT.updated(friction="lugre"))
+    assert [order for _, order in model.handles["interaction"]][0][-1] == "bristles"
+    run = rl.simulate(p, COMPLIANT.updated(friction="lugre"), 0.3)
+    z = run["bristle_z_m"]
+    assert np.all(np.isfinite(z)) and np.max(np.abs(z)) <= model.handles["contact"].law.z_bound() * (1 + 1e-9)
+    # the bristles hold at most the static level Fs N (sigma1 adds 0.2 % at the slips' speed)
+    assert np.max(np.abs(run["friction_force_N"])) <= 1.01 * MATCHED["Fs"] * np.max(run["normal_force_N"])
+
+
+def test_the_structure_lines_say_why_below_their_sample_rate():
+    p = CASES[1].parameters().updated(sample_rate=1000.0)
+    run = rl.simulate(p, COMPLIANT, 1.0)
+    run.context = CASES[1].context()
+    m = measure(run)
+    assert m["laser_level_300hz_db"] is None and "1000 Hz" in m["not_available"]["laser_level_300hz_db"]
+    assert m["laser_line_200hz_above_floor_db"] is not None   # the exciter's lines need only 600 Hz

@@ -3,7 +3,8 @@ readings of the reduced equations and the 100 Hz mechanisms.
 
 Study keys: ``c1`` ... ``c8`` the cases on their default (compliant) frame, ``r1`` ... ``r8`` the
 same on the rigid frame, ``c3x3`` / ``r3x3`` and ``c3x10`` / ``r3x10`` case 3 at 3x and 10x the
-pulley speed, ``readings`` (``reference-readings``), ``line100`` (``line-100hz``).
+pulley speed, ``readings`` (``reference-readings``), ``line100`` (``line-100hz``); the contrast's
+studies and tables are :mod:`rig.findings.lab_stand_contrast`'s.
 """
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ import math
 from models import lab_stand as ls
 from models.angle_bar import angle_bar_inertia
 from models.drive_programs import belt_speed_from_pulley
+from rig.findings import lab_stand_contrast as contrast
 from rig.findings.core import Figures, Page, Results, Study
 
 RIGID = {"frame": "rigid"}
@@ -22,7 +24,8 @@ STUDIES = (tuple(Study(f"c{n}", f"case{n}", quick_duration=SWEEP_QUICK_S if n ==
            + (Study("c3x3", "case3", {"omega_p": 21.6}), Study("r3x3", "case3", {"omega_p": 21.6, **RIGID}),
               Study("c3x10", "case3", {"omega_p": 72.0}), Study("r3x10", "case3", {"omega_p": 72.0, **RIGID}),
               Study("c8q", "case8", duration=3.0),   # as `rig run case8 --quick` (in the quick form: c8)
-              Study("readings", "reference-readings"), Study("line100", "line-100hz")))
+              Study("readings", "reference-readings"), Study("line100", "line-100hz"))
+           + contrast.STUDIES)
 
 
 # --- what the prose's expressions may call (each from a study's figures and parameters) ---------
@@ -101,9 +104,9 @@ def mechanism(line100, start: str) -> Figures:
     return Figures(next(m for m in line100["mechanisms"] if m["mechanism"].startswith(start)))
 
 
-FUNCTIONS = {f.__name__: f for f in (pct, belt_mm_s, imbalance_n, weight_n, free_mass_um, mode_hz,
-                                     damping_ratio, bar, gravity_term_n, peak_mm_s, mechanism,
-                                     plateaus, plural)}
+FUNCTIONS = {**{f.__name__: f for f in (pct, belt_mm_s, imbalance_n, weight_n, free_mass_um, mode_hz,
+                                        damping_ratio, bar, gravity_term_n, peak_mm_s, mechanism,
+                                        plateaus, plural)}, **contrast.FUNCTIONS}
 
 
 # --- the tables ---------------------------------------------------------------------------------
@@ -127,17 +130,18 @@ MECHANISM_LABELS = {"normal-force modulation: imbalance x3 (r_un x3)": "normal-f
 def mechanisms_table(r: Results) -> str:
     """The 100 Hz mechanisms tried on case 2 (``line-100hz``)."""
     head = ("| mechanism | pendulum laser (dB) | pendulum, noise-free (dB) | block, noise-free (dB) | arm / block at "
-            "100 Hz (nm) | contact lost | stick-slip (Hz) | stick fraction |\n"
-            "| --- | --- | --- | --- | --- | --- | --- | --- |")
+            "100 Hz (nm) | contact lost | stick-slip (Hz) | stick fraction | exciter (Hz) |\n"
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     return head + "".join(
         f"\n| {MECHANISM_LABELS.get(m['mechanism'], m['mechanism'])} | {m['arm_laser_100hz_db']:.1f} | "
         f"{m['arm_clean_100hz_db']:.1f} | {m['block_clean_100hz_db']:.1f} | "
         f"{1e3 * m['arm_x_100hz_amplitude_um']:.1f} / {1e3 * m['block_x_100hz_amplitude_um']:.1f} | "
-        f"{100 * m['contact_lost_fraction']:.0f} % | {m['block_dominant_hz']:.2f} | {m['stick_fraction']:.2f} |"
+        f"{100 * m['contact_lost_fraction']:.0f} % | {m['block_dominant_hz']:.2f} | {m['stick_fraction']:.2f} | "
+        f"{m['rotor_frequency_hz']:.1f} |"
         for m in r["line100"]["mechanisms"])
 
 
-TABLES = {"readings": readings_table, "mechanisms": mechanisms_table}
+TABLES = {"readings": readings_table, "mechanisms": mechanisms_table, **contrast.TABLES}
 
 PAGE = Page("lab_stand", "docs/findings_lab_stand.md", STUDIES, TABLES, FUNCTIONS,
             figures={"docs/figures/line_100hz.png": ("line100", "line_100hz.png")})

@@ -322,6 +322,7 @@ _LINE100 = [
       "noise-free"),
     M("mechanisms.*_um", "µm", "per mechanism: synchronous and 100 Hz amplitudes"),
     M("mechanisms.*_N", "N", "per mechanism: the 100 Hz amplitude of the normal force"),
+    M("mechanisms.*.rotor_frequency_hz", "Hz", "per mechanism: the exciter rotor's mean frequency"),
     M("mechanisms.*", "", "per mechanism: stick-slip fundamental (Hz), stick and contact-lost fractions"),
     M("duration_s", "s", "simulated time per mechanism"),
     M("analysed_from_s", "s", "start of the analysed window"),

@@ -58,7 +58,8 @@ def _measured(run: Run, context: dict) -> dict:
             "arm_clean_100hz_db": arm["clean_line_100hz_above_floor_db"],
             "block_clean_100hz_db": block["clean_line_100hz_above_floor_db"],
             "block_dominant_hz": arm["block_dominant_hz"], "stick_fraction": arm["stick_fraction"],
-            "contact_lost_fraction": arm["contact_lost_fraction"], **keep}
+            "contact_lost_fraction": arm["contact_lost_fraction"], "rotor_frequency_hz": arm["rotor_frequency_hz"],
+            **keep}
 
 
 # --- frame-mode-sweep ------------------------------------------------------------------------
@@ -247,6 +248,14 @@ def second_rotor(f_hz: float, unbalance: float, phase: float = 0.0):
     return add
 
 
+def soft_base(p, mode_hz: float) -> dict:
+    """The base's normal stiffness and damping that put the block's vertical mode at ``mode_hz``
+    (Hz) with the default's damping ratio (c_by / (2 sqrt(k_by M)))."""
+    M = p["m"] + p["m_s"]
+    k = M * (2.0 * math.pi * mode_hz) ** 2
+    return {"k_by": k, "c_by": p["c_by"] * math.sqrt(k / p["k_by"])}
+
+
 def mechanisms(p) -> dict:
     """The variants of case 2 tried for the 100 Hz line: name -> (parameter changes, programs
     change, parts). Each says what it changes."""
@@ -262,6 +271,18 @@ def mechanisms(p) -> dict:
         "exciter motor torque ripple at 100 Hz (100 % of its torque)": ({}, ripple, None),
         "a 100 Hz frame mode (x and y)": (frame100, None, None),
         "a 100 Hz frame mode, exciter off (the control)": ({**frame100, "omega_un": 0.0}, None, None),
+        # issue 18, item 4: a period 2 of the contact, the loaded exciter, the two motors' phase
+        "period 2 of the contact: base mode at 100 Hz (k_by)": (soft_base(p, 100.0), None, None),
+        "period 2 of the contact: base mode at 100 Hz, imbalance x3": ({**soft_base(p, 100.0), "r_un": 3 * p["r_un"]},
+                                                                       None, None),
+        # a load T on the motors' linear law d_un (w_ref - w) is the law at w_ref - T / d_un: the loaded rotor
+        # settles there (its time constant J_u / d_un is 21 s, so the run starts at it)
+        "exciter loaded with 10 % of its motors' stall torque": ({"omega_un": 0.9 * w_un}, None, None),
+        "exciter loaded with half its motors' stall torque": ({"omega_un": 0.5 * w_un}, None, None),
+        "two motors 90 deg apart (half the imbalance each)": ({"m_u": 0.5 * p["m_u"]}, None,
+                                                              second_rotor(w_un / (2 * math.pi), half, math.pi / 2)),
+        "two motors 180 deg apart (half the imbalance each)": ({"m_u": 0.5 * p["m_u"]}, None,
+                                                               second_rotor(w_un / (2 * math.pi), half, math.pi)),
     }
 
 
