@@ -165,9 +165,9 @@ def lab_stand_options(**defaults: str) -> Options:
     * ``belt``: the belt speed program, ``constant`` (from ``omega_p``, or ``steps_per_s``) or
       ``sweep`` (linear from that speed to 0 in ``t_sweep``, Figs. 11-14);
     * ``frame``: ``rigid`` (the pendulum's pivot, the k1 anchor, the belt base and the drive are
-      fixed to the room, as eq. 7 has it) or ``compliant`` (they sit on a frame body of mass
-      ``m_f`` on a mount ``k_fx``, ``k_fy``, ``c_fx``, ``c_fy``: the exciter's vibration reaches
-      the pendulum through the structure, docs/lab_stand_frame.md);
+      fixed to the room, as eq. 7 has it) or ``compliant`` (the belt base and the drive on a bed
+      ``m_f`` on its mount ``k_fx``, ``k_fy``, ``c_fx``, ``c_fy``, the pivot and the k1 anchor on a
+      post ``m_post`` on the bed: vibration travels through the structure, docs/lab_stand_frame.md);
     * ``friction``: the law of the block on the belt, ``eq9`` (the paper's) or another that fits
       (models/lab_stand_friction.py; ``user``: a law of one's own, docs/friction_laws.md).
 
@@ -190,8 +190,9 @@ def lab_stand_options(**defaults: str) -> Options:
                "smooth: the belt's drive shakes nothing; stepper: its jolt once per electrical cycle of the stepper "
                "motor shakes the frame's bed (drive_jolt_Ns, drive_jolt_deg, cycle_microsteps; frame = compliant)"),
         Option("frame", ("rigid", "compliant"), "rigid",
-               "rigid: pendulum pivot, k1 anchor, belt base and drive fixed to the room (eq. 7); compliant: they sit "
-               "on a frame of mass m_f held by a mount k_fx, k_fy, c_fx, c_fy (the structure-borne path)"),
+               "rigid: pendulum pivot, k1 anchor, belt base and drive fixed to the room (eq. 7); compliant: belt base "
+               "and drive on a bed m_f on the boards (k_fx, k_fy, c_fx, c_fy), pivot and k1 anchor on a post m_post on "
+               "the bed (k_px, k_py, c_px, c_py; m_post = 0: on the bed): the structure-borne path"),
         friction_option(FRICTION_LAWS, "eq9", FRICTION_UNFIT),
     ]
     unknown = set(defaults) - {o.name for o in options}

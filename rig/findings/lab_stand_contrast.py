@@ -89,8 +89,8 @@ def _contrast(c1: dict, c2: dict, c3: dict, c4: dict) -> list[float]:
 def variants_table(r: Results) -> str:
     """The contrast on the default frame and on each variant (:data:`VARIANTS`)."""
     head = ("| frame | case 1 pendulum 300 / 600 / 850 Hz (dB) | case 3 block, strongest in 250-1000 Hz (dB at Hz) | "
-            "case 2 pendulum 200 Hz (dB) | case 4 block 200 Hz (dB) | stick-slip case 3 / 4 (Hz) |\n"
-            "| --- | --- | --- | --- | --- | --- |")
+            "case 2 pendulum 200 Hz (dB) | case 1 pendulum 200 Hz, exciter off (dB) | case 4 block 200 Hz (dB) | "
+            "stick-slip case 3 / 4 (Hz) |\n| --- | --- | --- | --- | --- | --- | --- |")
     rows = [("default (calibrated structure, smooth drive)", [r[f"c{n}"] for n in range(1, 5)])]
     rows += [(label, [r[f"v{key}{n}"] for n in range(1, 5)]) for key, (label, _) in VARIANTS.items()]
     out = []
@@ -100,7 +100,8 @@ def variants_table(r: Results) -> str:
                         key=lambda k: c3[f"laser_line_{k}_db"])
         peak_hz = c3[f"laser_line_{strongest}_hz"]
         out.append(f"\n| {label} | {v[0]:.1f} / {v[1]:.1f} / {v[2]:.1f} | {v[3]:.1f} at {peak_hz:.0f} | {v[4]:.1f} | "
-                   f"{v[5]:.1f} | {c3['block_dominant_hz']:.2f} / {c4['block_dominant_hz']:.2f} |")
+                   f"{_f(c1['laser_line_200hz_above_floor_db'])} | {v[5]:.1f} | "
+                   f"{c3['block_dominant_hz']:.2f} / {c4['block_dominant_hz']:.2f} |")
     return head + "".join(out)
 
 
