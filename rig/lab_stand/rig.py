@@ -3,17 +3,17 @@
 Parts (global frame: x along the belt, y up; block node at the origin at rest):
 
 * **block** C: ``RigidBody2D`` of mass M = m + m_s, rotation locked by a ground coordinate
-  constraint, free in x and y; its weight, the soft base and friction act on it;
+  constraint, free in x and y (on the compliant frame a ``MassPoint2D``); its weight, the soft
+  base and friction act on it;
 * **frame** (option ``frame``): ``rigid`` -- the pendulum's pivot, the k1 anchor, the belt base
   and the drive are fixed to the room (eq. 7); ``compliant`` -- they sit on a frame body of
-  mass m_f held by a mount (spring-dampers k_fx/c_fx, k_fy/c_fy to the room): the frame and the
-  pendulum hinged to it are one ``ObjectKinematicTree`` (two prismatic joints, then the
-  revolute hinge at O: an exact joint in minimal coordinates, which the explicit solver
-  accepts; :class:`Frame`);
+  mass m_f held by a mount (spring-dampers k_fx/c_fx, k_fy/c_fy to the room): a frame that only
+  translates moves like a point mass at the pivot, so frame and pendulum are one
+  ``RigidBody2D`` (``rig.lab_stand.frame``, :class:`rig.lab_stand.frame.Frame`);
 * **pendulum** D: inertia J about the pivot O (sec. 2.2), arms to the left (k3 end T2) and
   downward (k2 end T1), weight m_a g at its centre of gravity on the diagonal, constant torque
-  Q; on the rigid frame a ``RotationalMass1D`` about O, on the compliant one the tree's link
-  hinged to the frame (mass m_a at its centre of gravity, inertia J - m_a l^2 about it);
+  Q; on the rigid frame a ``RotationalMass1D`` about O, on the compliant one the rigid body of
+  frame and pendulum;
 * **springs**: k1 (block-frame, a coordinate spring along x, as the flat beam bends), k2/c1
   (horizontal, T1 to block point B), k3/c2 (vertical, T2 to block point A, length r) as
   ``SpringDamper`` connectors with exact geometry;
@@ -25,9 +25,10 @@ Parts (global frame: x along the belt, y up; block node at the origin at rest):
   whose symbolic force function gives the base's normal force (unilateral, k_by/c_by), the
   friction force of the law (option ``friction``: eq. (9) times that normal force by default,
   or another that fits, models/lab_stand_friction.py; rig/lab_stand/interaction.py), its
-  reaction on the pulley (and on the frame), the imbalance force and the two motor torques
-  (one symbolic function per step: a symbolic connector per motor cost 40% more time); a law
-  with a state adds the node ``bristles``, whose velocity is z;
+  reaction on the pulley, the imbalance force and the two motor torques (one symbolic function
+  per step: a symbolic connector per motor cost 40% more time); a law with a state adds the
+  node ``bristles``, whose velocity is z; on the compliant frame the same contact law with the
+  mount, k1, the weights and the reactions on the frame (``rig.lab_stand.frame.stand_force``);
 * **lasers** stand on the floor (sec. 4): the block laser reads the block's x, the arm laser
   the x of the arm end T1, both relative to the room.
 
@@ -51,13 +52,10 @@ from exudyn.itemInterface import (
     LoadCoordinate,
     LoadForceVector,
     MarkerBodyPosition,
-    MarkerKinematicTreeRigid,
     MarkerNodeCoordinate,
     Node1D,
-    NodeGenericODE2,
     NodePointGround,
     NodeRigidBody2D,
-    ObjectKinematicTree,
     ObjectRigidBody2D,
     ObjectRotationalMass1D,
     SensorMarker,
@@ -77,6 +75,7 @@ from models.parameters import ParameterError, ParameterSet, check_value
 from rig import friction as fr
 from rig import simulate as skeleton
 from rig.engine import Model, new_system
+from rig.lab_stand import frame as lsf
 from rig.lab_stand.interaction import add_bristles, contact_size, install
 from rig.run import Run
 from rig.simulate import Bound
@@ -128,6 +127,21 @@ def _rotor(mbs, inertia, position, w0):
     return node
 
 
+def _block(mbs, p, st, ground_coord):
+    """The block on the rigid frame: a planar rigid body, rotation locked (the beams keep it
+    level), its weight, and k1 to the room; returns its node and body."""
+    M = p["m"] + p["m_s"]
+    nb = mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[0, 0, 0], initialCoordinates=[st["x1"], st["y_b"], 0.0],
+                                     initialVelocities=[st["x1_t"], st["y_b_t"], 0.0]))
+    block = mbs.AddObject(ObjectRigidBody2D(nodeNumber=nb, mass=M, inertia=M * (4 * BLOCK_HALF[0] ** 2) / 12))
+    mbs.AddObject(CoordinateConstraint(markerNumbers=[ground_coord, _marker_coordinate(mbs, nb, 2)]))
+    mbs.AddObject(CoordinateSpringDamper(markerNumbers=[ground_coord, _marker_coordinate(mbs, nb, 0)],
+                                         stiffness=p["k1"], damping=0.0))
+    block_centre = mbs.AddMarker(MarkerBodyPosition(bodyNumber=block, localPosition=[0, 0, 0]))
+    mbs.AddLoad(LoadForceVector(markerNumber=block_centre, loadVector=[0.0, -M * p["g"], 0.0]))
+    return nb, block
+
+
 def build(params: ParameterSet, options: Options | None = None, programs: ls.Programs | None = None,
           state0=None, parts=None, seed: int = 0, friction=None, friction_mode: str = "auto") -> Model:
     """Assemble the stand (not yet solved).
@@ -147,8 +161,9 @@ def build(params: ParameterSet, options: Options | None = None, programs: ls.Pro
     parts : callable(Model), optional
         Adds the user's own parts (items on ``model.mbs``, attached to the block's body
         ``model.handles["block"]``, the room's coordinate marker
-        ``model.handles["ground_coordinate"]`` and the compliant frame ``model.handles["frame"]``)
-        before the model is assembled.
+        ``model.handles["ground_coordinate"]`` and the compliant frame ``model.handles["frame"]``:
+        a force on the frame on its marker ``.pivot``, on the pendulum on a marker of its
+        ``.body``, :class:`rig.lab_stand.frame.Frame`) before the model is assembled.
     seed : int
         Draws the laser noise (option ``noise = laser``).
     friction, friction_mode : optional
@@ -169,44 +184,33 @@ def build(params: ParameterSet, options: Options | None = None, programs: ls.Pro
     st = dict(zip(ls.STATE, s0))
     geo = geometry(p)
     full = options["model"] == "full"
-    M, g = p["m"] + p["m_s"], p["g"]
     compliant = options["frame"] == "compliant"
     sc, mbs = new_system()
     ground_coord = _marker_coordinate(mbs, mbs.AddNode(NodePointGround()))
-    nodes, sensors = {}, {}
-    frame = _frame(mbs, p, geo, st, ground_coord) if compliant else None
-    y_frame = ls.frame_rest_y(p) if compliant else 0.0
-
-    # block: planar rigid body, rotation locked (the beams keep it level)
-    nb = mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[0, 0, 0],
-                                     initialCoordinates=[st["x1"], st["y_b"] + y_frame, 0.0],
-                                     initialVelocities=[st["x1_t"], st["y_b_t"], 0.0]))
-    block = mbs.AddObject(ObjectRigidBody2D(nodeNumber=nb, mass=M,
-                                            inertia=M * (4 * BLOCK_HALF[0] ** 2) / 12))
-    mbs.AddObject(CoordinateConstraint(markerNumbers=[ground_coord, _marker_coordinate(mbs, nb, 2)]))
-    anchor = ground_coord if frame is None else _marker_coordinate(mbs, frame.node, 0)   # k1's fixed end
-    mbs.AddObject(CoordinateSpringDamper(markerNumbers=[anchor, _marker_coordinate(mbs, nb, 0)],
-                                         stiffness=p["k1"], damping=0.0))
-    block_centre = mbs.AddMarker(MarkerBodyPosition(bodyNumber=block, localPosition=[0, 0, 0]))
-    mbs.AddLoad(LoadForceVector(markerNumber=block_centre,
-                                loadVector=[0.0, -M * g, 0.0]))
-    nodes["block"] = nb
-
-    if p["m_a"] > 0.0 and frame is None:
-        nodes["pendulum"] = _pendulum(mbs, p, geo, block, st, sensors)
-    elif p["m_a"] > 0.0:
-        _springs_on_frame(mbs, p, geo, block, frame, sensors)
-
+    nodes, sensors, frame = {}, {}, None
+    if compliant:   # the pendulum and its carrier one rigid body (rig.lab_stand.frame)
+        nodes["block"], block = lsf.add_block(mbs, p, st, ls.frame_rest_y(p))
+        frame = lsf.add_frame(mbs, p, geo, st)
+        if p["m_a"] > 0.0:
+            _pendulum_springs(mbs, p, geo, block, lsf.on_pendulum(mbs, frame))
+        nodes["frame"] = frame.node
+        if frame.post:
+            nodes["bed"] = frame.bed
+    else:
+        nodes["block"], block = _block(mbs, p, st, ground_coord)
+        if p["m_a"] > 0.0:
+            nodes["pendulum"] = _pendulum(mbs, p, geo, block, st, sensors)
     nodes["rotor"] = _rotor(mbs, p["J_u"], geo.block_A, st["w_u"])
     if full:
         nodes["pulley"] = _rotor(mbs, p["J_m"], (-0.3, -0.05), st["w_p"])
-    if frame is not None:
-        nodes["frame"] = frame.node
     contact = contact_of(p, options, friction, friction_mode, programs)
     if contact.has_state:   # z starts at its steady state of the start's slip and load
         v0, n0 = st["x1_t"] - programs.belt(0.0), ls.BaseContact.of(p).normal_force(st["y_b"], st["y_b_t"])
         nodes["bristles"] = add_bristles(mbs, steady_state(contact.law, float(v0), float(n0)))
-    interaction = install(mbs, p, programs, nodes, full, contact)
+    if compliant:
+        interaction = lsf.install(mbs, p, programs, nodes, full, frame, contact, drive=options["drive"] == "stepper")
+    else:
+        interaction = install(mbs, p, programs, nodes, full, contact)
 
     for name, node in nodes.items():
         sensors[name] = mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True,
@@ -256,61 +260,6 @@ def _pendulum(mbs, p, geo, block, st, sensors):
     return n
 
 
-def _springs_on_frame(mbs, p, geo, block, frame, sensors) -> None:
-    """The pendulum's springs and the arm laser's point on the compliant frame's pendulum link
-    (its weight and the torque Q are the tree's own: :func:`_frame`)."""
-    def on_pendulum(local):
-        return mbs.AddMarker(MarkerKinematicTreeRigid(objectNumber=frame.tree, linkNumber=frame.pendulum_link,
-                                                      localPosition=list(local) + [0.0]))
-    t1 = _pendulum_springs(mbs, p, geo, block, on_pendulum)
-    sensors["arm"] = mbs.AddSensor(SensorMarker(markerNumber=t1, storeInternal=True, outputVariableType=OVT.Position))
-
-
-@dataclass(frozen=True)
-class Frame:
-    """The compliant frame: one ``ObjectKinematicTree`` whose node holds the frame's x and y
-    (two prismatic joints on the mount) and, with the pendulum, its angle (a revolute joint at
-    the pivot: the hinge is exact, in minimal coordinates, which an explicit solver accepts).
-    Markers on the frame: ``MarkerKinematicTreeRigid(tree, frame_link)``, on the pendulum
-    ``(tree, pendulum_link)``; coordinates: ``MarkerNodeCoordinate(node, 0 | 1 | 2)``."""
-
-    node: int
-    tree: int
-    frame_link: int
-    pendulum_link: int | None
-
-
-def _frame(mbs, p, geo, st, ground_coord) -> Frame:
-    """The frame on its mount (springs-dampers k_fx/c_fx, k_fy/c_fy to the room) with the
-    pendulum hinged to it at the pivot O; gravity on both, the torque Q on the hinge."""
-    eye, zero = np.eye(3), np.zeros((3, 3))
-    types, masses, coms, inertias = [exu.JointType.PrismaticX, exu.JointType.PrismaticY], [0.0, p["m_f"]], \
-        [[0.0, 0.0, 0.0]] * 2, [zero, zero]     # link 0 a massless carriage in x, link 1 the frame
-    offsets, q0, v0, forces = [[0.0, 0.0, 0.0]] * 2, [0.0, ls.frame_rest_y(p)], [0.0, 0.0], [0.0, 0.0]
-    pendulum = None
-    if p["m_a"] > 0.0:
-        bar = angle_bar_inertia(p["a"], p["b"], p["m_a"])
-        pendulum = 2
-        types.append(exu.JointType.RevoluteZ)
-        masses.append(p["m_a"])
-        coms.append(list(geo.cg) + [0.0])
-        inertias.append(np.diag([0.0, 0.0, bar.J - p["m_a"] * bar.l ** 2]))   # about the c.g.: J about O
-        offsets.append(list(geo.pivot) + [0.0])
-        q0.append(-st["y1"] / p["r"])
-        v0.append(-st["y1_t"] / p["r"])
-        forces.append(p["Q"])                                                  # CCW = -y1 direction
-    n = len(types)
-    node = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0] * n, initialCoordinates=q0,
-                                       initialCoordinates_t=v0, numberOfODE2Coordinates=n))
-    tree = mbs.AddObject(ObjectKinematicTree(
-        nodeNumber=node, jointTypes=types, linkParents=list(range(-1, n - 1)),
-        jointTransformations=exu.Matrix3DList([eye] * n), jointOffsets=exu.Vector3DList(offsets),
-        linkInertiasCOM=exu.Matrix3DList(inertias), linkCOMs=exu.Vector3DList(coms), linkMasses=masses,
-        gravity=[0.0, -p["g"], 0.0], jointForceVector=forces))
-    for i, (k, c) in enumerate(((p["k_fx"], p["c_fx"]), (p["k_fy"], p["c_fy"]))):
-        mbs.AddObject(CoordinateSpringDamper(markerNumbers=[ground_coord, _marker_coordinate(mbs, node, i)],
-                                             stiffness=k, damping=c))
-    return Frame(node, tree, 1, pendulum)
 
 
 # --- the rig contract (rig.simulate) ----------------------------------------------------------
@@ -362,6 +311,11 @@ def prepare(params: ParameterSet, options: Options, duration: float, programs=No
     ls.check_pendulum(params)
     if programs is not None:
         ls.check_programs(programs, duration)
+    if (options["drive"] == "stepper" and options["model"] == "simplified" and programs is not None
+            and not hasattr(programs.belt, "distance")):
+        raise ParameterError("option drive = stepper times the drive's jolts by the belt's travel: the belt program "
+                             "needs a method distance(t, xp) (models.drive_programs.Constant, LinearSweep), or use "
+                             "model = full (the pulley's turn)")
     contact = contact_of(params, options, friction, friction_mode, programs)
     notes = [] if _is_own_law(params, contact.law) else [f"friction law {contact.law.name!r} ({contact.law.kind}, "
                                                           f"{'compiled' if contact.compiled else 'python callback'})"]
@@ -391,7 +345,7 @@ def contact_of(params: ParameterSet, options: Options, friction=None, friction_m
         return friction
     law, source = fr.chosen_law(NAME, "eq9", params, options, friction)
     n_max = force_scale(params)[0]
-    size = contact_size(options, law.has_state, params["m_a"] > 0.0)
+    size = contact_size(params, options, law.has_state)
     return fr.resolve(NAME, law, source, n_max, max(_speed(params), 1e-3), mode=friction_mode, refuse=REFUSE,
                       coordinates=size)
 
@@ -408,7 +362,10 @@ PARTS = {"k_by": "soft base", "c_by": "soft base's damping", "alpha": "creep bra
          "k1": "block springs", "d_un": "exciter motor", "k2": "pendulum springs",
          "c1": "pendulum damping", "d_m": "drive motor", "J_m": "friction feedback on the drive",
          "k_fx": "frame's mount along the belt", "k_fy": "frame's mount normal to the belt (with the base)",
-         "c_fx": "frame's mount damping along the belt", "c_fy": "frame's mount damping normal to the belt"}
+         "c_fx": "frame's mount damping along the belt", "c_fy": "frame's mount damping normal to the belt",
+         "k_px": "post on the bed along the belt", "k_py": "post on the bed normal to the belt",
+         "c_px": "post's damping along the belt", "c_py": "post's damping normal to the belt",
+         "microstep_deg": "stepper drive's jolt (an eighth of a micro-step long)"}
 
 
 def stiff_rates(params: ParameterSet, options: Options, friction=None, **_) -> dict[str, float]:
@@ -465,7 +422,8 @@ def bounds(model: Model, duration: float) -> list[Bound]:
     * block y: 100 times the deepest press into the base, (N_max + F) / k_by, plus 10 times the
       forced motion of the free block under the imbalance, plus a lift of its own height;
     * pendulum angle: a quarter turn (its arms would turn past the springs' lines);
-    * frame x, y (compliant frame): 100 times the weight on the mount and twice F, over the mount.
+    * frame x, y (compliant frame): 100 times the weight on the mount and twice F, over the mount
+      (without a mount, 10 times the frame's travel under that load).
     """
     p, mbs, nodes = model.params, model.mbs, model.nodes
     contact = model.handles["contact"]
@@ -493,15 +451,20 @@ def bounds(model: Model, duration: float) -> list[Bound]:
                          lambda: mbs.GetNodeOutput(nodes["pendulum"], OVT.Coordinates), pendulum, "a quarter turn"))
     if "frame" in nodes:
         def frame(i):
-            return lambda: mbs.GetNodeOutput(nodes["frame"], OVT.Coordinates)[i]
+            return lambda: lsf.frame_motion(model.handles["frame"],
+                                           mbs.GetNodeOutput(nodes["frame"], OVT.Coordinates))[i]
         load = (p["m_f"] + p["m_a"] + M) * p["g"] + 2.0 * force
         mount = ("m_f", "k_fx", "k_fy", "c_fx", "c_fy")
-        why = "100 x the weight on the mount and twice the largest force on the block, over the mount"
-        over = lambda k: 100.0 * load / k if k > 0.0 else math.inf   # noqa: E731  (a free frame: no static bound)
-        out += [Bound("frame x", "m", over(p["k_fx"]), frame(0), mount + body, why),
-                Bound("frame y", "m", over(p["k_fy"]), frame(1), mount + ("m", "m_s", "m_a", "k_by"), why)]
+        why = ("100 x the weight on the mount and twice the largest force on the block, over the mount (a free "
+               "frame: 10 x its travel under that load)")
+
+        def reach(k):   # a mount that holds the frame, or none (a free frame)
+            return 100.0 * load / k if k > 0 else 10.0 * load * T * T / (2.0 * (p["m_f"] + p["m_a"]))
+        out += [Bound("frame x", "m", reach(p["k_fx"]), frame(0), mount + body, why),
+                Bound("frame y", "m", reach(p["k_fy"]), frame(1), mount + ("m", "m_s", "m_a", "k_by"), why)]
         if p["m_a"] > 0.0:
-            out.append(Bound("pendulum angle", "rad", math.pi / 2, frame(2), pendulum, "a quarter turn"))
+            out.append(Bound("pendulum angle", "rad", math.pi / 2,
+                             lambda: mbs.GetNodeOutput(nodes["frame"], OVT.Coordinates)[2], pendulum, "a quarter turn"))
     if "bristles" in nodes:
         out.append(Bound("bristle deflection z", "m", fr.bristle_limit(contact), lambda: mbs.GetNodeOutput(
             nodes["bristles"], OVT.Coordinates_t), ("sigma0", "Fc", "Fs", "Fn"), "10 x the bristles' bound"))
@@ -518,7 +481,8 @@ def signals(model: Model, t, data: dict) -> dict:
     base, law = ls.BaseContact.of(p), model.handles["contact"].law
     framed = "frame" in model.nodes
     if framed:   # the base and the belt sit on the frame
-        (xf, yf), (xft, yft) = data["frame"][:, :2].T, data["frame_t"][:, :2].T
+        moves = lsf.frame_signals(model.handles["frame"], data, model.handles["geometry"])
+        xf, yf, xft, yft = (moves[k] for k in ("frame_x_m", "frame_y_m", "frame_vx_m_s", "frame_vy_m_s"))
         v_rel, normal = xt - xft - v_b, base.normal_force(y - yf, yt - yft)
     else:
         v_rel, normal = xt - v_b, base.normal_force(y, yt)
@@ -534,14 +498,14 @@ def signals(model: Model, t, data: dict) -> dict:
         sig["bristle_z_m"] = z
     if framed:
         sig.update(frame_x_m=xf, frame_y_m=yf, frame_vx_m_s=xft, frame_vy_m_s=yft)
+        sig.update({k: moves[k] for k in ("post_x_m", "post_y_m", "post_vx_m_s", "post_vy_m_s") if k in moves})
     if p["m_a"] > 0.0:
         r = p["r"]
-        angle, rate = ((data["frame"][:, 2], data["frame_t"][:, 2]) if framed else
-                       (data["pendulum"][:, 0], data["pendulum_t"][:, 0]))
+        angle, rate = ((moves["psi"], moves["psi_t"]) if framed else (data["pendulum"][:, 0], data["pendulum_t"][:, 0]))
         sig["pendulum_y1_m"] = -r * angle
         sig["pendulum_y1_t_m_s"] = -r * rate
         geo = model.handles["geometry"]
-        sig["arm_x_m"] = data["arm"][:, 0] - (geo.pivot[0] + geo.arm_T1[0])
+        sig["arm_x_m"] = moves["arm_x_m"] if framed else data["arm"][:, 0] - (geo.pivot[0] + geo.arm_T1[0])
     noisy = model.options["noise"] == "laser"
     seed = model.handles["seed"]
     sig["laser_block_m"] = _laser(x, noisy, seed)

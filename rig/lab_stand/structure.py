@@ -58,15 +58,19 @@ def _measured(run: Run, context: dict) -> dict:
             "arm_clean_100hz_db": arm["clean_line_100hz_above_floor_db"],
             "block_clean_100hz_db": block["clean_line_100hz_above_floor_db"],
             "block_dominant_hz": arm["block_dominant_hz"], "stick_fraction": arm["stick_fraction"],
-            "contact_lost_fraction": arm["contact_lost_fraction"], **keep}
+            "contact_lost_fraction": arm["contact_lost_fraction"], "rotor_frequency_hz": arm["rotor_frequency_hz"],
+            **keep}
 
 
 # --- frame-mode-sweep ------------------------------------------------------------------------
 
 def sweep_parameters() -> ParameterSet:
-    """Case 2's parameters (Table 1, exciter on, the frame's mass) and the sweep of the mount
-    mode; the mount's stiffness and damping are the sweep's (not parameters of the study)."""
+    """Case 2's parameters (Table 1, exciter on) on the one-body frame of the what-if (2 kg, no
+    post: ``models.lab_stand_frame.one_body_frame``) and the sweep of its mount mode; the
+    mount's stiffness and damping are the sweep's (not parameters of the study)."""
     p, _, _ = _case(2)
+    p = p.updated({k: v for k, v in ls.one_body_frame().items() if k not in MOUNT},
+                  source="frame-mode-sweep: one body carries belt base, drive, pendulum and k1 (no post)")
     return ParameterSet("MachineDrivenChain_FrameModeSweep", [p.parameter(k) for k in p if k not in MOUNT] + [
         Parameter("mode_min_hz", 100.0, "Hz", "chosen: an octave below the exciter's 200 Hz", 10.0, 2000.0,
                   description="lowest mount mode sqrt(k_f / m_f) / 2 pi of the sweep"),
@@ -244,13 +248,20 @@ def second_rotor(f_hz: float, unbalance: float, phase: float = 0.0):
     return add
 
 
+def soft_base(p, mode_hz: float) -> dict:
+    """The base's normal stiffness and damping that put the block's vertical mode at ``mode_hz``
+    (Hz) with the default's damping ratio (c_by / (2 sqrt(k_by M)))."""
+    M = p["m"] + p["m_s"]
+    k = M * (2.0 * math.pi * mode_hz) ** 2
+    return {"k_by": k, "c_by": p["c_by"] * math.sqrt(k / p["k_by"])}
+
+
 def mechanisms(p) -> dict:
     """The variants of case 2 tried for the 100 Hz line: name -> (parameter changes, programs
     change, parts). Each says what it changes."""
     w_un, half = p["omega_un"], 0.5 * p["m_u"] * p["r_un"]
-    k100, c100 = ls.mount(p["m_f"], 100.0, ls.FRAME_DAMPING_RATIO)
     ripple = lambda t, xp: w_un * (1.0 + xp.sin(2.0 * math.pi * 100.0 * t))  # noqa: E731
-    frame100 = {"k_fx": k100, "k_fy": k100, "c_fx": c100, "c_fy": c100}
+    frame100 = ls.one_body_frame(100.0)
     return {
         "case 2 as it is": ({}, None, None),
         "two rotors at near speeds (200 and 201 Hz, half the imbalance each)":
@@ -260,6 +271,18 @@ def mechanisms(p) -> dict:
         "exciter motor torque ripple at 100 Hz (100 % of its torque)": ({}, ripple, None),
         "a 100 Hz frame mode (x and y)": (frame100, None, None),
         "a 100 Hz frame mode, exciter off (the control)": ({**frame100, "omega_un": 0.0}, None, None),
+        # issue 18, item 4: a period 2 of the contact, the loaded exciter, the two motors' phase
+        "period 2 of the contact: base mode at 100 Hz (k_by)": (soft_base(p, 100.0), None, None),
+        "period 2 of the contact: base mode at 100 Hz, imbalance x3": ({**soft_base(p, 100.0), "r_un": 3 * p["r_un"]},
+                                                                       None, None),
+        # a load T on the motors' linear law d_un (w_ref - w) is the law at w_ref - T / d_un: the loaded rotor
+        # settles there (its time constant J_u / d_un is 21 s, so the run starts at it)
+        "exciter loaded with 10 % of its motors' stall torque": ({"omega_un": 0.9 * w_un}, None, None),
+        "exciter loaded with half its motors' stall torque": ({"omega_un": 0.5 * w_un}, None, None),
+        "two motors 90 deg apart (half the imbalance each)": ({"m_u": 0.5 * p["m_u"]}, None,
+                                                              second_rotor(w_un / (2 * math.pi), half, math.pi / 2)),
+        "two motors 180 deg apart (half the imbalance each)": ({"m_u": 0.5 * p["m_u"]}, None,
+                                                               second_rotor(w_un / (2 * math.pi), half, math.pi)),
     }
 
 
