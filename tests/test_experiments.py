@@ -102,8 +102,10 @@ def test_every_scenario_script_runs_a_registered_experiment():
     tied = {p.stem for p in SCRIPT.values()}
     assert set(SCRIPT) <= set(EXPERIMENTS)
     # not experiments: the fit (test below), two tables for the docs (tested with their pages) and the
-    # README's screenshots (default runs rendered in Rerun's headless viewer: needs a Vulkan driver)
-    assert scripts - tied == {"lugre_fit", "calibration_tables", "fig4_regimes", "readme_screenshots"}
+    # README's screenshots (default runs rendered in Rerun's headless viewer: needs a Vulkan driver),
+    # and a friction law of one's own for --friction (tests/test_friction_user.py)
+    assert scripts - tied == {"lugre_fit", "calibration_tables", "fig4_regimes", "readme_screenshots",
+                              "eq9_stick_spring"}
 
 
 def test_fit_scenario_runs(tmp_path, monkeypatch, capsys):
