@@ -83,6 +83,9 @@ def run_experiment(setup: Setup, out: str | Path = "runs", quick: bool = False,
                        wall_time_s=time.perf_counter() - t0, code=code_fingerprint()[:12])
         if setup.forced:
             summary["forced"] = setup.forced
+        if setup.friction is not None:   # which law `friction = user` was, to rerun the run
+            summary["friction_law"] = (str(setup.friction) if isinstance(setup.friction, (str, Path))
+                                       else type(setup.friction).__name__)
         write_json(folder.stage / "summary.json", summary)
     summary["folder"] = str(folder.path)
     if session:

@@ -54,6 +54,13 @@ class Study:
     settings: Mapping[str, object] = field(default_factory=dict)
     duration: float | None = None         # s; None: the experiment's default
     quick_duration: float | None = None   # s, in the quick form; None: the experiment's quick form
+    #: A friction law of one's own, as ``--friction`` (``FILE.py:NAME``, FILE relative to the
+    #: repository); None: the experiment's own law.
+    friction: str | None = None
+
+    def friction_spec(self) -> str | None:
+        """``friction`` with its file made absolute (the run's ``--friction``)."""
+        return None if self.friction is None else str(ROOT / self.friction)
 
 
 @dataclass(frozen=True)
@@ -107,8 +114,12 @@ class Figures(dict):
 
 def run_key(study: Study, quick: bool, fingerprint: str) -> str:
     """The cache key of ``study``'s run: experiment, settings, duration, quick, code."""
+    law = None
+    if study.friction is not None:   # the law's file is outside the fingerprinted code
+        law = [study.friction, hashlib.sha256((ROOT / study.friction.split(":")[0]).read_bytes()).hexdigest()]
     what = json.dumps([study.experiment, sorted((k, str(v)) for k, v in study.settings.items()),
-                       study.quick_duration if quick else study.duration, quick, fingerprint])
+                       study.quick_duration if quick else study.duration, quick, fingerprint]
+                      + ([law] if law else []))
     return hashlib.sha256(what.encode()).hexdigest()[:16]
 
 
@@ -123,15 +134,16 @@ def run_study(study: Study, quick: bool, out: Path, fingerprint: str, progress=N
     from rig import experiments
     duration = study.quick_duration if quick else study.duration
     if quick:
-        setup = experiments.get(study.experiment).setup(dict(study.settings), None, duration)
-        req = RunRequest(setup.params, setup.options, setup.duration, True, progress or _silent)
+        setup = experiments.get(study.experiment).setup(dict(study.settings), None, duration,
+                                                        friction=study.friction_spec())
+        req = RunRequest(setup.params, setup.options, setup.duration, True, progress or _silent, friction=setup.friction)
         return jsonable(setup.experiment.run(req).summary())   # as its summary.json would hold it
     parent = out / run_key(study, quick, fingerprint)
     done = run_folder(study, out, fingerprint) / "summary.json"
     if done.is_file():
         return json.loads(done.read_text())
     return experiments.run(study.experiment, dict(study.settings), duration=duration, out=parent,
-                           progress=progress).summary
+                           progress=progress, friction=study.friction_spec()).summary
 
 
 def run_folder(study: Study, out: Path, fingerprint: str) -> Path:

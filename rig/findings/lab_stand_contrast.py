@@ -20,13 +20,16 @@ VARIANTS = {
     "sb": ("stepper, boards half as stiff", {"drive": "stepper", "k_fy": 0.5 * K_FY}),
     "o": ("one-body 210 Hz frame (before the structure)", one_body_frame()),
 }
+#: The what-if of eq. (9) with a stick spring in series: a law of one's own (``--friction``).
+STICK_SPRING = "scenarios/eq9_stick_spring.py:Eq9StickSpring"
 #: Quick form of the variant and contact studies (s): the machinery, not the result.
 QUICK_S = 1.0
 STUDIES = (tuple(Study(f"v{key}{n}", f"case{n}", settings, quick_duration=QUICK_S)
                  for key, (_, settings) in VARIANTS.items() for n in range(1, 5))
            + (Study("lugre3", "case3", {"friction": "lugre"}, quick_duration=QUICK_S),
               Study("lugre4", "case4", {"friction": "lugre"}, quick_duration=QUICK_S),
-              Study("lugre6_4", "case4", {"friction": "lugre", "sigma0": 1e6}, quick_duration=QUICK_S)))
+              Study("lugre6_4", "case4", {"friction": "lugre", "sigma0": 1e6}, quick_duration=QUICK_S))
+           + tuple(Study(f"spring{n}", f"case{n}", quick_duration=QUICK_S, friction=STICK_SPRING) for n in (3, 4)))
 
 #: The stick-slip of cases 3 and 4 before this work (the kinematic-tree frame, 210 Hz mount):
 #: ``rig run case3 case4`` on main at commit 4799ff8, 10 s, block_dominant_hz and
@@ -112,7 +115,9 @@ def contact_table(r: Results) -> str:
     rows = [("eq. (9) (the paper's)", "c3", 3), ("eq. (9) (the paper's)", "c4", 4),
             ("LuGre, sigma0 = 1e5 N/m per N (paper 002)", "lugre3", 3),
             ("LuGre, sigma0 = 1e5 N/m per N (paper 002)", "lugre4", 4),
-            ("LuGre, sigma0 = 1e6 N/m per N (10x)", "lugre6_4", 4)]
+            ("LuGre, sigma0 = 1e6 N/m per N (10x)", "lugre6_4", 4),
+            ("eq. (9) with a stick spring in series, 1e6 N/m per N (a law of one's own)", "spring3", 3),
+            ("eq. (9) with a stick spring in series, 1e6 N/m per N (a law of one's own)", "spring4", 4)]
     out = []
     for label, key, n in rows:
         m = r[key]
