@@ -136,7 +136,8 @@ def run_study(study: Study, quick: bool, out: Path, fingerprint: str, progress=N
     if quick:
         setup = experiments.get(study.experiment).setup(dict(study.settings), None, duration,
                                                         friction=study.friction_spec())
-        req = RunRequest(setup.params, setup.options, setup.duration, True, progress or _silent, friction=setup.friction)
+        req = RunRequest(setup.params, setup.options, setup.duration, True, progress or _silent,
+                         friction=setup.friction)
         return jsonable(setup.experiment.run(req).summary())   # as its summary.json would hold it
     parent = out / run_key(study, quick, fingerprint)
     done = run_folder(study, out, fingerprint) / "summary.json"
