@@ -45,12 +45,15 @@ from models.angle_bar import TABLE1_J, angle_bar_inertia, mass_for_inertia
 from models.drive_programs import Constant, LinearSweep, belt_speed_from_pulley
 from models.friction import mu_eq9
 from models.lab_stand_equations import (  # noqa: F401  (re-exported: the laws of the stand)
+    K2_REST_LENGTH,
     RATE_CONSTANTS,
+    exact_rates,
     imbalance_force_law,
     lambda_r,
     motor_torque_law,
     normal_force_law,
-    reduced_rates,
+    paper_reduced_rates,
+    stand_rates,
 )
 from models.numerics import NUMPY, SCALAR
 from models.options import Option, Options
@@ -460,32 +463,37 @@ def default_programs(p, options: Options | None = None) -> Programs:
 
 
 #: Which equations the reference solves (:func:`reference_rhs`): the project's reading of
-#: eqs. (7)-(8), or the equations as printed.
-READING = Option("reading", ("project", "literal"), "project",
+#: the paper's truncated eqs. (7)-(8), the equations as printed, or the exact equations of
+#: the rig (``models.lab_stand_equations.exact_rates``).
+READING = Option("reading", ("project", "literal", "exact"), "project",
                  "project: eqs. (7a)-(7c) with a soft base (vertical block dynamics, N its contact force), "
                  "m_a g lambda_r in (7b), no m_a g lambda_r in N; literal: (7a)-(7c) and (8) as printed "
-                 "(rigid base, M g lambda_r in (7b), N = M g + m_a g lambda_r - k3 (y1 + x1^2/2r) - c2 y1' + F_uy)")
+                 "(rigid base, M g lambda_r in (7b), N = M g + m_a g lambda_r - k3 (y1 + x1^2/2r) - c2 y1' + F_uy); "
+                 "exact: the equations the Exudyn rig solves on the rigid frame (the project's reading with the "
+                 "springs' exact geometry and the pendulum's weight at its centre of gravity)")
 
 
 def rate_constants(p, options: Options | None = None, reading: str = "project") -> tuple:
     """The constants of the reduced equations for the parameters ``p``, the option
     ``model`` and the ``reading`` (:data:`READING`), in the order :data:`RATE_CONSTANTS`."""
     options = lab_stand_options() if options is None else options
-    literal = READING.check(reading, "the reference") == "literal"
+    reading = READING.check(reading, "the reference")
+    literal = reading == "literal"
     M, attached = p["m"] + p["m_s"], p["m_a"] > 0.0
     contact, motors = BaseContact.of(p), Motors.of(p)
     values = {"M": M, "J": pendulum_inertia(p), "l": angle_bar_inertia(p["a"], p["b"], p["m_a"]).l if attached
               else 0.0, "weight_torque": (M if literal else p["m_a"]) * p["g"],   # times lambda_r, in (7b)
               "m_a_g": p["m_a"] * p["g"], "unbalance": motors.unbalance, "d_un": motors.d_un,
               "d_drive": motors.d_drive, "attached": float(attached), "literal": float(literal),
-              "full": float(options["model"] == "full"), **{k: getattr(contact, k) for k in
+              "full": float(options["model"] == "full"), "exact": float(reading == "exact"), "L2": K2_REST_LENGTH,
+              **{k: getattr(contact, k) for k in
                                                            ("k_by", "c_by", "mu0", "alpha", "beta", "gamma")}}
     return tuple(float(values[k] if k in values else p[k]) for k in RATE_CONSTANTS)
 
 
 def reference_rhs(p, options: Options | None = None, programs: Programs | None = None,
                   reading: str = "project"):
-    """Right-hand side f(t, s) of the reduced equations (:func:`reduced_rates`), state order
+    """Right-hand side f(t, s) of the stand's equations (:func:`stand_rates`), state order
     :data:`STATE`.
 
     Positions x1, y1 (pendulum arc at radius r), y_b (block vertical), th_u (rotor angle),
@@ -499,14 +507,16 @@ def reference_rhs(p, options: Options | None = None, programs: Programs | None =
       weight m_a g lambda_r r, the pendulum's weight is not in N;
     * ``literal``: eqs. (7a)-(7c) and (8) as printed: a rigid base (y_b stays 0), ``M g
       lambda_r`` in (7b) with M = m + m_s, and the normal force of (8), ``M g + m_a g
-      lambda_r - k3 (y1 + x1^2/2r) - c2 y1' + F_uy``, as it stands (not clipped at 0).
+      lambda_r - k3 (y1 + x1^2/2r) - c2 y1' + F_uy``, as it stands (not clipped at 0);
+    * ``exact``: the equations the Exudyn rig solves on the rigid frame
+      (:func:`exact_rates`): the project's reading without the truncation of the geometry.
     """
     c = rate_constants(p, options, reading)
     programs = default_programs(p, options) if programs is None else programs
     belt, rotor = programs.belt, programs.rotor
 
     def rhs(t, s):
-        return list(reduced_rates(c, s, belt(t, SCALAR), rotor(t, SCALAR)))
+        return list(stand_rates(c, s, belt(t, SCALAR), rotor(t, SCALAR)))
 
     return rhs
 

@@ -27,7 +27,7 @@ from numba.extending import register_jitable
 from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from models import friction, lab_stand_equations
-from models.lab_stand_equations import RATE_CONSTANTS, reduced_rates
+from models.lab_stand_equations import RATE_CONSTANTS, stand_rates
 
 _DEPENDENCIES = (Path(__file__), Path(friction.__file__), Path(lab_stand_equations.__file__))
 
@@ -48,7 +48,8 @@ class _SourcesLocator(caching.InTreeCacheLocator):
 
 caching.CacheImpl._locator_classes.insert(0, _SourcesLocator)
 for _law in (friction.mu_eq9, lab_stand_equations.normal_force_law, lab_stand_equations.imbalance_force_law,
-             lab_stand_equations.motor_torque_law, lab_stand_equations.lambda_r, reduced_rates):
+             lab_stand_equations.motor_torque_law, lab_stand_equations.lambda_r,
+             lab_stand_equations.paper_reduced_rates, lab_stand_equations.exact_rates, stand_rates):
     register_jitable(_law)
 
 #: numba's options: numpy's error model (no zero-division checks: a NaN is caught by the
@@ -64,7 +65,7 @@ BOUNDS = (0.5, 0.05, math.pi / 2)
 
 @numba.njit(**_JIT)
 def _rates(c, s, v_prog, w_ref, out):
-    r = reduced_rates(c, s, v_prog, w_ref, np)
+    r = stand_rates(c, s, v_prog, w_ref, np)
     for j in range(N_STATE):
         out[j] = r[j]
 
@@ -156,6 +157,39 @@ def _integrate(c, s0, v_prog, w_ref, h, n_sub, n_samples, k_keep, dt, v_slip, se
                    sec_x, sec_n, x_range, trace, status, t_fail)
 
 
+@numba.njit(**_JIT)
+def _trajectories(c, s0, v_prog, w_ref, h, n_sub, n_samples, out):
+    k1, k2, k3, k4, tmp = (np.empty(N_STATE), np.empty(N_STATE), np.empty(N_STATE), np.empty(N_STATE),
+                           np.empty(N_STATE))
+    for i in range(c.shape[0]):
+        s, ci = s0[i].copy(), to_fixed_tuple(c[i], N_CONSTANTS)
+        out[i, 0] = s
+        for k in range(1, n_samples + 1):
+            for _ in range(n_sub):
+                _rk4_step(ci, s, v_prog[i], w_ref[i], h, k1, k2, k3, k4, tmp)
+            out[i, k] = s
+
+
+def trajectories(constants, states, v_prog, w_ref, h: float, rate_hz: float, duration_s: float) -> np.ndarray:
+    """The states of P points sampled at ``rate_hz`` (Hz) from t = 0 to ``duration_s`` (s):
+    an array (P, samples, 10), SI, ``STATE`` order; arguments as :func:`integrate`. For
+    comparisons over short records (the whole trajectory is kept); no health check."""
+    c, s0 = np.ascontiguousarray(constants, float), np.ascontiguousarray(states, float)
+    n_sub, n_samples = _substeps(h, rate_hz), int(round(duration_s * rate_hz))
+    out = np.empty((c.shape[0], n_samples + 1, N_STATE))
+    _trajectories(c, s0, np.asarray(v_prog, float), np.asarray(w_ref, float), float(h), n_sub, n_samples, out)
+    return out
+
+
+def _substeps(h: float, rate_hz: float) -> int:
+    """RK4 steps of ``h`` (s) per sensor period ``1 / rate_hz``; the period must be a whole number of them."""
+    dt = 1.0 / rate_hz
+    n_sub = int(round(dt / h))
+    if n_sub < 1 or abs(n_sub * h - dt) > 1e-9 * dt:
+        raise ValueError(f"h = {h:g} s must divide the sensor period {dt:g} s")
+    return n_sub
+
+
 @dataclass
 class Batch:
     """What the kernel gives for P points.
@@ -207,9 +241,7 @@ def integrate(constants, states, v_prog, w_ref, h: float, rate_hz: float, durati
     s0 = np.ascontiguousarray(states, float)
     p = c.shape[0]
     dt = 1.0 / rate_hz
-    n_sub = int(round(dt / h))
-    if n_sub < 1 or abs(n_sub * h - dt) > 1e-9 * dt:
-        raise ValueError(f"h = {h:g} s must divide the sensor period {dt:g} s")
+    n_sub = _substeps(h, rate_hz)
     n_samples = int(round(duration_s * rate_hz))
     k_keep = int(math.ceil(t_transient_s * rate_hz - 1e-9))
     capacity = (n_samples - k_keep) // 2 + 1 if capacity is None else int(capacity)

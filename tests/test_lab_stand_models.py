@@ -208,5 +208,5 @@ def test_the_reference_solves_either_reading():
     assert np.ptp(literal_run[:, 0]) > 1e-3                                   # it sticks and slips too
     assert np.max(np.abs(literal_run[:, 0] - project_run[:, 0])) > 0.05 * np.ptp(project_run[:, 0])
     with pytest.raises(ParameterError, match=r"option 'reading' of the reference = 'printed' is not one of: "
-                                             r"project, literal"):
+                                             r"project, literal, exact"):
         solve_reference(p, t_end=0.1, reading="printed")
