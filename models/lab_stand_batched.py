@@ -1,8 +1,9 @@
-"""The batched engine's kernel: the lab stand's reduced equations for many parameter points
-in one compiled loop, with the Poincaré sections taken during the run (no trajectory kept).
+"""The batched engine's kernel: the lab stand's equations for many parameter points in one
+compiled loop, with the Poincaré sections taken during the run (no trajectory kept).
 
-The equations are not written here: :func:`models.lab_stand_equations.reduced_rates` and the
-laws it calls are compiled as they are (numba, numpy as their namespace). Each point is
+The equations are not written here: :func:`models.lab_stand_equations.stand_rates` (the exact
+equations of the rig, or the paper's truncated ones, as the constants say) and the laws it
+calls are compiled as they are (numba, numpy as their namespace). Each point is
 integrated by the classical RK4 with the fixed step ``h`` that the Exudyn rig takes (its
 RK44), sampled at the sensor rate, and sectioned as the Fig. 4 study sections the rig's
 sensor signals (``rig.lab_stand.bifurcation.section_point``): the acceleration is the central
@@ -11,7 +12,9 @@ a crossing between two samples after ``t_transient`` is interpolated linearly.
 
 numba caches the compiled kernel on disk; its cache is keyed by the source of this module
 AND of the modules whose functions it compiles (:class:`_SourcesLocator`), so an edited law
-is never run from a stale cache.
+is never run from a stale cache. Other kernels on the stand's equations
+(``models.lab_stand_chaos``) register their module in :data:`KERNEL_MODULES` to be keyed
+the same way.
 """
 from __future__ import annotations
 
@@ -30,18 +33,22 @@ from models import friction, lab_stand_equations
 from models.lab_stand_equations import RATE_CONSTANTS, stand_rates
 
 _DEPENDENCIES = (Path(__file__), Path(friction.__file__), Path(lab_stand_equations.__file__))
+#: The modules whose numba caches :class:`_SourcesLocator` keys (each by its own source and
+#: :data:`_DEPENDENCIES`).
+KERNEL_MODULES = {Path(__file__).resolve()}
 
 
 class _SourcesLocator(caching.InTreeCacheLocator):
-    """numba's in-tree cache for this module, stamped with the digest of every source the
-    kernel is compiled from (numba's own stamp is this file's mtime alone)."""
+    """numba's in-tree cache for a kernel module, stamped with the digest of its source and
+    of every source the kernels are compiled from (numba's own stamp is the file's mtime)."""
 
     def get_source_stamp(self):
-        return hashlib.sha256(b"".join(p.read_bytes() for p in _DEPENDENCIES)).hexdigest()
+        files = (Path(self._py_file), *_DEPENDENCIES)
+        return hashlib.sha256(b"".join(p.read_bytes() for p in files)).hexdigest()
 
     @classmethod
     def from_function(cls, py_func, py_file):
-        if Path(py_file).resolve() != _DEPENDENCIES[0].resolve():
+        if Path(py_file).resolve() not in KERNEL_MODULES:
             return None
         return super().from_function(py_func, py_file)
 
@@ -63,27 +70,33 @@ OK, NOT_FINITE, OUT_OF_BOUNDS = 0, 1, 2
 BOUNDS = (0.5, 0.05, math.pi / 2)
 
 
-@numba.njit(**_JIT)
-def _rates(c, s, v_prog, w_ref, out):
-    r = stand_rates(c, s, v_prog, w_ref, np)
-    for j in range(N_STATE):
-        out[j] = r[j]
+@register_jitable
+def _axpy(s, a, h):
+    """s + h a for 10-tuples (tuples stay in registers: 1.8x faster than arrays)."""
+    return (s[0] + h * a[0], s[1] + h * a[1], s[2] + h * a[2], s[3] + h * a[3], s[4] + h * a[4],
+            s[5] + h * a[5], s[6] + h * a[6], s[7] + h * a[7], s[8] + h * a[8], s[9] + h * a[9])
+
+
+@register_jitable
+def _rk4_sum(s, a, b, d, e, h):
+    """The classical RK4 update s + h/6 (a + 2 b + 2 d + e) for 10-tuples."""
+    g = h / 6.0
+    return (s[0] + g * (a[0] + 2.0 * (b[0] + d[0]) + e[0]), s[1] + g * (a[1] + 2.0 * (b[1] + d[1]) + e[1]),
+            s[2] + g * (a[2] + 2.0 * (b[2] + d[2]) + e[2]), s[3] + g * (a[3] + 2.0 * (b[3] + d[3]) + e[3]),
+            s[4] + g * (a[4] + 2.0 * (b[4] + d[4]) + e[4]), s[5] + g * (a[5] + 2.0 * (b[5] + d[5]) + e[5]),
+            s[6] + g * (a[6] + 2.0 * (b[6] + d[6]) + e[6]), s[7] + g * (a[7] + 2.0 * (b[7] + d[7]) + e[7]),
+            s[8] + g * (a[8] + 2.0 * (b[8] + d[8]) + e[8]), s[9] + g * (a[9] + 2.0 * (b[9] + d[9]) + e[9]))
 
 
 @numba.njit(**_JIT)
-def _rk4_step(c, s, v_prog, w_ref, h, k1, k2, k3, k4, tmp):
-    _rates(c, s, v_prog, w_ref, k1)
-    for j in range(N_STATE):
-        tmp[j] = s[j] + 0.5 * h * k1[j]
-    _rates(c, tmp, v_prog, w_ref, k2)
-    for j in range(N_STATE):
-        tmp[j] = s[j] + 0.5 * h * k2[j]
-    _rates(c, tmp, v_prog, w_ref, k3)
-    for j in range(N_STATE):
-        tmp[j] = s[j] + h * k3[j]
-    _rates(c, tmp, v_prog, w_ref, k4)
-    for j in range(N_STATE):
-        s[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+def rk4_step(c, s, v_prog, w_ref, h):
+    """One classical RK4 step ``h`` (s) of the stand's equations (:func:`stand_rates`) from the
+    state ``s`` (a 10-tuple, ``STATE`` order); returns the new state and the rates at ``s``."""
+    a = stand_rates(c, s, v_prog, w_ref, np)
+    b = stand_rates(c, _axpy(s, a, 0.5 * h), v_prog, w_ref, np)
+    d = stand_rates(c, _axpy(s, b, 0.5 * h), v_prog, w_ref, np)
+    e = stand_rates(c, _axpy(s, d, h), v_prog, w_ref, np)
+    return _rk4_sum(s, a, b, d, e, h), a
 
 
 @numba.njit(**_JIT)
@@ -109,9 +122,7 @@ def _health(s, r):
 def _one_point(i, c, s0, v_prog, w_ref, h, n_sub, n_samples, k_keep, dt, v_slip,
                sec_x, sec_n, x_range, trace, status, t_fail):
     """Integrate point ``i`` over ``n_samples`` sensor periods, sectioning as it goes."""
-    s, c = s0.copy(), to_fixed_tuple(c, N_CONSTANTS)   # a tuple: constants the compiler may hoist
-    k1, k2, k3, k4, tmp = (np.empty(N_STATE), np.empty(N_STATE), np.empty(N_STATE), np.empty(N_STATE),
-                           np.empty(N_STATE))
+    s, c = to_fixed_tuple(s0, N_STATE), to_fixed_tuple(c, N_CONSTANTS)   # tuples: kept in registers
     full, r_bp, r = c[27] > 0.5, c[24], c[3]
     x_prev2, x_prev, v_prev2, v_prev, a_prev = 0.0, s[0], 0.0, s[5], 0.0
     rel_prev = s[5] - (r_bp * s[9] if full else v_prog) + v_slip
@@ -122,7 +133,7 @@ def _one_point(i, c, s0, v_prog, w_ref, h, n_sub, n_samples, k_keep, dt, v_slip,
         x_lo, x_hi = s[0], s[0]
     for k in range(1, n_samples + 1):
         for _ in range(n_sub):
-            _rk4_step(c, s, v_prog, w_ref, h, k1, k2, k3, k4, tmp)
+            s = rk4_step(c, s, v_prog, w_ref, h)[0]
         bad = _health(s, r)
         if bad:
             status[i], t_fail[i] = bad, k * dt
@@ -159,15 +170,14 @@ def _integrate(c, s0, v_prog, w_ref, h, n_sub, n_samples, k_keep, dt, v_slip, se
 
 @numba.njit(**_JIT)
 def _trajectories(c, s0, v_prog, w_ref, h, n_sub, n_samples, out):
-    k1, k2, k3, k4, tmp = (np.empty(N_STATE), np.empty(N_STATE), np.empty(N_STATE), np.empty(N_STATE),
-                           np.empty(N_STATE))
     for i in range(c.shape[0]):
-        s, ci = s0[i].copy(), to_fixed_tuple(c[i], N_CONSTANTS)
-        out[i, 0] = s
+        s, ci = to_fixed_tuple(s0[i], N_STATE), to_fixed_tuple(c[i], N_CONSTANTS)
+        out[i, 0] = s0[i]
         for k in range(1, n_samples + 1):
             for _ in range(n_sub):
-                _rk4_step(ci, s, v_prog[i], w_ref[i], h, k1, k2, k3, k4, tmp)
-            out[i, k] = s
+                s = rk4_step(ci, s, v_prog[i], w_ref[i], h)[0]
+            for j in range(N_STATE):
+                out[i, k, j] = s[j]
 
 
 def trajectories(constants, states, v_prog, w_ref, h: float, rate_hz: float, duration_s: float) -> np.ndarray:
