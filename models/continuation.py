@@ -14,10 +14,14 @@ Between two solutions a test function that changes sign marks a bifurcation (:da
 
 * **fold** (limit point): dlam/ds, the tangent's lam component;
 * **period doubling** (flip): prod(1 + rho) over the multipliers, a real one through -1;
-* **torus** (Neimark-Sacker): prod(|rho|^2 - 1) over the complex pairs, a pair through |rho| = 1.
+* **torus** (Neimark-Sacker): prod(rho_i rho_j - 1) over the pairs i < j (the bialternate
+  product's determinant); it also vanishes where two real multipliers have the product 1 (a
+  neutral saddle), so a located zero counts only with a complex pair on the unit circle.
 
 Each is located by the secant method (Illinois variant) on the step length from the solution
-before it, to ``lam_tol``. :func:`switch_period_doubling` gives the start of the doubled
+before it, to ``lam_tol``. Newton is the chord method: the Jacobian of the solution before
+(its full evaluation) serves every iteration, which costs only residuals; if it does not
+converge, full Newton follows. :func:`switch_period_doubling` gives the start of the doubled
 branch born at a period doubling.
 """
 from __future__ import annotations
@@ -45,10 +49,15 @@ class Evaluation:
 
 
 class Problem:
-    """G(u, lam) = 0 with its multipliers. Subclasses define :meth:`evaluate`."""
+    """G(u, lam) = 0 with its multipliers. Subclasses define :meth:`evaluate`, and
+    :meth:`residual` where G alone is cheaper."""
 
     def evaluate(self, u: np.ndarray, lam: float) -> Evaluation:
         raise NotImplementedError
+
+    def residual(self, u: np.ndarray, lam: float) -> np.ndarray:
+        """G(u, lam) alone."""
+        return self.evaluate(u, lam).G
 
 
 @dataclass
@@ -81,6 +90,7 @@ class Solution:
     multipliers: np.ndarray
     tangent: np.ndarray
     tests: dict = field(default_factory=dict)
+    evaluation: Evaluation | None = None
 
     @property
     def unstable(self) -> int:
@@ -113,9 +123,15 @@ class Branch:
 def test_values(multipliers: np.ndarray, tangent_lam: float) -> dict:
     """The test functions (:data:`TESTS`) of a solution: their signs change at the bifurcations."""
     rho = np.asarray(multipliers, complex)
-    pairs = rho[rho.imag > 1e-12 * np.maximum(1.0, np.abs(rho))]
+    i, j = np.triu_indices(rho.size, 1)
     return {"fold": float(tangent_lam), "period doubling": float(np.prod(1.0 + rho).real),
-            "torus": float(np.prod(np.abs(pairs) ** 2 - 1.0)) if pairs.size else 1.0}
+            "torus": float(np.prod(rho[i] * rho[j] - 1.0).real)}
+
+
+def is_torus(multipliers: np.ndarray, tol: float = 1e-3) -> bool:
+    """A complex pair of multipliers on the unit circle (a torus, not a neutral saddle)."""
+    rho = np.asarray(multipliers, complex)
+    return bool(np.any((np.abs(rho.imag) > tol) & (np.abs(np.abs(rho) - 1.0) < tol)))
 
 
 @dataclass
@@ -160,47 +176,60 @@ class Continuation:
         x = z * self.scale
         return x[:-1], float(x[-1])
 
-    def correct(self, z_pred: np.ndarray, t: np.ndarray | None) -> tuple[np.ndarray, Evaluation, int]:
-        """Newton from ``z_pred`` on G = 0 and t.(z - z_pred) = 0 (``t`` None: lam fixed)."""
+    def _matrix(self, ev: Evaluation) -> np.ndarray:
+        """The scaled n x (n+1) Jacobian [G_u, G_lam]."""
+        n = ev.G.size
+        J = np.zeros((n, n + 1))
+        J[:, :n] = ev.G_u * self.scale[:-1] / self.residual_scale[:, None]
+        J[:, n] = ev.G_lam * self.scale[-1] / self.residual_scale
+        return J
+
+    def correct(self, z_pred: np.ndarray, t: np.ndarray | None,
+                chord: Evaluation | None = None) -> tuple[np.ndarray, Evaluation, int]:
+        """Newton from ``z_pred`` on G = 0 and t.(z - z_pred) = 0 (``t`` None: lam fixed);
+        with ``chord`` (an evaluation near by) its Jacobian serves every iteration."""
         z = z_pred.copy()
         n = z.size - 1
-        row = np.zeros(n + 1)
-        row[-1] = 1.0
-        for it in range(1, self.max_newton + 1):
+        last = np.zeros(n + 1)
+        last[-1] = 1.0
+        A = np.zeros((n + 1, n + 1))
+        A[n] = last if t is None else t
+        if chord is not None:
+            A[:n] = self._matrix(chord)
+        dz = np.full(n + 1, np.inf)
+        for it in range(1, self.max_newton + (5 if chord is not None else 1)):
             u, lam = self._split(z)
-            ev = self.problem.evaluate(u, lam)
-            A = np.zeros((n + 1, n + 1))
-            A[:n, :n] = ev.G_u * self.scale[:-1] / self.residual_scale[:, None]
-            A[:n, n] = ev.G_lam * self.scale[-1] / self.residual_scale
-            A[n] = row if t is None else t
-            rhs = np.append(ev.G / self.residual_scale, 0.0 if t is None else t @ (z - z_pred))
+            if chord is None:
+                ev = self.problem.evaluate(u, lam)
+                A[:n], G = self._matrix(ev), ev.G
+            else:
+                G = self.problem.residual(u, lam)
+            rhs = np.append(G / self.residual_scale, 0.0 if t is None else t @ (z - z_pred))
+            if np.max(np.abs(dz)) < self.tol and np.max(np.abs(rhs[:n])) < 1e3 * self.tol:
+                return z, (self.problem.evaluate(u, lam) if chord is not None else ev), it
+            previous = np.max(np.abs(dz))
             try:
                 dz = np.linalg.solve(A, -rhs)
             except np.linalg.LinAlgError as e:
                 raise ContinuationError(f"singular Newton system at lam = {lam:.10g}") from e
+            if not np.all(np.isfinite(dz)) or (chord is not None and np.max(np.abs(dz)) > 0.5 * previous):
+                break                      # the chord iteration does not contract: full Newton
             z = z + dz
-            if not np.all(np.isfinite(z)):
-                raise ContinuationError(f"Newton diverged from lam = {lam:.10g}")
-            if np.max(np.abs(dz)) < self.tol and np.max(np.abs(rhs[:n])) < 1e3 * self.tol:
-                u, lam = self._split(z)
-                return z, self.problem.evaluate(u, lam), it
+        if chord is not None:
+            return self.correct(z_pred, t)
         raise ContinuationError(f"Newton did not converge in {self.max_newton} iterations near lam = "
                                 f"{self._split(z)[1]:.10g} (last correction {np.max(np.abs(dz)):.2e})")
 
     def tangent(self, ev: Evaluation, previous: np.ndarray | None) -> np.ndarray:
         """The unit tangent (scaled) of the branch, oriented along ``previous`` (or +lam)."""
-        n = ev.G.size
-        J = np.zeros((n, n + 1))
-        J[:, :n] = ev.G_u * self.scale[:-1] / self.residual_scale[:, None]
-        J[:, n] = ev.G_lam * self.scale[-1] / self.residual_scale
-        t = np.linalg.svd(J)[2][-1]          # the null vector of the n x (n+1) Jacobian
-        ref = previous if previous is not None else np.eye(n + 1)[-1]
+        t = np.linalg.svd(self._matrix(ev))[2][-1]          # the null vector of the n x (n+1) Jacobian
+        ref = previous if previous is not None else np.eye(ev.G.size + 1)[-1]
         return t if t @ ref >= 0 else -t
 
     def solution(self, z, ev, previous_tangent) -> Solution:
         t = self.tangent(ev, previous_tangent)
         u, lam = self._split(z)
-        return Solution(u, lam, ev.multipliers, t, test_values(ev.multipliers, t[-1]))
+        return Solution(u, lam, ev.multipliers, t, test_values(ev.multipliers, t[-1]), ev)
 
     def start(self, u0, lam0, direction: float = 1.0) -> Solution:
         """Correct (u0, lam0) at fixed lam; the tangent points toward increasing lam if
@@ -213,7 +242,7 @@ class Continuation:
     def step(self, s: Solution, ds: float) -> tuple[Solution, int]:
         """The next solution at arclength ``ds`` along ``s``'s tangent; Newton's iterations."""
         z0 = self._z(s.u, s.lam)
-        z, ev, it = self.correct(z0 + ds * s.tangent, s.tangent)
+        z, ev, it = self.correct(z0 + ds * s.tangent, s.tangent, s.evaluation)
         return self.solution(z, ev, s.tangent), it
 
     def run(self, first: Solution, n_points: int, lam_range=(-math.inf, math.inf),
@@ -232,9 +261,11 @@ class Continuation:
                 continue
             for kind in events:
                 if np.sign(nxt.tests[kind]) != np.sign(s.tests[kind]) and s.tests[kind] != 0.0:
-                    found.append(Event(kind, self.locate(s, ds, kind), len(sols) - 1))
+                    at = self.locate(s, ds, kind)
+                    if kind != "torus" or is_torus(at.multipliers):
+                        found.append(Event(kind, at, len(sols) - 1))
             sols.append(nxt)
-            ds = min(self.ds_max, ds * (1.3 if it <= 3 else 1.0))
+            ds = min(self.ds_max, ds * (1.3 if it <= 5 else 1.0))
             if not lam_range[0] <= nxt.lam <= lam_range[1]:
                 break
         return Branch(sols, found)

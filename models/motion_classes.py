@@ -8,8 +8,12 @@ negative exponent). The tests, stated (docs/chaos_and_periodic_orbits.md):
 
 * **period p** (p <= ``max_period``): the section repeats with lag p, |x_k - x_{k-p}| <= tol
   for every k of a tail of at least max(``min_copies`` p, ``min_points``) points; the
-  transient ends at the tail's first point. Reported once ``settled_windows`` exponent
-  windows lie after that, and only if their mean is not clearly positive.
+  transient ends at the tail's first point. A divisor q of p is taken instead where the
+  lag-q differences over that tail shrink geometrically, by one ratio (within
+  ``ratio_spread``) below 1 per q points: an orbit of period q still converging, slowly near a
+  period doubling (the ratio is then the magnitude of its multiplier). Reported once
+  ``settled_windows`` exponent windows lie after that, and only if their mean is not clearly
+  positive.
 * **steady**: no section point in the last two windows and a clearly negative exponent (an
   equilibrium: steady sliding or creep).
 * otherwise the transient ends at the first window boundary after which the record is
@@ -46,6 +50,8 @@ class ClassifySettings:
         Repeat tolerance of the section (m); 1 um, about the lasers' repeatability (0.8 um).
     max_period, min_copies, min_points : int
         Longest period looked for; copies of it and points a repeating tail must hold.
+    ratio_spread : float
+        How far the ratios of shrinking differences may differ to count as one geometric decay.
     settled_windows : int
         Exponent windows after the settle time before a period is reported.
     lambda_floor : float
@@ -64,6 +70,7 @@ class ClassifySettings:
     max_period: int = 16
     min_copies: int = 3
     min_points: int = 7
+    ratio_spread: float = 0.02
     settled_windows: int = 2
     lambda_floor: float = 0.01
     lambda_resolution: float = 0.03
@@ -122,14 +129,28 @@ def repeating_tail(xs: np.ndarray, p: int, tol: float) -> int:
 
 
 def find_period(xs, s: ClassifySettings) -> tuple[int, int]:
-    """The smallest period p <= ``max_period`` whose repeating tail is long enough, and the
-    tail's first index; (0, len(xs)) if none."""
+    """The smallest period p <= ``max_period`` whose repeating tail is long enough (or the
+    divisor of p whose orbit it still converges to, module docstring), and the tail's first
+    index; (0, len(xs)) if none."""
     xs = np.asarray(xs, float)
     for p in range(1, s.max_period + 1):
         start = repeating_tail(xs, p, s.tol_m)
         if xs.size - start >= max(s.min_copies * p, s.min_points):
+            for q in range(1, p):
+                if p % q == 0 and converging(xs[start:], q, s.ratio_spread) < 1.0:
+                    return q, start
             return p, start
     return 0, xs.size
+
+
+def converging(xs, q: int, spread: float) -> float:
+    """The common ratio (per q points) by which the lag-q differences of ``xs`` shrink, if
+    they shrink geometrically (ratios within ``spread`` of each other); else inf."""
+    d = np.abs(np.asarray(xs, float)[q:] - np.asarray(xs, float)[:-q])
+    if d.size < 2 * q + 2 or np.any(d == 0.0):
+        return np.inf
+    r = d[q:] / d[:-q]
+    return float(np.median(r)) if np.ptp(r) <= spread and np.max(r) < 1.0 else np.inf
 
 
 def stationary_start(windows, xs, ts, window_s: float, s: ClassifySettings) -> int | None:

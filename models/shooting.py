@@ -94,6 +94,11 @@ class ShootingProblem(Problem):
         G_lam = np.append((XT[-1] - XT[0]) / self.eps_lam, 0.0)
         return Evaluation(G, G_u, G_lam, nontrivial_multipliers(M))
 
+    def residual(self, u, lam):
+        x0, T = np.asarray(u[:-1], float), float(u[-1])
+        xT = self.flow(x0[None], T, np.array([lam]))[0]
+        return np.append(xT - x0, self.a @ x0 - self.b)
+
     def monodromy(self, u, lam) -> np.ndarray:
         """The monodromy matrix M at (u, lam)."""
         x0, T = np.asarray(u[:-1], float), float(u[-1])

@@ -52,6 +52,11 @@ def test_the_period_of_a_settling_section():
     assert find_period(long, s)[0] == 16 and find_period(long[:-1], s)[0] == 0
     rng = np.random.default_rng(1)
     assert find_period(0.01 + 1e-3 * rng.random(200), s) == (0, 200)
+    slow = 0.02 + 1e-5 * (-0.983) ** np.arange(60)                 # period 1 near a doubling: lag 2 repeats first
+    assert repeating_tail(slow, 2, 1e-6) < 40 and repeating_tail(slow, 1, 1e-6) == 59
+    assert find_period(slow, s)[0] == 1
+    two = np.tile([0.02, 0.02001], 30) + 1e-7 * 0.9 ** np.arange(60)  # a true period 2 keeps its 10 um
+    assert find_period(two, s)[0] == 2
 
 
 def test_classes_from_constructed_records():
