@@ -10,7 +10,6 @@ and the rotor rests (exciter off). The flow is the batched kernel's RK4
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,7 +18,7 @@ import numpy as np
 from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from models import lab_stand_batched as kb
-from models.continuation import Branch, Continuation, Solution
+from models.continuation import Branch, Continuation, ContinuationError, Solution
 from models.lab_stand_chaos import LENGTH_SCALE, SPEED_SCALE
 from models.parameters import ParameterError
 from models.shooting import ShootingProblem, flip_eigenvector
@@ -133,6 +132,36 @@ def period_doubled_start(orbits: StandOrbits, at: Solution, amplitude: float = 1
     return np.append(at.u[:-1] + v, 2.0 * at.u[-1])
 
 
+def cascade(orbits: StandOrbits, first: Solution, n_points: int, k1_range=(83.0, 88.0), max_period: int = 8,
+            amplitude: float = 1e-5, offset: float = 0.02) -> tuple[list[tuple[int, Branch]], list[dict]]:
+    """The branch from ``first`` (period 1) and, at each period doubling on it, the doubled
+    branch, recursively up to ``max_period`` slips per period: a list of (period, branch),
+    and the doubled branches that could not be started (period, k1, why).
+
+    A doubled branch starts ``offset`` (N/m) beyond its doubling, on the side away from the
+    parent's stable part, from :func:`period_doubled_start` with ``amplitude`` (m)."""
+    cont = orbits.continuation()
+    out, todo, failed = [], [(1, first)], []
+    while todo:
+        period, start = todo.pop(0)
+        branch = cont.run(start, n_points, lam_range=k1_range, events=("fold", "period doubling"))
+        out.append((period, branch))
+        if 2 * period > max_period:
+            continue
+        for e in branch.events:
+            if e.kind != "period doubling":
+                continue
+            stable_side = np.sign(branch.solutions[e.after].lam - e.solution.lam) if \
+                branch.solutions[e.after].unstable == 0 else -np.sign(branch.solutions[e.after].lam - e.solution.lam)
+            k1 = e.solution.lam - stable_side * offset
+            u0 = period_doubled_start(orbits, e.solution, amplitude)
+            try:
+                todo.append((2 * period, cont.start(u0, k1, -stable_side)))
+            except ContinuationError as err:
+                failed.append({"period": 2 * period, "k1_n_m": k1, "error": str(err)})
+    return out, failed
+
+
 def summary(branch: Branch) -> dict:
     """The branch as plain numbers: k1, period, the start's x1, the largest |multiplier|, and
     the located bifurcations (kind, k1)."""
@@ -144,8 +173,3 @@ def summary(branch: Branch) -> dict:
                         "multipliers": [complex(m) for m in e.solution.multipliers
                                         if abs(m) > 0.5]} for e in branch.events],
             "stable": [s.unstable == 0 for s in sols]}
-
-
-def k1_resolution(at: Solution) -> float:
-    """How well k1 is known at a located point (N/m): the located value's last secant step."""
-    return math.nan if at is None else 0.0
