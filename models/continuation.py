@@ -265,7 +265,7 @@ class Continuation:
                     if kind != "torus" or is_torus(at.multipliers):
                         found.append(Event(kind, at, len(sols) - 1))
             sols.append(nxt)
-            ds = min(self.ds_max, ds * (1.3 if it <= 5 else 1.0))
+            ds = min(self.ds_max, ds * (1.3 if it <= 7 else 1.0))
             if not lam_range[0] <= nxt.lam <= lam_range[1]:
                 break
         return Branch(sols, found)
