@@ -9,9 +9,12 @@ negative exponent). The tests, stated (docs/chaos_and_periodic_orbits.md):
 * **period p** (p <= ``max_period``): the section repeats with lag p, |x_k - x_{k-p}| <= tol
   for every k of a tail of at least max(``min_copies`` p, ``min_points``) points; the
   transient ends at the tail's first point. A divisor q of p is taken instead where the
-  lag-q differences over that tail shrink geometrically, by one ratio (within
-  ``ratio_spread``) below 1 per q points: an orbit of period q still converging, slowly near a
-  period doubling (the ratio is then the magnitude of its multiplier). Reported once
+  lag-q differences over the last half of that tail shrink geometrically, by one ratio (within
+  ``ratio_spread``) below 1 per q points, toward a limit (Aitken's extrapolation) within tol:
+  an orbit of period q still converging, slowly near a period doubling (the ratio is then about
+  the magnitude of its multiplier). Closer still to a doubling a finite record cannot tell a
+  slowly converging period q from a period 2q of small splitting; the doubling's place is
+  then the continuation's (``models.continuation``). Reported once
   ``settled_windows`` exponent windows lie after that, and only if their mean is not clearly
   positive.
 * **steady**: no section point in the last two windows and a clearly negative exponent (an
@@ -137,20 +140,28 @@ def find_period(xs, s: ClassifySettings) -> tuple[int, int]:
         start = repeating_tail(xs, p, s.tol_m)
         if xs.size - start >= max(s.min_copies * p, s.min_points):
             for q in range(1, p):
-                if p % q == 0 and converging(xs[start:], q, s.ratio_spread) < 1.0:
+                if p % q == 0 and converging(xs[start:], q, s.ratio_spread, s.tol_m) < 1.0:
                     return q, start
             return p, start
     return 0, xs.size
 
 
-def converging(xs, q: int, spread: float) -> float:
-    """The common ratio (per q points) by which the lag-q differences of ``xs`` shrink, if
-    they shrink geometrically (ratios within ``spread`` of each other); else inf."""
-    d = np.abs(np.asarray(xs, float)[q:] - np.asarray(xs, float)[:-q])
+def converging(xs, q: int, spread: float, tol: float) -> float:
+    """The common ratio (per q points) by which the lag-q differences of the last half of
+    ``xs`` shrink, if they shrink geometrically (ratios within ``spread`` of each other, below
+    1) toward a limit within ``tol`` (Aitken: d_last - (d_prev - d_last) r / (1 - r)); else
+    inf."""
+    xs = np.asarray(xs, float)
+    xs = xs[xs.size // 2:]
+    d = np.abs(xs[q:] - xs[:-q])
     if d.size < 2 * q + 2 or np.any(d == 0.0):
         return np.inf
     r = d[q:] / d[:-q]
-    return float(np.median(r)) if np.ptp(r) <= spread and np.max(r) < 1.0 else np.inf
+    ratio = float(np.median(r))
+    if np.ptp(r) > spread or np.max(r) >= 1.0:
+        return np.inf
+    limit = d[-1] - (d[-1 - q] - d[-1]) * ratio / (1.0 - ratio)
+    return ratio if abs(limit) <= tol else np.inf
 
 
 def stationary_start(windows, xs, ts, window_s: float, s: ClassifySettings) -> int | None:
@@ -200,6 +211,8 @@ def classify(xs, ts, windows, window_s: float, t_now: float, s: ClassifySettings
             if e.mean - s.z * e.standard_error <= s.lambda_floor:
                 return Motion("period", p, e.mean, e.spread, after.size, t_settle, t_now, True,
                               f"section repeats with lag {p} within {1e6 * s.tol_m:g} um from {t_settle:.1f} s")
+        elif not final:                 # settling: wait for its exponent windows
+            return Motion("transient", p, math.nan, math.nan, 0, t_settle, t_now, False, "settling")
     quiet = w.size >= 2 and not np.any(ts >= t_now - 2 * window_s)
     if quiet:
         e = summarise(w[-2:])

@@ -57,6 +57,8 @@ def test_the_period_of_a_settling_section():
     assert find_period(slow, s)[0] == 1
     two = np.tile([0.02, 0.02001], 30) + 1e-7 * 0.9 ** np.arange(60)  # a true period 2 keeps its 10 um
     assert find_period(two, s)[0] == 2
+    near = np.tile([0.02, 0.02001], 30) + 5e-7 * (-0.99) ** np.arange(60)   # ratios near 1, limit 10 um
+    assert find_period(near, s)[0] == 2
 
 
 def test_classes_from_constructed_records():
