@@ -49,8 +49,9 @@ def active(constants) -> list[int]:
 
 @dataclass
 class StandOrbits:
-    """The stand's periodic orbits in k1 for the constants ``constants`` (their k1 replaced),
-    the belt program ``v_prog`` (m/s), the step ``h`` (s) and the slip section ``v_slip`` (m/s)."""
+    """The stand's periodic orbits in k1 for the constants ``constants`` (reading 'exact',
+    their k1 replaced), the belt program ``v_prog`` (m/s), the step ``h`` (s) and the slip
+    section ``v_slip`` (m/s); the rotor rests (exciter off)."""
 
     constants: np.ndarray
     v_prog: float
@@ -59,9 +60,8 @@ class StandOrbits:
 
     def __post_init__(self):
         c = np.asarray(self.constants, float)
-        if c[kb.RATE_CONSTANTS.index("unbalance")] > 0.0 and c[kb.RATE_CONSTANTS.index("d_un")] > 0.0 and \
-                c[kb.RATE_CONSTANTS.index("exact")] < 0.5:
-            raise ParameterError("StandOrbits needs the exact equations (reading 'exact')")
+        if c[kb.RATE_CONSTANTS.index("exact")] < 0.5:
+            raise ParameterError("the stand's orbits are those of the exact equations: constants of reading 'exact'")
         self.constants, self.idx = c, active(c)
         full, r_bp = c[kb.RATE_CONSTANTS.index("full")] > 0.5, c[kb.RATE_CONSTANTS.index("r_bp")]
         n = len(self.idx)
