@@ -111,7 +111,7 @@ def fold_mu(p, eps: float, h: float, release: float, mu_start: float, t_settle: 
     Returns the fold's mu and the branch (NaN if the branch reached no fold). Where the onset
     is supercritical the branch shrinks onto the Hopf point at mu_c instead, and the turning
     point located there is that point (see :func:`cycle_size`)."""
-    eq = sb.equilibrium(p["m"], p["k"], p["k1"], p["k2"], p["theta_deg"], p["F"], p["k_nl"], mu_start)
+    eq = sb.equilibrium({**p, "mu": mu_start})
     cycles = BearingCycles(constants(p, eps), h)
     u0 = cycles.guess([float(eq.x) + release, float(eq.y), 0.0, 0.0], mu_start, t_settle)
     cont = cycles.continuation()
@@ -123,5 +123,5 @@ def fold_mu(p, eps: float, h: float, release: float, mu_start: float, t_settle: 
 
 def cycle_size(p, solution) -> float:
     """How far (m) a cycle's start lies from the equilibrium at its mu: 0 at a Hopf point."""
-    eq = sb.equilibrium(p["m"], p["k"], p["k1"], p["k2"], p["theta_deg"], p["F"], p["k_nl"], solution.lam)
+    eq = sb.equilibrium({**p, "mu": solution.lam})
     return float(np.hypot(solution.u[0] - eq.x, solution.u[1] - eq.y))

@@ -33,7 +33,7 @@ def test_the_kernel_on_the_exact_equations_follows_the_rig(model):
         dev = {}
         for reading in ("exact", "project"):
             c, s0, v, w = _kernel_inputs(p, options, reading)
-            states = kernel.trajectories(c, s0, v, w, p["h"], p["sensor_rate"], COMPARE_S)[0]
+            states = kernel.trajectories(c, s0, v, w, p["h"], p["sample_rate"], COMPARE_S)[0]
             assert states.shape[0] == run.time_s.size
             dev[reading] = np.max(np.abs(states[:, :2] - rig), axis=0)
         assert np.ptp(rig[:, 0]) > 5e-3                                 # a stick-slip of millimetres

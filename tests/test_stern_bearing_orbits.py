@@ -23,14 +23,13 @@ def test_regularized_law_is_the_models_in_pure_slip():
         z = np.array([rng.uniform(-1, 1), rng.uniform(0.1, 2.0), rng.uniform(-1, 0.4), rng.uniform(-1, 1)])
         out = np.empty(4)
         regularized_rates(c, z, out)
-        ref = sb.rhs(0.0, z, p["m"], p["k"], p["k1"], p["k2"], p["theta_deg"], p["c1"], p["c2"], p["v_b"], p["F"],
-                     p["k_nl"], p["mu"])
+        ref = sb.rhs(0.0, z, p)
         assert np.allclose(out, ref, rtol=1e-12, atol=1e-12)
 
 
 def test_fold_of_cycles_bounds_sustained_oscillation():
     p = _fig12()
-    mu_c = sb.critical_mu(p["m"], p["k"], p["k1"], p["k2"], p["theta_deg"], p["c1"], p["c2"], p["F"], p["k_nl"])
+    mu_c = sb.critical_mu(p)
     mu_fold, branch = fold_mu(p, EPS, H, 1.0, 1.02 * mu_c)
     assert 0.3 * mu_c < mu_fold < 0.9 * mu_c                       # a wide subcritical region
     folds = [e for e in branch.events if e.kind == "fold"]
@@ -49,6 +48,6 @@ def test_fold_of_cycles_bounds_sustained_oscillation():
 
     assert late_speed(mu_fold + 0.01) > 0.9 * p["v_b"]          # stick-slip lives just above the fold
     assert late_speed(mu_fold - 0.01) < 0.5 * p["v_b"]          # and dies out just below it
-    eq = sb.equilibrium(p["m"], p["k"], p["k1"], p["k2"], p["theta_deg"], p["F"], p["k_nl"], 1.02 * mu_c)
+    eq = sb.equilibrium({**p, "mu": 1.02 * mu_c})
     guess = BearingCycles(constants(p, EPS), H).guess([float(eq.x) + 1.0, float(eq.y), 0.0, 0.0], 1.02 * mu_c, 40.0)
     assert guess[-1] == pytest.approx(branch.solutions[0].u[-1], rel=1e-2)   # the run settles on the branch
