@@ -8,6 +8,8 @@ falls through -v_slip, one point per stick-slip cycle) and the paper's section (
 block's acceleration falls through 0) are taken at every step, interpolated linearly. The
 run goes on in chunks; after each, :func:`models.motion_classes.classify` decides each
 point's class from its record, and a decided point stops (docs/chaos_and_periodic_orbits.md).
+Within a chunk the points still running are spread over the cores (numba's ``prange``): each
+runs the same simulated time, so the threads stay balanced.
 """
 from __future__ import annotations
 
@@ -99,10 +101,10 @@ def _point(i, c, S, SH, carry, v, w_ref, wt, h, n_windows, n_per_window, n_ren, 
     carry[i, 0], carry[i, 1], carry[i, 2] = rel_prev, x_prev, a_prev
 
 
-@numba.njit(**_JIT)
+@numba.njit(parallel=True, **_JIT)
 def _advance(c, S, SH, carry, v, w_ref, wt, h, n_windows, n_per_window, n_ren, d0, v_slip, t0,
              sec_x, sec_t, sec_n, win, status, t_fail):
-    for i in range(c.shape[0]):
+    for i in numba.prange(c.shape[0]):
         if status[i] == kb.OK:
             _point(i, c[i], S, SH, carry, v[i], w_ref[i], wt[i], h, n_windows, n_per_window, n_ren, d0, v_slip,
                    t0, sec_x, sec_t, sec_n, win, status, t_fail)
@@ -122,12 +124,19 @@ def _start(c, S, SH, carry, v, wt, d0, v_slip):
 @dataclass
 class Record:
     """What a point has gathered so far: section values and times (m, s) per section name,
-    the windows' exponents (1/s), and its status (``models.lab_stand_batched.OK`` ...)."""
+    the windows' exponents (1/s), its status (``models.lab_stand_batched.OK`` ...), and where
+    it stopped: the simulated time (s) and the state there (``STATE`` order, SI)."""
 
     sections: dict = field(default_factory=lambda: {n: ([], []) for n in SECTIONS})
     windows: list = field(default_factory=list)
     status: int = kb.OK
     t_fail: float = math.nan
+    t_end: float = 0.0
+    end_state: np.ndarray = field(default_factory=lambda: np.zeros(N))
+
+    def mean_belt_speed(self, r_bp: float) -> float:
+        """The belt's mean speed over the run (m/s): the pulley's angle turned over the time."""
+        return r_bp * float(self.end_state[4]) / self.t_end if self.t_end > 0 else math.nan
 
     def arrays(self, name: str) -> tuple[np.ndarray, np.ndarray]:
         """The section ``name``'s values (m) and times (s)."""
@@ -142,7 +151,7 @@ class Settings:
     window_s, renormalise_s : float
         Exponent window and renormalisation interval (s), whole numbers of the step.
     chunk_windows : int
-        Windows run between two classifications.
+        Windows run between two classifications (a decided point stops at the next).
     d0 : float
         The shadow's distance in the weighted norm (:func:`norm_weights`; 1e-6 = 1 nm of x1).
     v_slip : float
@@ -153,7 +162,7 @@ class Settings:
 
     window_s: float = 10.0
     renormalise_s: float = 0.05
-    chunk_windows: int = 2
+    chunk_windows: int = 1
     d0: float = 1e-6
     v_slip: float = 0.02
     classify: ClassifySettings = ClassifySettings()
@@ -213,6 +222,7 @@ def run_points(constants, states, v_prog, w_ref, h: float, settings: Settings = 
         keep = []
         for j, i in enumerate(active):
             rec = records[i]
+            rec.t_end, rec.end_state = t, S[i].copy()
             for m, name in enumerate(SECTIONS):
                 rec.sections[name][0].append(sec_x[j, m, :sec_n[j, m]].copy())
                 rec.sections[name][1].append(sec_t[j, m, :sec_n[j, m]].copy())

@@ -1,19 +1,30 @@
 """A point of the Fig. 4 study on either engine: the k1 grid, the stand's parameters at one k1,
-the two Poincaré sections of a run and their period measures.
+the classifier's settings, and what a classified point keeps.
 
-Shared by the study (``rig.lab_stand.bifurcation``, which runs each point on the Exudyn rig)
-and the batched engine (``rig.lab_stand.batched``, which takes the same sections in its kernel
-and checks itself against the rig), below both.
+Shared by the study (``rig.lab_stand.bifurcation``), the batched engine
+(``rig.lab_stand.batched``, many points in one compiled loop) and the Exudyn engine
+(``rig.lab_stand.fig4_rig``, one point by a nominal and a shadow rig run), below all three.
+A point's class is that of ``models.motion_classes`` (docs/chaos_and_periodic_orbits.md): its
+record is the slip-onset section (x1 where V_rel falls through -v_slip) and the exponent
+windows; the paper's section (x1 where the block's acceleration falls through 0) is kept
+beside it for the diagram.
 """
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
 from models import lab_stand as ls
+from models import lab_stand_chaos as lc
+from models.motion_classes import ClassifySettings, Motion
 from models.parameters import ParameterError, ParameterSet
-from rig.signals import distinct_count, poincare_section, repeat_lag
 
 MODELS = ("simplified", "full")                          # the option ``model`` of the stand
+#: Section values kept per point for the diagram: the last ones after the settle time.
+KEEP = {"slip": 128, "poincare": 256}
+#: The reading of ``models.lab_stand.rate_constants`` of each choice of the option ``equations``.
+READINGS = {"exact": "exact", "truncated": "project"}
 
 
 def k1_values(p) -> np.ndarray:
@@ -33,24 +44,34 @@ def stand_parameters(fixed: dict, k1: float) -> ParameterSet:
     return table1.updated({k: v for k, v in fixed.items() if k in names}, k1=k1)
 
 
-def take_sections(run, fixed: dict) -> dict:
-    """The two sections of a run of the stand after ``fixed["t_transient"]`` (s) and their
-    measures (:func:`section_measures`), the x1 range (m) and the solve's wall time (s)."""
-    t, x = run.time_s, run["block_x_m"]
-    a = np.gradient(run["block_vx_m_s"], t)   # central differences at the sensor rate
-    keep = t >= fixed["t_transient"]
-    t, x = t[keep], x[keep]
-    sections = {"poincare": poincare_section(t, x, a[keep], direction="down")[1],
-                "slip": poincare_section(t, x, run["v_rel_m_s"][keep] + fixed["v_slip"], direction="down")[1]}
-    out = {"x_min_m": float(x.min()), "x_max_m": float(x.max()), "solve_wall_s": run.stats.wall_s}
-    for name, xs in sections.items():
-        out.update(section_measures(name, xs, fixed["distinct_tol"]))
+def settings(fixed: dict) -> lc.Settings:
+    """The classifier's settings of the study: its run length ``duration_s`` (the time limit),
+    ``chaos_record`` (s), ``section_tol`` (m) and ``v_slip`` (m/s); the rest as stated in
+    ``models.lab_stand_chaos.Settings``."""
+    cs = ClassifySettings(tol_m=fixed["section_tol"], chaos_record_s=fixed["chaos_record"],
+                          t_max_s=fixed["duration_s"])
+    return lc.Settings(v_slip=fixed["v_slip"], classify=cs)
+
+
+def tail_after(xs: np.ndarray, ts: np.ndarray, motion: Motion, keep: int) -> np.ndarray:
+    """The section values to draw: after the settle time (the last half of the record if it
+    did not settle), at most the last ``keep``."""
+    xs, ts = np.asarray(xs, float), np.asarray(ts, float)
+    t0 = motion.settle_s if math.isfinite(motion.settle_s) else 0.5 * motion.t_end_s
+    return xs[ts >= t0][-keep:]
+
+
+def point_result(motion: Motion, sections: dict, mean_belt: float, wall_s: float) -> dict:
+    """What a classified point keeps (a sweep result): its class (``models.motion_classes.Motion``
+    fields; the exponent's standard error ``exponent_se``, 1/s), the section values to draw
+    (``slip_x_m``, ``poincare_x_m``, m; :func:`tail_after`), the number of slip onsets, the mean
+    belt speed over the run (m/s) and the wall time (s). ``sections``: per section name its
+    values and times (m, s) from t = 0."""
+    out = motion.as_dict()
+    out["exponent_se"] = motion.spread / math.sqrt(motion.n_windows) if motion.n_windows > 1 else math.nan
+    for name, (xs, ts) in sections.items():
+        out[f"{name}_x_m"] = tail_after(xs, ts, motion, KEEP[name])
+    out["n_slips"] = int(np.size(sections["slip"][0]))
+    out["mean_belt_m_s"] = float(mean_belt)
+    out["solve_wall_s"] = float(wall_s)
     return out
-
-
-def section_measures(name: str, xs: np.ndarray, tol: float) -> dict:
-    """The values ``xs`` (m) of the section ``name`` and their period measures: count,
-    values distinct by more than ``tol`` (m), and the repeat lag (points per period, 0 =
-    irregular)."""
-    return {f"{name}_x_m": xs, f"{name}_n_points": int(xs.size),
-            f"{name}_n_distinct": distinct_count(xs, tol), f"{name}_repeat_lag": repeat_lag(xs, tol)}
