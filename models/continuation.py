@@ -100,20 +100,26 @@ class Solution:
 
 @dataclass(frozen=True)
 class Event:
-    """A located bifurcation: its ``kind`` (:data:`TESTS`), the solution there, and the index
-    of the branch point before it."""
+    """A located bifurcation: its ``kind`` (:data:`TESTS`), the solution there, the index of
+    the branch point before it, and how well it is located: ``bracket`` the parameter values
+    of the two branch points around it; ``located`` False where the secant did not reach
+    ``lam_tol`` (the solution is then the nearer branch point)."""
 
     kind: str
     solution: Solution
     after: int
+    bracket: tuple = ()
+    located: bool = True
 
 
 @dataclass
 class Branch:
-    """The solutions in order of arclength and the bifurcations located between them."""
+    """The solutions in order of arclength, the bifurcations located between them, and why
+    the branch ends early (``stopped``: empty if it ran its course)."""
 
     solutions: list
     events: list
+    stopped: str = ""
 
     @property
     def lam(self) -> np.ndarray:
@@ -248,22 +254,26 @@ class Continuation:
     def run(self, first: Solution, n_points: int, lam_range=(-math.inf, math.inf),
             events: tuple = TESTS) -> Branch:
         """Follow the branch from ``first`` for ``n_points`` solutions or until lam leaves
-        ``lam_range``; locate the sign changes of the ``events`` test functions."""
+        ``lam_range``; locate the sign changes of the ``events`` test functions. Where the
+        corrector fails at the smallest step the branch ends there, said in ``stopped``."""
         sols, found, ds = [first], [], self.ds
         while len(sols) < n_points:
             s = sols[-1]
             try:
                 nxt, it = self.step(s, ds)
-            except ContinuationError:
+            except ContinuationError as e:
                 ds *= 0.5
                 if ds < self.ds_min:
-                    raise
+                    return Branch(sols, found, f"at lam = {s.lam:.8g}: {e}")
                 continue
             for kind in events:
                 if np.sign(nxt.tests[kind]) != np.sign(s.tests[kind]) and s.tests[kind] != 0.0:
-                    at = self.locate(s, ds, kind)
+                    try:
+                        at, located = self.locate(s, ds, kind), True
+                    except ContinuationError:
+                        at, located = (s if abs(s.tests[kind]) < abs(nxt.tests[kind]) else nxt), False
                     if kind != "torus" or is_torus(at.multipliers):
-                        found.append(Event(kind, at, len(sols) - 1))
+                        found.append(Event(kind, at, len(sols) - 1, (s.lam, nxt.lam), located))
             sols.append(nxt)
             ds = min(self.ds_max, ds * (1.3 if it <= 7 else 1.0))
             if not lam_range[0] <= nxt.lam <= lam_range[1]:

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from models.continuation import Evaluation, Problem
+from models.continuation import ContinuationError, Evaluation, Problem
 
 
 @numba.njit
@@ -84,7 +84,7 @@ class ShootingProblem(Problem):
         X[1:n + 1] += np.diag(self.eps)
         lams = np.full(n + 2, lam)
         lams[-1] += self.eps_lam
-        XT = self.flow(X, T, lams)
+        XT = _finite(self.flow(X, T, lams), T, lam)
         M = ((XT[1:n + 1] - XT[0]) / self.eps[:, None]).T
         G_u = np.zeros((n + 1, n + 1))
         G_u[:n, :n] = M - np.eye(n)
@@ -96,7 +96,7 @@ class ShootingProblem(Problem):
 
     def residual(self, u, lam):
         x0, T = np.asarray(u[:-1], float), float(u[-1])
-        xT = self.flow(x0[None], T, np.array([lam]))[0]
+        xT = _finite(self.flow(x0[None], T, np.array([lam])), T, lam)[0]
         return np.append(xT - x0, self.a @ x0 - self.b)
 
     def monodromy(self, u, lam) -> np.ndarray:
@@ -107,6 +107,13 @@ class ShootingProblem(Problem):
         X[1:] += np.diag(self.eps)
         XT = self.flow(X, T, np.full(n + 1, lam))
         return ((XT[1:] - XT[0]) / self.eps[:, None]).T
+
+
+def _finite(XT: np.ndarray, T: float, lam: float) -> np.ndarray:
+    """The flow's end states, or a ContinuationError where one is not finite."""
+    if not np.all(np.isfinite(XT)):
+        raise ContinuationError(f"the flow over T = {T:g} at lam = {lam:.8g} left the finite numbers")
+    return XT
 
 
 def nontrivial_multipliers(M: np.ndarray) -> np.ndarray:

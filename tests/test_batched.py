@@ -1,6 +1,8 @@
 """The batched engine of Fig. 4: the compiled kernel solves the reduced equations of
 models.lab_stand and sections them as the study sections the rig's signals; against the
 Exudyn rig it stays within its stated tolerance; what it does not model is refused."""
+import math
+
 import numpy as np
 import pytest
 
@@ -53,20 +55,34 @@ def test_kernel_stops_a_point_that_leaves_physics():
     assert 0.0 < b.t_fail[1] < 0.1 and np.isnan(b.t_fail[0])
 
 
-def test_batched_within_its_stated_tolerance_of_the_rig(tmp_path):
-    p, fixed = study_setup(fig4_parameters().updated(k1_count=2, t_transient=2.0), duration=6.0,
-                           options=study_options().updated(engine="batched"))
-    check = batched.engine_check(p, fixed, tmp_path / "check.sweep", workers=1)
-    assert [(r["model"], r["k1"]) for r in check["points"]] == [(m, k) for m in ("simplified", "full")
-                                                               for k in (83.0, 88.0)]
-    for row in check["points"]:
-        assert "error" not in row
-        assert row["pointwise_rel"] <= batched.TOLERANCE["pointwise_rel"], row
-        assert set(row["section_range_rel"]) == {"poincare", "slip"}
-        assert max(row["section_range_rel"].values()) <= batched.TOLERANCE["section_range_rel"], row
-        n_b, n_r = row["sections"]["poincare"]["n_points"]
-        assert n_r > 5 and abs(n_b - n_r) <= 0.2 * n_r
-    assert check["all_within_tolerance"]
+@pytest.mark.parametrize("model", ["simplified", "full"])
+def test_batched_engine_follows_the_rig_pointwise(model):
+    """The batched engine on the exact equations and the rig from the same start: x1 and y1
+    within 1 um over the first 2 s (measured: about 10 nm); the truncated equations part by
+    tens of um."""
+    for k1 in (83.0, 85.5):
+        exact = batched.pointwise(_fixed(), model, k1)
+        assert exact["within"] and exact["x1_max_um"] <= 1.0 and exact["y1_max_um"] <= 1.0, exact
+        assert exact["x1_range_mm"] > 5.0                                     # a stick-slip of millimetres
+    truncated = batched.pointwise({**_fixed(), "equations": "truncated"}, model, 85.5)
+    assert not truncated["within"] and truncated["x1_max_um"] > 10.0
+
+
+def _fixed(**options):
+    return study_setup(fig4_parameters(), options=study_options().updated(engine="batched", **options))[1]
+
+
+def test_engine_check_sets_the_rigs_class_and_exponent_beside_the_batched_ones(tmp_path):
+    m = experiments.run("fig4-bifurcation", {"engine": "batched", "k1_count": 2, "models": "full"}, out=tmp_path,
+                        quick=True, progress=None).summary["measured"]
+    check = m["engine_check"]
+    assert check["equations"] == "exact" and check["pointwise_within"] and check["max_x1_um"] <= 1.0
+    (row,) = check["points"]                                    # check_per_model = 1 in the quick form
+    assert (row["model"], row["k1"]) == ("full", 83.0) and check["compared"] == 1
+    rig, bat = row["rig"], row["batched"]
+    assert (rig["kind"], rig["period"]) == (bat["kind"], bat["period"]) and check["same_class"] == 1
+    assert rig["exponent"] == pytest.approx(bat["exponent"], abs=2 * math.hypot(rig["exponent_se"], bat["exponent_se"]))
+    assert rig["exponent"] < -0.1                             # converging onto its orbit, in both engines
 
 
 @pytest.mark.parametrize("setting, match", [({"frame": "compliant"}, "option 'frame'"),
@@ -77,23 +93,23 @@ def test_batched_refuses_what_it_does_not_model(tmp_path, setting, match):
     with pytest.raises(ParameterError, match=f"{match}.*engine=exudyn"):
         experiments.run("fig4-bifurcation", {"engine": "batched", **setting}, out=tmp_path, progress=None)
     assert list(tmp_path.iterdir()) == []
-    study_setup(fig4_parameters(), options=study_options().updated({k: v for k, v in setting.items()
-                                                                    if k in study_options()}))  # exudyn takes it
+    if "frame" not in setting:      # the Exudyn engine takes it (the frame: no, it restarts from the stand's state)
+        study_setup(fig4_parameters(), options=study_options().updated({k: v for k, v in setting.items()
+                                                                        if k in study_options()}))
 
 
 def test_chunks_cover_the_grid_and_spread_back_in_k1_order():
     p = fig4_parameters().updated(k1_count=7)
-    todo = batched.chunks(p, chunk=3)
+    todo = batched.chunks(p, ("simplified", "full"), chunk=3)
     assert [pt["model"] for pt in todo] == ["simplified", "full"] * 3
     assert sorted(k for pt in todo if pt["model"] == "full" for k in pt["k1"]) == k1_values(p).tolist()
     results = [None if pt["model"] == "full" and pt["k1"][0] == 83.0 else
-               {"per_k1": [{"x_min_m": k, "error": "RunDiverged: at t = 1 s" if k == 88.0 else None}
-                           for k in pt["k1"]]} for pt in todo]
+               {"per_k1": [{"kind": "period", "x_min_m": k, "solve_wall_s": 1.0} for k in pt["k1"]]} for pt in todo]
     errors = [None if r else "ValueError: boom" for r in results]
-    res = batched.spread(SweepResult(todo, results, errors, [1.0] * 6), [True, False] * 3)
+    res = batched.spread(SweepResult(todo, results, errors, [1.0] * 6), [True, False] * 3, ("simplified", "full"))
     assert [pt["model"] for pt in res.points] == ["simplified"] * 7 + ["full"] * 7
     assert [pt["k1"] for pt in res.points[:7]] == sorted(pt["k1"] for pt in res.points[:7])
+    assert [r["x_min_m"] for r in res.results[:7]] == [pt["k1"] for pt in res.points[:7]]
     assert res.resumed == 7 and res.computed == 7
     failed = {(pt["model"], pt["k1"]): e for pt, e in zip(res.points, res.errors) if e}
-    assert failed[("simplified", 88.0)].startswith("RunDiverged") and failed[("full", 83.0)] == "ValueError: boom"
-    assert sum(e is not None for e in res.errors) == 4      # the failed chunk's 3 k1, and 88 of the simplified model
+    assert failed == {("full", k): "ValueError: boom" for k in k1_values(p)[::3]}     # the failed chunk's 3 k1

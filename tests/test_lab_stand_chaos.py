@@ -22,7 +22,8 @@ def _inputs(points):
 
 
 def test_period_3_transient_and_chaos_are_told_apart():
-    """85.25 N/m: period 3 (found by a 0.05 N/m scan of 84.5-85.5 N/m, docs/chaos_and_periodic_orbits.md);
+    """Belt 12.6 mm/s (the programmed 12.566 makes 85.25 chaotic). 85.25 N/m: period 3 (found by a
+    0.05 N/m scan of 84.5-85.5 N/m, docs/chaos_and_periodic_orbits.md);
     84.3 N/m from the rig's start (the truncated equations' rest state): the transient that the
     Fig. 4 study's fixed 15 s did not drop, settling to period 1; 85.1 N/m: chaotic (still so
     over 1000 s, exponent 0.150 +- 0.019 /s; 85.0 N/m, chaotic for 900 s, then settles to period 5)."""

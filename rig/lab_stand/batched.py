@@ -12,7 +12,7 @@ those of the Exudyn engine (``rig.lab_stand.bifurcation``).
 
 Every batched sweep says how far it is from the Exudyn rig (:func:`engine_check`): at a few
 sampled k1 per model, x1 and y1 pointwise over the first :data:`COMPARE_S` (the exact
-equations agree to well under :data:`POINTWISE_TOL_M`), and the class, period and exponent
+equations agree to well under :data:`POINTWISE_TOL_M`; both from the point's start), and the class, period and exponent
 the rig gives there (``rig.lab_stand.fig4_rig``) beside the batched engine's. What the
 equations do not model (laser noise, a belt sweep, the compliant frame and its parameters) is
 refused with a pointer to ``engine = exudyn``.
@@ -30,7 +30,7 @@ from models import lab_stand as ls
 from models import lab_stand_batched as kernel
 from models import lab_stand_chaos as lc
 from models.parameters import ParameterError
-from rig.lab_stand.fig4_points import READINGS, k1_values, point_result, settings, stand_parameters
+from rig.lab_stand.fig4_points import READINGS, k1_values, point_result, settings, stand_parameters, start_state
 from rig.sweep import SweepResult, run_sweep
 
 CHUNK = 100                 # k1 values per kernel call (a sweep point)
@@ -72,7 +72,7 @@ def inputs(fixed: dict, model: str, k1s) -> tuple:
         p, _note = checked_step(stand, stand_parameters(fixed, k1), options)
         programs = ls.default_programs(p, options)
         rows.append((ls.rate_constants(p, options, READINGS[fixed["equations"]]),
-                     ls.static_state(p, options, programs), programs.belt(0.0), programs.rotor(0.0), p["h"]))
+                     start_state(fixed, p, options, programs), programs.belt(0.0), programs.rotor(0.0), p["h"]))
     c, s0, v, w, h = (np.array(col) for col in zip(*rows))
     return c, s0, v, w, float(h.min())
 
@@ -145,9 +145,9 @@ def pointwise(fixed: dict, model: str, k1: float) -> dict:
     from rig.lab_stand.rig import simulate
 
     p = stand_parameters(fixed, k1)
-    run = simulate(p, ls.lab_stand_options(model=model), COMPARE_S)
-    rig = np.column_stack([run["block_x_m"], run["pendulum_y1_m"]])
     c, s0, v, w, h = inputs(fixed, model, [k1])
+    run = simulate(p, ls.lab_stand_options(model=model), COMPARE_S, state0=s0[0])
+    rig = np.column_stack([run["block_x_m"], run["pendulum_y1_m"]])
     traj = kernel.trajectories(c, s0, v, w, h, p["sample_rate"], COMPARE_S)[0]
     dev = np.max(np.abs(traj[:, :2] - rig), axis=0)
     return {"x1_max_um": 1e6 * float(dev[0]), "y1_max_um": 1e6 * float(dev[1]),

@@ -104,13 +104,17 @@ EQUATIONS = Option("equations", ("exact", "truncated"), "exact",
                    "exact: the equations the Exudyn rig solves; truncated: the paper's reduced equations (7a)-(7c) "
                    "truncated in the geometry (batched engine only)")
 MODEL_CHOICE = Option("models", ("both", "simplified", "full"), "both", "the models swept")
+START = Option("start", ("rig", "rest"), "rig",
+               "rig: every point starts where the rig starts (the truncated equations' rest state, a few um off the "
+               "exact one: the Table 2 cases' start); rest: from the exact equations' rest state")
 STAND_OPTIONS = ("noise", "belt", "frame")   # the stand's options the study passes on (its model is swept)
 
 
 def study_options() -> Options:
-    """The study's options: engine, equations, models and the stand's own choices."""
+    """The study's options: engine, equations, models, start and the stand's own choices."""
     stand = ls.lab_stand_options()
-    return Options("fig4-bifurcation", [ENGINE, EQUATIONS, MODEL_CHOICE] + [stand.option(n) for n in STAND_OPTIONS])
+    own = [ENGINE, EQUATIONS, MODEL_CHOICE, START]
+    return Options("fig4-bifurcation", own + [stand.option(n) for n in STAND_OPTIONS])
 
 
 def swept_models(options: Options) -> tuple[str, ...]:
@@ -149,7 +153,7 @@ def study_setup(p: ParameterSet, quick: bool = False, duration: float | None = N
         raise ParameterError(f"chaos_record = {p['chaos_record']:g} s must be shorter than the duration {d:g} s "
                              "(the longest a point runs)")
     return p, {**p.as_dict(), "duration_s": float(d), "equations": options["equations"],
-               "stand_options": {n: options[n] for n in STAND_OPTIONS}}
+               "start": options["start"], "stand_options": {n: options[n] for n in STAND_OPTIONS}}
 
 
 def run_study(p: ParameterSet, fixed: dict, store: Path, models, progress="stderr", workers=None) -> SweepResult:
@@ -251,7 +255,7 @@ def study_summary(p: ParameterSet, fixed: dict, res: SweepResult, wall_s: float,
 def setup_dict(p: ParameterSet, fixed: dict) -> dict:
     """The study's set-up in the words of the paper's sec. 3."""
     return {"k1_range_n_m": [p["k1_min"], p["k1_max"]], "duration_s": fixed["duration_s"],
-            "equations": fixed["equations"],
+            "equations": fixed["equations"], "start": fixed["start"],
             "belt_speed_m_s": belt_speed_from_pulley(p["omega_p"], p["r_bp"]), "pulley_deg_s": p["omega_p"],
             "exciter_rad_s": p["omega_un"], "v_slip_m_s": p["v_slip"],
             "models": {"simplified": "model = simplified: belt speed prescribed",

@@ -44,6 +44,12 @@ def stand_parameters(fixed: dict, k1: float) -> ParameterSet:
     return table1.updated({k: v for k, v in fixed.items() if k in names}, k1=k1)
 
 
+def start_state(fixed: dict, p, options, programs) -> np.ndarray:
+    """Where a point starts (option ``start``): the rig's start (the truncated equations' rest
+    state, as every rig run) or the exact equations' rest state; ``STATE`` order, SI."""
+    return ls.static_state(p, options, programs, reading="exact" if fixed.get("start") == "rest" else "project")
+
+
 def settings(fixed: dict) -> lc.Settings:
     """The classifier's settings of the study: its run length ``duration_s`` (the time limit),
     ``chaos_record`` (s), ``section_tol`` (m) and ``v_slip`` (m/s); the rest as stated in

@@ -30,7 +30,7 @@ from models.lyapunov import MIN_FLOW, start_shadow
 from models.motion_classes import Motion
 from models.numerics import NUMPY
 from rig.engine import RunFailed
-from rig.lab_stand.fig4_points import point_result, settings, stand_parameters
+from rig.lab_stand.fig4_points import point_result, settings, stand_parameters, start_state
 
 
 def _states(run, r_bp: float, full: bool) -> np.ndarray:
@@ -72,7 +72,7 @@ def classify_on_rig(fixed: dict, model: str, k1: float) -> tuple[Motion, dict, f
     if w_ref > 0 and p["m_u"] * p["r_un"] > 0:          # the rotor counts where its imbalance acts
         wt[3], wt[8] = 1.0, 0.1
     rec = lc.Record()
-    s = ls.static_state(p, options, programs)
+    s = start_state(fixed, p, options, programs)
     sh = np.empty_like(s)
     start_shadow(s, sh, wt, st.d0)
     t, belt_integral = 0.0, 0.0
