@@ -11,7 +11,9 @@ and release dx0, the lowest mu whose run ends in a sustained oscillation ("cycle
 
 Lines: the Fig. 12 preloads (:data:`FIG12_F`) at each release of :data:`RELEASES`; at the set's
 F (35 N: the paper's red dot) more releases (:data:`MAP_RELEASES`) for the (mu, release) map,
-and other k_nl (:data:`KNL_LINES`). Each F is also classified by the Hopf normal form
+and other k_nl (:data:`KNL_LINES`). At each Fig. 12 preload the fold of limit cycles
+(``rig.stern_bearing.fold``: continuation on the regularized law) is the exact boundary the
+bracket approaches from above. Each F is also classified by the Hopf normal form
 (``models.hopf``): the sign of the first Lyapunov coefficient predicts where the basin
 reaches below mu_c. The red dot (the set's mu and F) is run at every release.
 
@@ -31,7 +33,7 @@ from models.hopf import hopf_point, supercritical_ranges
 from models.parameters import ParameterSet
 from rig.engine import RunDiverged
 from rig.signals import envelope_slope
-from rig.stern_bearing import onset_plots
+from rig.stern_bearing import fold, onset_plots
 from rig.stern_bearing.measures import steady_amplitudes
 from rig.stern_bearing.rig import parameters, simulate
 from rig.study import RunRequest, StudyResult
@@ -240,6 +242,11 @@ def basin_study(req: RunRequest) -> StudyResult:
                 "timing": {"points_computed": sweep.points, "wall_time_s": sweep.wall_s, "workers": sweep.workers,
                            "run_wall_time_summed_s": float(sum(r["sim_wall_s"] for r in sweep.rows))}}
     measured["onset_check"] = onset_check(measured)
+    req.progress(1.0, "fold of cycles by continuation")
+    eps_steps = fold.QUICK_EPS_STEPS if req.quick else fold.EPS_STEPS
+    base_lines = [ln for ln in measured["lines"] if ln["k_nl"] == k0]
+    measured["fold_of_cycles"] = {"eps_steps": [list(e) for e in eps_steps], "release_m": fold.RELEASE,
+                                  "by_F": fold.folds(p, sorted({ln["F"] for ln in base_lines}), base_lines, eps_steps)}
     F_fine = np.linspace(2.0, 50.0, 97)
     mc_lin = sb.critical_mu({**p, "F": F_fine})
     tables = {"points": _arrow(sweep.rows + sweep.failed)}

@@ -55,6 +55,7 @@ def fig12_basin_figure(measured: dict, F_fine, mu_c_lin, p):
         ax.fill_between(F_fine[inside], frac * mu_c_lin[inside], mu_c_lin[inside], where=frac < 1.0,
                         color="tab:red", alpha=0.12,
                         label=f"conflicting: linearly stable, stick-slip from a {max(keep):g} m release")
+    _draw_folds(ax, axr, measured.get("fold_of_cycles"))
     for i, (lo, hi) in enumerate(measured["supercritical_F_ranges_by_k_nl"][f"{p['k_nl']:g}"]):
         ax.axvspan(lo, hi, color="tab:blue", alpha=0.08,
                    label=None if i else "Hopf normal form: supercritical (l1 < 0); subcritical outside")
@@ -75,6 +76,18 @@ def fig12_basin_figure(measured: dict, F_fine, mu_c_lin, p):
         a.grid(alpha=0.3)
     fig.tight_layout()
     return fig
+
+
+def _draw_folds(ax, axr, folds: dict | None) -> None:
+    """The fold of cycles per F (continuation at the smallest eps) on both panels."""
+    rows = [f for f in (folds or {}).get("by_F", []) if f["kind"] == "fold"]
+    if not rows:
+        return
+    F = np.array([f["F"] for f in rows])
+    eps = min(f["fold_eps_m_s"] for f in rows)
+    ax.plot(F, [f["fold_mu"] for f in rows], "k^-", ms=6, mfc="none", lw=1.0,
+            label=f"fold of limit cycles (continuation, eps = {eps:g} m/s): exact boundary")
+    axr.plot(F, [f["fold_fraction_of_mu_c"] for f in rows], "k^-", ms=6, mfc="none", lw=1.0, label="fold of cycles")
 
 
 def basin_map_figure(measured: dict, p):
