@@ -111,20 +111,29 @@ def test_an_unknown_name_in_a_region_is_found():
     assert found[0] == "twice(s.a) + ss.b :.1f: ss" and len(found) == 2 and found[1].startswith("s.a +")
 
 
-def test_the_bifurcation_page_reads_windows_and_ends_of_chaos_from_a_section():
+def test_the_bifurcation_page_reads_classes_and_bifurcations():
     from rig.findings import bifurcation as b
-    k1 = [84.3, 84.4, 84.5, 84.6, 84.7, 84.8, 84.9]
-    lag = [0, 0, 1, 1, 2, 0, 0]          # chaos, period 1 at 84.5-84.6, period 2, chaos again
-    sec = {"k1_n_m": k1, "repeat_lag": lag, "n_points": [9, 9, 9, 9, 9, 0, 9],
-           "longest_irregular_run_n_m": [84.3, 84.4]}
-    study = {"models": {"full": {"slip": sec}}}
-    assert b.runs_of(sec, 0) == [(84.3, 84.4), (84.8, 84.9)] and b.runs_of(sec, 1) == [(84.5, 84.6)]
-    assert b.windows(study, "full", 1, 1) == "84.5-84.6" and b.windows(study, "full", 2, 1) == "84.7"
-    assert b.chaos_end_below(study, "full", 84.55, 2) == "84.40 N/m, then period 1 from 84.50 to 84.60 N/m"
-    assert b.chaos_end_k1(study, "full", 84.35) != b.chaos_end_k1(study, "full", 84.35)   # none below: NaN
-    assert b.around_longest(study, "full", 1) == "the grid's start, period 1 from 84.5"
-    # a k1 without a slip onset is named, not counted as irregular
-    assert b.classes(sec) == "2 / 1 / 0 / 0 / 3 (and 1 without a slip onset)"
+    classes = ["period 1", "chaotic", "chaotic", "period 3", "chaotic", "transient"]
+    full = {"k1_n_m": [84.0, 84.1, 84.2, 84.3, 84.4, 84.5], "class": classes, "paper_chaos_end_n_m": 84.55,
+            "exponent_1_s": [-0.3, 0.12, 0.2, -0.1, 0.08, 0.05], "count_by_class": {"period 1": 1, "chaotic": 3},
+            "chaotic_bands_n_m": [[84.1, 84.2], [84.4, 84.4]], "mean_belt_m_s": [0.010, 0.0098, 0.0097, 0.0099, 0.01,
+                                                                                0.0101],
+            "chaos_ends": [{"k1_chaotic": 84.2, "k1_next": 84.3, "class_next": "period 3"},
+                           {"k1_chaotic": 84.4, "k1_next": 84.5, "class_next": "transient"}]}
+    study = {"models": {"full": full}, "setup": {"belt_speed_m_s": 0.0125}}
+    assert b.bands(study, "full", 1) == "84.10-84.20 and 1 narrower"
+    assert b.chaos_end_near(study, "full", 84.55) == "84.400 (then transient at 84.500; 1 of 2 ends)"
+    assert b.chaotic_exponent(study, "full") == "0.120 (0.080-0.200)"
+    assert b.belt(study, "full") == "9.70-10.10 mm/s (19-22 % below the programmed 12.500 mm/s)"
+    pd = {"kind": "period doubling", "period": 1, "k1_n_m": 86.0727, "located": True}
+    orbits = {"models": {"simplified": {"bifurcations": [pd, {**pd, "period": 2, "k1_n_m": 84.9422},
+                                                         {**pd, "kind": "fold", "located": False}]}}}
+    half = {"models": {"simplified": {"bifurcations": [{**pd, "k1_n_m": 86.0731}]}}}
+    assert b.doublings(orbits, "simplified") == "86.0727 (1 -> 2), 84.9422 (2 -> 4)"
+    assert b.shift(orbits, half, "simplified", "period doubling", 1) == "86.0727 -> 86.0731 (+4.0e-04)"
+    assert b.shift(orbits, half, "simplified", "period doubling", 2) == "84.9422 -> none"
+    assert b.max_shift(orbits, half, "simplified") == pytest.approx(4e-4)
+    assert b.located_all(orbits) == "1 of 3 not located (nearest branch point given)"
 
 
 def test_a_page_figure_is_copied_from_its_run_and_a_missing_one_is_named(tmp_path):

@@ -218,7 +218,34 @@ def disagreeing_F(study) -> str:
     return ", ".join(f for f, c in study["onset_check"].items() if not c["agree"]) or "none"
 
 
+def fold_of(study, F: float) -> dict:
+    """The basin study's fold of cycles at preload ``F`` (``fold_of_cycles.by_F``)."""
+    (f,) = [f for f in study["fold_of_cycles"]["by_F"] if f["F"] == F]
+    return f
+
+
+def fold_text(study, F: float) -> str:
+    """The fold at ``F`` as ``0.4939 (±0.0003)`` in units of mu_c, or why there is none."""
+    f = fold_of(study, F)
+    if f["kind"] != "fold":
+        return f"none ({f['kind']})"
+    change = f["eps_change_mu"] / f["linear_mu_c"]
+    return f"{f['fold_fraction_of_mu_c']:.4f}" + (f" (±{change:.4f})" if math.isfinite(change) else "")
+
+
+def fold_in_bracket(study) -> str:
+    """``n of m``: preloads whose fold lies in the widest release's bracket."""
+    fs = [f for f in study["fold_of_cycles"]["by_F"] if f.get("fold_in_bracket") is not None]
+    return f"{sum(f['fold_in_bracket'] for f in fs)} of {len(fs)}"
+
+
+def fold_eps(study) -> str:
+    """The regularizations (m/s) of the fold, ``1e-2, 3e-3, 1e-3``."""
+    return ", ".join(f"{e:g}" for e, _h in study["fold_of_cycles"]["eps_steps"])
+
+
 FUNCTIONS = {f.__name__: f for f in (
+    fold_of, fold_text, fold_in_bracket, fold_eps,
     span, map_curve, map_min, min_mu_span, at_c1_span, F_span_unstable, kbm_err, undamped_mu_c, facts,
     knl_for_minimum_at, c1_step, mu_c_span_over_c1, error_range, hb, hb_last, kbm_low_span, hb_converged_from,
     regimes, change_pct, peak, grid_bracket_span, bracket, lowest_fraction, mu_c_at, release_map,
@@ -228,15 +255,16 @@ FUNCTIONS = {f.__name__: f for f in (
 def basin_table(r: Results) -> str:
     """Lowest mu in stick-slip per (F, release) at k_nl = 10, as a bracket in units of mu_c."""
     b = r["basin"]
-    head = ("| F [N] | μ_c | onset (Hopf l1) | " + " | ".join(f"{d:g} m" for d in BASIN_RELEASES) + " |\n"
-            "| --- | --- | --- | " + "--- | " * len(BASIN_RELEASES))
+    head = ("| F [N] | μ_c | onset (Hopf l1) | " + " | ".join(f"{d:g} m" for d in BASIN_RELEASES)
+            + " | fold of cycles / μ_c (change over the last eps) |\n"
+            "| --- | --- | --- | " + "--- | " * (len(BASIN_RELEASES) + 1))
     rows = []
     for F in sorted({ln["F"] for ln in lines(b, k_nl=10.0)}):
         if not all(lines(b, F, 10.0, d) for d in BASIN_RELEASES):
             continue
         onset = b["onset_by_F"][f"{F:g}"]["onset"]
         rows.append(f"| {F:g} | {mu_c_at(b, F):.3f} | {onset} | "
-                    + " | ".join(bracket(b, F, d) for d in BASIN_RELEASES) + " |")
+                    + " | ".join(bracket(b, F, d) for d in BASIN_RELEASES) + f" | {fold_text(b, F)} |")
     return head.rstrip() + "\n" + "\n".join(rows)
 
 

@@ -32,9 +32,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 from models import lab_stand as ls  # noqa: E402
 from models import lab_stand_batched as kb  # noqa: E402
 from models import lab_stand_chaos as lc  # noqa: E402
+from models.drive_programs import belt_speed_from_pulley  # noqa: E402
 from models.lab_stand_orbits import StandOrbits  # noqa: E402
 
-BELT, H = 0.0126, 2.5e-4
+BELT, H = belt_speed_from_pulley(7.2, 0.1), 2.5e-4     # the Fig. 4 study's programmed belt (m/s), its step (s)
 
 
 def _params(k1: float):
