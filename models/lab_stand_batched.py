@@ -10,11 +10,12 @@ sensor signals (``rig.lab_stand.bifurcation.section_point``): the acceleration i
 difference of the sampled velocity (one-sided at the last sample, as ``numpy.gradient``),
 a crossing between two samples after ``t_transient`` is interpolated linearly.
 
-numba caches the compiled kernel on disk; its cache is keyed by the source of this module
-AND of the modules whose functions it compiles (:class:`_SourcesLocator`), so an edited law
-is never run from a stale cache. Other kernels on the stand's equations
-(``models.lab_stand_chaos``) register their module in :data:`KERNEL_MODULES` to be keyed
-the same way.
+numba caches the compiled kernel on disk, in the user's cache folder (numba's own,
+``~/.cache/numba`` on Linux; never the source tree); its cache is keyed by the source of this
+module AND of the modules whose functions it compiles (:class:`_SourcesLocator`), so an edited
+law is never run from a stale cache. Other kernels on the stand's equations
+(``models.lab_stand_chaos``) register their module in :data:`KERNEL_MODULES` to be keyed the
+same way.
 """
 from __future__ import annotations
 
@@ -38,9 +39,10 @@ _DEPENDENCIES = (Path(__file__), Path(friction.__file__), Path(lab_stand_equatio
 KERNEL_MODULES = {Path(__file__).resolve()}
 
 
-class _SourcesLocator(caching.InTreeCacheLocator):
-    """numba's in-tree cache for a kernel module, stamped with the digest of its source and
-    of every source the kernels are compiled from (numba's own stamp is the file's mtime)."""
+class _SourcesLocator(caching.UserWideCacheLocator):
+    """numba's user-wide cache for a kernel module (a folder per source folder, so trees do not
+    share it), stamped with the digest of its source and of every source the kernels are
+    compiled from (numba's own stamp is the file's mtime)."""
 
     def get_source_stamp(self):
         files = (Path(self._py_file), *_DEPENDENCIES)

@@ -97,6 +97,9 @@ class LuGre:
                                      f"range {rng}")
 
     # --- the model -------------------------------------------------------------------
+    #: The bristle deflection z is a state (the friction laws' interface, models.friction_laws).
+    has_state = True
+
     def stribeck(self, v, xp=np):
         """Stribeck level ``Fc + (Fs - Fc) exp(-(v/vs)^2)`` in N (always > 0)."""
         return stribeck_level(v, self.Fc, self.Fs, self.vs, xp)
@@ -161,8 +164,10 @@ class LuGre:
         return True
 
     def relaxation_rate(self, v) -> float:
-        """Largest rate |v| / g(v) of the z equation, 1/s: how stiff the model is at ``v``."""
-        return float(np.abs(v) / self.g(v))
+        """Largest rate |v| / g(v) of the z equation, 1/s: how stiff the model is at ``v`` (inf
+        where it overflows: a speed far beyond vs)."""
+        with np.errstate(over="ignore"):
+            return float(np.abs(v) / self.g(np.float64(v)))
 
 
 @dataclass(frozen=True)
@@ -185,6 +190,9 @@ class StaticStribeck:
         if not v_eps > 0:
             raise ParameterError(f"v_eps = {v_eps!r} m/s must be > 0")
         return cls(model.Fc, model.Fs, model.vs, model.sigma2, v_eps)
+
+    #: A static law: no state (the friction laws' interface, models.friction_laws).
+    has_state = False
 
     def force(self, v, xp=np):
         """Friction force, N (:func:`steady_friction` with the sign regularized)."""

@@ -15,11 +15,13 @@ import exudyn as exu
 import numpy as np
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
+from rig.run import RunDiverged, SolverFailed, SolveStats
+
 esym = exu.symbolic
 
 #: Symbolic namespace for the formulas of ``models`` (see ``models.numerics``).
 ESYM = SimpleNamespace(abs=esym.abs, sin=esym.sin, cos=esym.cos, exp=esym.exp, tanh=esym.tanh, cosh=esym.cosh,
-                       sqrt=esym.sqrt, minimum=esym.min, maximum=esym.max, sign=esym.sign,
+                       sqrt=esym.sqrt, minimum=esym.min, maximum=esym.max, sign=esym.sign, mod=esym.mod,
                        where=esym.IfThenElse)
 
 
@@ -48,6 +50,9 @@ class Model:
         The rig's own handles (geometry, speed programs, bodies, laws, ...).
     context : dict
         JSON-ready facts a run of it records (an equilibrium, a band, the solver).
+    after_solve : list of callable(SolveStats) -> str
+        Called once the solve has finished; each returns a note for the run ("" for none),
+        e.g. how much of the solve a Python callback took.
     """
 
     sc: object
@@ -58,6 +63,7 @@ class Model:
     nodes: dict = field(default_factory=dict)
     handles: dict = field(default_factory=dict)
     context: dict = field(default_factory=dict)
+    after_solve: list = field(default_factory=list)
 
 
 def keep_alive(mbs, obj) -> None:
@@ -73,8 +79,8 @@ def install_symbolic(mbs, item, function, user_function_name: str) -> None:
 
 
 def _install_vector_function(mbs, item, name: str, vector_args: tuple, function, n: int) -> None:
-    """Record ``function(t, *vectors)`` (each vector a list of n symbolic components) as the
-    user function ``name`` of ``item`` and install it.
+    """Record ``function(t, *vectors)`` (each vector a list of n symbolic components; it returns
+    a list or a symbolic ``Vector``) as the user function ``name`` of ``item`` and install it.
 
     ``CreateSymbolicUserFunction`` records vector arguments of generic objects as empty
     vectors (docs/engine_notes.md section 2), so they are built here with the right size.
@@ -89,7 +95,8 @@ def _install_vector_function(mbs, item, name: str, vector_args: tuple, function,
         esym.SetRecording(was)
     fn_dict = {"functionName": name, "argList": [mbs, t, esym.Real("itemNumber", 0), *vectors],
                "argTypeList": ["MainSystem", "Real", "Index"] + ["StdVector"] * len(vectors),
-               "returnValue": esym.Vector(list(out)), "returnType": "StdVector"}
+               "returnValue": out if isinstance(out, esym.Vector) else esym.Vector(list(out)),
+               "returnType": "StdVector"}
     sym = esym.UserFunction()
     sym.SetUserFunctionFromDict(mbs, fn_dict, name, item, "None")
     keep_alive(mbs, sym)
@@ -106,35 +113,6 @@ def install_symbolic_generic_ode1_rhs(mbs, item, function, n: int) -> None:
     """Record the right-hand side ``function(t, q) -> list of n`` of an ``ObjectGenericODE1``
     with ``n`` coordinates symbolically and install it."""
     _install_vector_function(mbs, item, "rhsUserFunction", ("q",), function, n)
-
-
-class RunFailed(RuntimeError):
-    """A run that started could not finish right; the message says when, where and why
-    (``rig`` exits with 3)."""
-
-
-class RunDiverged(RunFailed):
-    """A run left its physical bounds or went non-finite; the message says when, where and
-    the likely cause."""
-
-
-class SolverFailed(RunFailed):
-    """Exudyn's solver gave up (its own error message is quoted), or its output is not what
-    was asked for."""
-
-
-@dataclass(frozen=True)
-class SolveStats:
-    """Cost of one solve: wall time (s), steps, simulated time (s)."""
-
-    wall_s: float
-    steps: int
-    simulated_s: float
-
-    @property
-    def real_time_factor(self) -> float:
-        """Simulated seconds per wall-clock second."""
-        return self.simulated_s / self.wall_s if self.wall_s > 0 else float("inf")
 
 
 #: Sensors are written a hair more often than the sample period, so that float round-off of
@@ -260,10 +238,17 @@ def solve(mbs, ss, solver="RK44", *, sample_period: float | None = None, check=N
     ti.solverType = getattr(exu.DynamicSolverType, name)
     s = exu.MainSolverImplicitSecondOrder() if implicit else exu.MainSolverExplicit()
     t0 = time.perf_counter()
-    s.InitializeSolver(mbs, ss)
+    try:
+        s.InitializeSolver(mbs, ss)
+    except exu.ExudynError as e:
+        raise SolverFailed(f"Exudyn's {name} solver did not start: {_words(e)}") from None
     for t_stop in _chunk_ends(t_end, n_steps, sample_period, chunks):
         s.it.endTime = t_stop
-        ok = _solve_steps(s, mbs, ss)
+        try:
+            ok = _solve_steps(s, mbs, ss)
+        except exu.ExudynError as e:   # the solver's own error (a singular Jacobian, ...): a failed run
+            raise SolverFailed(f"Exudyn's {name} solver stopped at t = {float(s.it.currentTime):.6g} s: "
+                               f"{_words(e)}") from None
         t = float(s.it.currentTime)
         if not ok:
             raise SolverFailed(f"Exudyn's {name} solver stopped at t = {t:.6g} s: "
@@ -276,6 +261,11 @@ def solve(mbs, ss, solver="RK44", *, sample_period: float | None = None, check=N
             on_chunk(t)
     s.FinalizeSolver(mbs, ss)
     return SolveStats(time.perf_counter() - t0, n_steps, t_end)
+
+
+def _words(e: BaseException) -> str:
+    """An Exudyn error's own words on one line."""
+    return " ".join(str(e).split())[:300] or type(e).__name__
 
 
 def _solve_steps(solver, mbs, ss) -> bool:

@@ -5,7 +5,9 @@ A :class:`Run` holds the time grid, the signals (names carry their unit: ``block
 and the measured figures. It draws itself (``run.plot()``), writes its four files
 (``run.save(folder)``: ``signals.parquet``, ``figure.png``, ``run.rrd``, ``summary.json``),
 records itself for Rerun (``run.to_rerun(path)``) and reads itself back
-(``Run.load(folder)``).
+(``Run.load(folder)``). The cost of a solve (:class:`SolveStats`) and the errors of a run that
+started but could not finish (:class:`RunFailed`) are here too, without Exudyn, so that what
+reads runs or reports failures (the command line) does not load the engine.
 
 How a run is drawn and recorded depends on its rig: each rig has a *view* module with
 ``figure(run) -> matplotlib Figure``, ``blueprint(run) -> rerun Blueprint`` and
@@ -24,9 +26,37 @@ import numpy as np
 
 from models.options import Options
 from models.parameters import Parameter, ParameterError, ParameterSet
-from rig.engine import SolveStats
 
 RUN_FILES = ("signals.parquet", "figure.png", "run.rrd", "summary.json")
+
+
+class RunFailed(RuntimeError):
+    """A run that started could not finish right; the message says when, where and why
+    (``rig`` exits with 3)."""
+
+
+class RunDiverged(RunFailed):
+    """A run left its physical bounds or went non-finite; the message says when, where and
+    the likely cause."""
+
+
+class SolverFailed(RunFailed):
+    """Exudyn's solver gave up (its own error message is quoted), or its output is not what
+    was asked for."""
+
+
+@dataclass(frozen=True)
+class SolveStats:
+    """Cost of one solve: wall time (s), steps, simulated time (s)."""
+
+    wall_s: float
+    steps: int
+    simulated_s: float
+
+    @property
+    def real_time_factor(self) -> float:
+        """Simulated seconds per wall-clock second."""
+        return self.simulated_s / self.wall_s if self.wall_s > 0 else float("inf")
 
 
 @dataclass
@@ -75,10 +105,24 @@ class Run:
                 raise ValueError(f"signal {name!r} has shape {np.shape(y)}, time has ({n},)")
 
     def __getitem__(self, name: str) -> np.ndarray:
+        """A signal by name, or the time grid as ``"time_s"`` (the Parquet file's first column)."""
+        if name == "time_s":
+            return self.time_s
         try:
             return self.signals[name]
         except KeyError:
-            raise KeyError(f"no signal {name!r}; this run has: {', '.join(self.signals)}") from None
+            raise KeyError(f"no signal {name!r}; this run has: time_s, {', '.join(self.signals)}") from None
+
+    def to_pandas(self):
+        """The signals as a pandas ``DataFrame``: the column ``time_s`` (s), then one column per
+        signal (names end with their unit), as in ``signals.parquet``; the title, parameters,
+        options and measured figures in ``DataFrame.attrs``."""
+        import pandas as pd
+
+        df = pd.DataFrame({"time_s": self.time_s, **self.signals})
+        df.attrs.update(rig=self.rig, title=self.title, parameters=self.params.as_dict(),
+                        options=self.options.as_dict(), measured=self.measured)
+        return df
 
     def __repr__(self) -> str:
         return (f"Run({self.rig!r}, {self.title!r}: {len(self.time_s)} samples to "
@@ -146,27 +190,60 @@ class Run:
 
     @classmethod
     def load(cls, folder: str | os.PathLike) -> "Run":
-        """A run read back from a folder written by :meth:`save`."""
-        import pyarrow.parquet as pq
+        """A run read back from a folder written by :meth:`save`; a folder that is not one, or
+        whose ``summary.json`` or ``signals.parquet`` is damaged, raises :class:`ParameterError`
+        naming the folder and the file (both read by :func:`models.input_files.read_input`)."""
+        from models.input_files import read_input
+
         folder = Path(folder)
+        if not folder.is_dir():
+            state = "does not exist" if not folder.exists() else "is a file"
+            raise ParameterError(f"{folder} {state}, not a run folder")
+        for name in ("summary.json", "signals.parquet"):
+            if not (folder / name).exists():
+                raise ParameterError(f"{folder} is not a run folder: {name} is missing")
+        s = read_input(folder / "summary.json", "the summary", MAX_SUMMARY_BYTES, lambda b: json.loads(b.decode()),
+                       "JSON")
         try:
-            s = json.loads((folder / "summary.json").read_text())
-            table = pq.read_table(folder / "signals.parquet")
-        except FileNotFoundError as e:
-            raise ParameterError(f"{folder} is not a run folder: {Path(e.filename).name} is missing") from None
-        if "rig" not in s or "parameters" not in s:
-            raise ParameterError(f"{folder}/summary.json is not the summary of a run")
-        cols = {name: table.column(name).to_numpy() for name in table.column_names}
+            params, options, stats = _setup_of(s)
+        except (KeyError, TypeError, ValueError, AttributeError, IndexError) as e:
+            raise ParameterError(f"{folder}/summary.json is not the summary of a run ({type(e).__name__}: {e}; "
+                                 "a run's has its rig, parameters and options)"[:400]) from None
+        cols = read_input(folder / "signals.parquet", "the signals", MAX_SIGNALS_BYTES, _columns, "Parquet",
+                          as_path=True)
+        if "time_s" not in cols:
+            raise ParameterError(f"{folder}/signals.parquet has no time_s column (columns: {', '.join(cols)})"[:300])
         time_s = cols.pop("time_s")
-        params = ParameterSet(s.get("parameter_set", "loaded"), [_parameter(r) for r in s["parameters"]])
-        from models.options import Option
-        options = Options(params.name, [Option(r["name"], tuple(r["choices"]), r["default"], r["description"])
-                                        for r in s.get("options", [])],
-                          {r["name"]: r["value"] for r in s.get("options", [])})
-        sv = s.get("solve", {})
-        stats = SolveStats(sv.get("wall_s", 0.0), sv.get("steps", 0), sv.get("simulated_s", 0.0))
-        return cls(s["rig"], time_s, cols, params, options, stats, s.get("title", ""),
-                   s.get("measured", {}), s.get("context", {}), s.get("notes", []))
+        return cls(s["rig"], time_s, cols, params, options, stats, str(s.get("title", "")),
+                   dict(s.get("measured") or {}), dict(s.get("context") or {}), list(s.get("notes") or []))
+
+
+#: The largest summary.json and signals.parquet :meth:`Run.load` reads (bytes).
+MAX_SUMMARY_BYTES = 64 << 20
+MAX_SIGNALS_BYTES = 8 << 30
+
+
+def _columns(path: Path) -> dict:
+    """The columns of a run's signals table as float arrays (one length: a Parquet table's)."""
+    import pyarrow.parquet as pq
+
+    table = pq.read_table(path)
+    return {name: np.asarray(table.column(name).to_numpy(), dtype=float) for name in table.column_names}
+
+
+def _setup_of(s: dict) -> tuple[ParameterSet, Options, SolveStats]:
+    """The parameters, options and solve cost recorded in a run's summary."""
+    from models.options import Option
+
+    if not isinstance(s, dict) or not isinstance(s["rig"], str):
+        raise TypeError("no rig named")
+    params = ParameterSet(str(s.get("parameter_set", "loaded")), [_parameter(r) for r in s["parameters"]])
+    records = s.get("options") or []
+    options = Options(params.name, [Option(r["name"], tuple(r["choices"]), r["default"], r.get("description", ""))
+                                    for r in records], {r["name"]: r["value"] for r in records})
+    sv = s.get("solve") or {}
+    return params, options, SolveStats(float(sv.get("wall_s") or 0.0), int(sv.get("steps") or 0),
+                                       float(sv.get("simulated_s") or 0.0))
 
 
 def _parameter(r: dict) -> Parameter:
@@ -177,13 +254,15 @@ def _parameter(r: dict) -> Parameter:
 
 
 def time_histories(run: Run, names=None):
-    """Stacked time histories of ``names`` (default: every signal), one axis each."""
+    """Stacked time histories of ``names`` (default: every signal), one axis each, labelled
+    with the unit its name ends with (:func:`rig.readout.unit_of`)."""
     from rig.figures import new_figure
+    from rig.readout import unit_of
     names = list(names or run.signals)
     fig, axes = new_figure(len(names), 1, width=9.0, height=1.6 * len(names) + 0.8, sharex=True)
     for ax, name in zip(axes[:, 0], names):
         ax.plot(run.time_s, run[name], lw=0.8)
-        ax.set_ylabel(name, fontsize=8)
+        ax.set_ylabel(f"{name} [{unit_of(name) or '-'}]", fontsize=8)
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("time (s)")
     fig.suptitle(run.title)

@@ -57,6 +57,14 @@ def kills_its_worker_once(point):
     return {"y": point["a"] ** 2, "pid": os.getpid()}
 
 
+def imports_once(point):
+    """Which worker ran the point, and whether it imported ``rig.signals`` for it (no earlier
+    task of this worker had): the stand-in for the rig a real point imports."""
+    fresh = "rig.signals" not in sys.modules
+    import rig.signals  # noqa: F401
+    return {"pid": os.getpid(), "fresh": fresh}
+
+
 def test_grid_order_and_plain_values():
     pts = grid(model=[0, 1], k1=np.linspace(83.0, 84.0, 3))
     assert len(pts) == 6
@@ -82,6 +90,16 @@ def test_local_cluster_matches_serial(tmp_path):
     # the rows read back from the store (what a resumed sweep returns) are the same
     again = run_sweep(damped_peak, pts, tmp_path / "par", workers=2, progress=None)
     assert again.resumed == len(pts) and again.computed == 0 and again.results == serial.results
+
+
+def test_workers_keep_their_imports(tmp_path):
+    """A worker imports what a point needs once, for its first point, not for every point (the
+    workers live as long as the process's cluster)."""
+    res = run_sweep(imports_once, grid(a=list(range(8))), tmp_path / "store", workers=2, progress=None)
+    rows = res.rows()
+    assert len({r["pid"] for r in rows}) <= 2 and all(r["pid"] != os.getpid() for r in rows)
+    for pid in {r["pid"] for r in rows}:
+        assert sum(r["fresh"] for r in rows if r["pid"] == pid) <= 1, rows
 
 
 def test_interrupted_sweep_resumes_without_redoing_points(tmp_path):
@@ -277,7 +295,13 @@ def test_remote_scheduler_matches_serial(tmp_path):
                       dashboard_address=None, scheduler_kwargs=LOOPBACK_HTTP) as cluster:
         assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
         remote = run_sweep(damped_peak, pts, tmp_path / "remote", progress=None, scheduler=cluster.scheduler_address)
-    assert remote.computed == len(pts) and remote.results == serial.results
+        from rig import sweep
+        sweep.use_scheduler(cluster.scheduler_address)   # probed (it answers), then used by every later sweep
+        try:
+            later = run_sweep(damped_peak, pts, tmp_path / "later", progress=None)
+        finally:
+            sweep.use_scheduler(None)
+    assert remote.computed == len(pts) and remote.results == serial.results == later.results
 
 
 def test_a_scheduler_address_is_checked_and_used_by_every_later_sweep(tmp_path, monkeypatch):
@@ -287,11 +311,14 @@ def test_a_scheduler_address_is_checked_and_used_by_every_later_sweep(tmp_path, 
     for bad in ("localhost:8786", "tcp://host", "tcp://h:0", "tcp://h:99999", "http://h:1"):
         with pytest.raises(ParameterError, match="scheduler"):
             sweep.use_scheduler(bad)
-    monkeypatch.setattr(sweep, "CONNECT_TIMEOUT_S", 1.0)
-    sweep.use_scheduler("tcp://127.0.0.1:9")  # nothing listens on the discard port
-    try:
-        with pytest.raises(ParameterError, match="no Dask scheduler answered"):
-            run_sweep(plain_square, [{"x": 1.0}, {"x": 2.0}], tmp_path / "s", progress=None)
-    finally:
-        sweep.use_scheduler(None)
+    with pytest.raises(ParameterError, match="nothing answers there"):   # probed at once, before any point
+        sweep.use_scheduler("tcp://127.0.0.1:9")  # nothing listens on the discard port
+    assert sweep._SCHEDULER["address"] is None
+    import socket
+    monkeypatch.setattr(sweep, "PROBE_TIMEOUT_S", 0.5)
+    with socket.socket() as listener:   # a port that accepts but says nothing: Dask's client would wait forever
+        listener.bind(("127.0.0.1", 0))
+        listener.listen()
+        with pytest.raises(ParameterError, match="no Dask handshake"):
+            sweep.use_scheduler(f"tcp://127.0.0.1:{listener.getsockname()[1]}")
     assert sweep._SCHEDULER["address"] is None

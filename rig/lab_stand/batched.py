@@ -39,7 +39,7 @@ COMPARE_S = 2.0             # s: the pointwise comparison window from t = 0
 #: pointwise over the first COMPARE_S (m).
 POINTWISE_TOL_M = 1e-6
 #: Options the batched engine models only at these values.
-MODELLED_OPTIONS = {"noise": "off", "belt": "constant", "frame": "rigid"}
+MODELLED_OPTIONS = {"noise": "off", "belt": "constant", "frame": "rigid", "friction": "eq9"}
 FRAME_PARAMETERS = ("m_f", "k_fx", "k_fy", "c_fx", "c_fy")
 #: The version of a stored chunk (:func:`chunk_point`) and rig check (``fig4_rig``), part of
 #: their stores' keys (rig.sweep_store).

@@ -40,6 +40,7 @@ from models.motion_classes import KINDS, ClassifySettings
 from models.options import Option, Options
 from models.parameters import Parameter, ParameterError, ParameterSet
 from rig.lab_stand import fig4_views as views
+from rig.lab_stand.cases import MIN_SAMPLE_RATE, MIN_SAMPLE_RATE_WHY
 from rig.lab_stand.fig4_points import MODELS, k1_values, stand_parameters
 from rig.signals import longest_run
 from rig.study import Experiment, RunRequest, StudyResult, check_duration
@@ -107,7 +108,7 @@ MODEL_CHOICE = Option("models", ("both", "simplified", "full"), "both", "the mod
 START = Option("start", ("rig", "rest"), "rig",
                "rig: every point starts where the rig starts (the truncated equations' rest state, a few um off the "
                "exact one: the Table 2 cases' start); rest: from the exact equations' rest state")
-STAND_OPTIONS = ("noise", "belt", "frame")   # the stand's options the study passes on (its model is swept)
+STAND_OPTIONS = ("noise", "belt", "frame", "friction")   # the stand's options the study passes on (its model is swept)
 
 
 def study_options() -> Options:
@@ -311,4 +312,5 @@ def bifurcation_study(req: RunRequest) -> StudyResult:
 EXPERIMENT = Experiment(
     "fig4-bifurcation", "Fig. 4: the motion over k1 = 83-88 N/m, simplified vs full model, classified by measures",
     "lab-stand", bifurcation_study, fig4_parameters, study_options, default_duration=FIG4_DURATION_S, wall_s=900.0,
-    min_duration=20.0, min_duration_why="a period needs 7 slip onsets and two 10 s exponent windows after them")
+    min_duration=20.0, min_duration_why="a period needs 7 slip onsets and two 10 s exponent windows after them",
+    min_sample_rate=MIN_SAMPLE_RATE, min_sample_rate_why=MIN_SAMPLE_RATE_WHY)

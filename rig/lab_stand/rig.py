@@ -3,17 +3,17 @@
 Parts (global frame: x along the belt, y up; block node at the origin at rest):
 
 * **block** C: ``RigidBody2D`` of mass M = m + m_s, rotation locked by a ground coordinate
-  constraint, free in x and y; its weight, the soft base and friction act on it;
+  constraint, free in x and y (on the compliant frame a ``MassPoint2D``); its weight, the soft
+  base and friction act on it;
 * **frame** (option ``frame``): ``rigid`` -- the pendulum's pivot, the k1 anchor, the belt base
   and the drive are fixed to the room (eq. 7); ``compliant`` -- they sit on a frame body of
-  mass m_f held by a mount (spring-dampers k_fx/c_fx, k_fy/c_fy to the room): the frame and the
-  pendulum hinged to it are one ``ObjectKinematicTree`` (two prismatic joints, then the
-  revolute hinge at O: an exact joint in minimal coordinates, which the explicit solver
-  accepts; :class:`Frame`);
+  mass m_f held by a mount (spring-dampers k_fx/c_fx, k_fy/c_fy to the room): a frame that only
+  translates moves like a point mass at the pivot, so frame and pendulum are one
+  ``RigidBody2D`` (``rig.lab_stand.frame``, :class:`rig.lab_stand.frame.Frame`);
 * **pendulum** D: inertia J about the pivot O (sec. 2.2), arms to the left (k3 end T2) and
   downward (k2 end T1), weight m_a g at its centre of gravity on the diagonal, constant torque
-  Q; on the rigid frame a ``RotationalMass1D`` about O, on the compliant one the tree's link
-  hinged to the frame (mass m_a at its centre of gravity, inertia J - m_a l^2 about it);
+  Q; on the rigid frame a ``RotationalMass1D`` about O, on the compliant one the rigid body of
+  frame and pendulum;
 * **springs**: k1 (block-frame, a coordinate spring along x, as the flat beam bends), k2/c1
   (horizontal, T1 to block point B), k3/c2 (vertical, T2 to block point A, length r) as
   ``SpringDamper`` connectors with exact geometry;
@@ -23,15 +23,18 @@ Parts (global frame: x along the belt, y up; block node at the origin at rest):
   DC motor and braked by the friction force (full model, eq. 1);
 * **interaction**: an ``ObjectGenericODE2`` over the block, rotor, pulley (and frame) nodes
   whose symbolic force function gives the base's normal force (unilateral, k_by/c_by), the
-  friction force of eq. (9) times that normal force, its reaction on the pulley (and on the
-  frame), the imbalance force and the two motor torques (one symbolic function per step: a
-  symbolic connector per motor cost 40% more time);
+  friction force of the law (option ``friction``: eq. (9) times that normal force by default,
+  or another that fits, models/lab_stand_friction.py; rig/lab_stand/interaction.py), its
+  reaction on the pulley, the imbalance force and the two motor torques (one symbolic function
+  per step: a symbolic connector per motor cost 40% more time); a law with a state adds the
+  node ``bristles``, whose velocity is z; on the compliant frame the same contact law with the
+  mount, k1, the weights and the reactions on the frame (``rig.lab_stand.frame.stand_force``);
 * **lasers** stand on the floor (sec. 4): the block laser reads the block's x, the arm laser
   the x of the arm end T1, both relative to the room.
 
 Everything that depends on parameters is built from a ``ParameterSet``
 (``models.lab_stand.machine_driven_chain_table1``) and the options
-(``models.lab_stand.lab_stand_options``: model, noise, belt, frame); the speed programs default to
+(``models.lab_stand.lab_stand_options``: model, noise, belt, frame, friction); the speed programs default to
 ``models.lab_stand.default_programs`` and may be any ``f(t, xp)``. :func:`simulate` returns a
 :class:`rig.run.Run`; :func:`build` (``parts=``) lets a user add parts of their own.
 """
@@ -49,14 +52,10 @@ from exudyn.itemInterface import (
     LoadCoordinate,
     LoadForceVector,
     MarkerBodyPosition,
-    MarkerKinematicTreeRigid,
     MarkerNodeCoordinate,
     Node1D,
-    NodeGenericODE2,
     NodePointGround,
     NodeRigidBody2D,
-    ObjectGenericODE2,
-    ObjectKinematicTree,
     ObjectRigidBody2D,
     ObjectRotationalMass1D,
     SensorMarker,
@@ -67,11 +66,17 @@ from exudyn.itemInterface import (
 from models import lab_stand as ls
 from models.angle_bar import angle_bar_inertia
 from models.friction import mu_eq9_peak
+from models.friction_laws import Eq9
+from models.friction_probe import steady_state
+from models.friction_sets import USER, on_arrays
 from models.numerics import NUMPY
 from models.options import Options
 from models.parameters import ParameterError, ParameterSet, check_value
+from rig import friction as fr
 from rig import simulate as skeleton
-from rig.engine import ESYM, Model, install_symbolic_generic_ode2_force, new_system
+from rig.engine import Model, new_system
+from rig.lab_stand import frame as lsf
+from rig.lab_stand.interaction import add_bristles, contact_size, install
 from rig.run import Run
 from rig.simulate import Bound
 
@@ -122,8 +127,23 @@ def _rotor(mbs, inertia, position, w0):
     return node
 
 
+def _block(mbs, p, st, ground_coord):
+    """The block on the rigid frame: a planar rigid body, rotation locked (the beams keep it
+    level), its weight, and k1 to the room; returns its node and body."""
+    M = p["m"] + p["m_s"]
+    nb = mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[0, 0, 0], initialCoordinates=[st["x1"], st["y_b"], 0.0],
+                                     initialVelocities=[st["x1_t"], st["y_b_t"], 0.0]))
+    block = mbs.AddObject(ObjectRigidBody2D(nodeNumber=nb, mass=M, inertia=M * (4 * BLOCK_HALF[0] ** 2) / 12))
+    mbs.AddObject(CoordinateConstraint(markerNumbers=[ground_coord, _marker_coordinate(mbs, nb, 2)]))
+    mbs.AddObject(CoordinateSpringDamper(markerNumbers=[ground_coord, _marker_coordinate(mbs, nb, 0)],
+                                         stiffness=p["k1"], damping=0.0))
+    block_centre = mbs.AddMarker(MarkerBodyPosition(bodyNumber=block, localPosition=[0, 0, 0]))
+    mbs.AddLoad(LoadForceVector(markerNumber=block_centre, loadVector=[0.0, -M * p["g"], 0.0]))
+    return nb, block
+
+
 def build(params: ParameterSet, options: Options | None = None, programs: ls.Programs | None = None,
-          state0=None, parts=None, seed: int = 0) -> Model:
+          state0=None, parts=None, seed: int = 0, friction=None, friction_mode: str = "auto") -> Model:
     """Assemble the stand (not yet solved).
 
     Parameters
@@ -141,13 +161,18 @@ def build(params: ParameterSet, options: Options | None = None, programs: ls.Pro
     parts : callable(Model), optional
         Adds the user's own parts (items on ``model.mbs``, attached to the block's body
         ``model.handles["block"]``, the room's coordinate marker
-        ``model.handles["ground_coordinate"]`` and the compliant frame ``model.handles["frame"]``)
-        before the model is assembled.
+        ``model.handles["ground_coordinate"]`` and the compliant frame ``model.handles["frame"]``:
+        a force on the frame on its marker ``.pivot``, on the pendulum on a marker of its
+        ``.body``, :class:`rig.lab_stand.frame.Frame`) before the model is assembled.
     seed : int
         Draws the laser noise (option ``noise = laser``).
+    friction, friction_mode : optional
+        A law of one's own and how it runs (:func:`contact_of`); default the option ``friction``.
 
     Returns an :class:`rig.engine.Model` whose handles also hold the ``geometry``, the
-    ``programs``, the ``interaction`` objects and ``full`` (the full model).
+    ``programs``, the ``interaction`` objects, ``full`` (the full model) and the ``contact``
+    (:class:`rig.friction.Contact`: the friction law and how it runs). A law with a state adds
+    the node ``bristles``: its one coordinate's velocity is the bristle deflection z (m).
     """
     p = params
     options = ls.lab_stand_options() if options is None else options
@@ -159,49 +184,44 @@ def build(params: ParameterSet, options: Options | None = None, programs: ls.Pro
     st = dict(zip(ls.STATE, s0))
     geo = geometry(p)
     full = options["model"] == "full"
-    M, g = p["m"] + p["m_s"], p["g"]
     compliant = options["frame"] == "compliant"
     sc, mbs = new_system()
     ground_coord = _marker_coordinate(mbs, mbs.AddNode(NodePointGround()))
-    nodes, sensors = {}, {}
-    frame = _frame(mbs, p, geo, st, ground_coord) if compliant else None
-    y_frame = ls.frame_rest_y(p) if compliant else 0.0
-
-    # block: planar rigid body, rotation locked (the beams keep it level)
-    nb = mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[0, 0, 0],
-                                     initialCoordinates=[st["x1"], st["y_b"] + y_frame, 0.0],
-                                     initialVelocities=[st["x1_t"], st["y_b_t"], 0.0]))
-    block = mbs.AddObject(ObjectRigidBody2D(nodeNumber=nb, mass=M,
-                                            inertia=M * (4 * BLOCK_HALF[0] ** 2) / 12))
-    mbs.AddObject(CoordinateConstraint(markerNumbers=[ground_coord, _marker_coordinate(mbs, nb, 2)]))
-    anchor = ground_coord if frame is None else _marker_coordinate(mbs, frame.node, 0)   # k1's fixed end
-    mbs.AddObject(CoordinateSpringDamper(markerNumbers=[anchor, _marker_coordinate(mbs, nb, 0)],
-                                         stiffness=p["k1"], damping=0.0))
-    block_centre = mbs.AddMarker(MarkerBodyPosition(bodyNumber=block, localPosition=[0, 0, 0]))
-    mbs.AddLoad(LoadForceVector(markerNumber=block_centre,
-                                loadVector=[0.0, -M * g, 0.0]))
-    nodes["block"] = nb
-
-    if p["m_a"] > 0.0 and frame is None:
-        nodes["pendulum"] = _pendulum(mbs, p, geo, block, st, sensors)
-    elif p["m_a"] > 0.0:
-        _springs_on_frame(mbs, p, geo, block, frame, sensors)
-
+    nodes, sensors, frame = {}, {}, None
+    if compliant:   # the pendulum and its carrier one rigid body (rig.lab_stand.frame)
+        nodes["block"], block = lsf.add_block(mbs, p, st, ls.frame_rest_y(p))
+        frame = lsf.add_frame(mbs, p, geo, st)
+        if p["m_a"] > 0.0:
+            _pendulum_springs(mbs, p, geo, block, lsf.on_pendulum(mbs, frame))
+        nodes["frame"] = frame.node
+        if frame.post:
+            nodes["bed"] = frame.bed
+    else:
+        nodes["block"], block = _block(mbs, p, st, ground_coord)
+        if p["m_a"] > 0.0:
+            nodes["pendulum"] = _pendulum(mbs, p, geo, block, st, sensors)
     nodes["rotor"] = _rotor(mbs, p["J_u"], geo.block_A, st["w_u"])
     if full:
         nodes["pulley"] = _rotor(mbs, p["J_m"], (-0.3, -0.05), st["w_p"])
-    if frame is not None:
-        nodes["frame"] = frame.node
-    interaction = _interaction(mbs, p, programs, nodes, full)
+    contact = contact_of(p, options, friction, friction_mode, programs)
+    if contact.has_state:   # z starts at its steady state of the start's slip and load
+        v0, n0 = st["x1_t"] - programs.belt(0.0), ls.BaseContact.of(p).normal_force(st["y_b"], st["y_b_t"])
+        nodes["bristles"] = add_bristles(mbs, steady_state(contact.law, float(v0), float(n0)))
+    if compliant:
+        interaction = lsf.install(mbs, p, programs, nodes, full, frame, contact, drive=options["drive"] == "stepper")
+    else:
+        interaction = install(mbs, p, programs, nodes, full, contact)
 
     for name, node in nodes.items():
         sensors[name] = mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True,
                                                  outputVariableType=OVT.Coordinates))
         sensors[name + "_t"] = mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True,
                                                         outputVariableType=OVT.Coordinates_t))
-    model = Model(sc, mbs, p, options, sensors, nodes,
+    ran = options if contact.source == "option" else options.updated(friction=USER)
+    model = Model(sc, mbs, p, ran, sensors, nodes,
                   dict(geometry=geo, programs=programs, interaction=interaction, block=block,
-                       ground_coordinate=ground_coord, frame=frame, full=full, seed=seed))
+                       ground_coordinate=ground_coord, frame=frame, full=full, seed=seed, contact=contact),
+                  {"friction": contact.record()}, [lambda stats: contact.note(stats.wall_s)])
     if parts is not None:
         parts(model)
     mbs.Assemble()
@@ -240,160 +260,13 @@ def _pendulum(mbs, p, geo, block, st, sensors):
     return n
 
 
-def _springs_on_frame(mbs, p, geo, block, frame, sensors) -> None:
-    """The pendulum's springs and the arm laser's point on the compliant frame's pendulum link
-    (its weight and the torque Q are the tree's own: :func:`_frame`)."""
-    def on_pendulum(local):
-        return mbs.AddMarker(MarkerKinematicTreeRigid(objectNumber=frame.tree, linkNumber=frame.pendulum_link,
-                                                      localPosition=list(local) + [0.0]))
-    t1 = _pendulum_springs(mbs, p, geo, block, on_pendulum)
-    sensors["arm"] = mbs.AddSensor(SensorMarker(markerNumber=t1, storeInternal=True, outputVariableType=OVT.Position))
-
-
-@dataclass(frozen=True)
-class Frame:
-    """The compliant frame: one ``ObjectKinematicTree`` whose node holds the frame's x and y
-    (two prismatic joints on the mount) and, with the pendulum, its angle (a revolute joint at
-    the pivot: the hinge is exact, in minimal coordinates, which an explicit solver accepts).
-    Markers on the frame: ``MarkerKinematicTreeRigid(tree, frame_link)``, on the pendulum
-    ``(tree, pendulum_link)``; coordinates: ``MarkerNodeCoordinate(node, 0 | 1 | 2)``."""
-
-    node: int
-    tree: int
-    frame_link: int
-    pendulum_link: int | None
-
-
-def _frame(mbs, p, geo, st, ground_coord) -> Frame:
-    """The frame on its mount (springs-dampers k_fx/c_fx, k_fy/c_fy to the room) with the
-    pendulum hinged to it at the pivot O; gravity on both, the torque Q on the hinge."""
-    eye, zero = np.eye(3), np.zeros((3, 3))
-    types, masses, coms, inertias = [exu.JointType.PrismaticX, exu.JointType.PrismaticY], [0.0, p["m_f"]], \
-        [[0.0, 0.0, 0.0]] * 2, [zero, zero]     # link 0 a massless carriage in x, link 1 the frame
-    offsets, q0, v0, forces = [[0.0, 0.0, 0.0]] * 2, [0.0, ls.frame_rest_y(p)], [0.0, 0.0], [0.0, 0.0]
-    pendulum = None
-    if p["m_a"] > 0.0:
-        bar = angle_bar_inertia(p["a"], p["b"], p["m_a"])
-        pendulum = 2
-        types.append(exu.JointType.RevoluteZ)
-        masses.append(p["m_a"])
-        coms.append(list(geo.cg) + [0.0])
-        inertias.append(np.diag([0.0, 0.0, bar.J - p["m_a"] * bar.l ** 2]))   # about the c.g.: J about O
-        offsets.append(list(geo.pivot) + [0.0])
-        q0.append(-st["y1"] / p["r"])
-        v0.append(-st["y1_t"] / p["r"])
-        forces.append(p["Q"])                                                  # CCW = -y1 direction
-    n = len(types)
-    node = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0] * n, initialCoordinates=q0,
-                                       initialCoordinates_t=v0, numberOfODE2Coordinates=n))
-    tree = mbs.AddObject(ObjectKinematicTree(
-        nodeNumber=node, jointTypes=types, linkParents=list(range(-1, n - 1)),
-        jointTransformations=exu.Matrix3DList([eye] * n), jointOffsets=exu.Vector3DList(offsets),
-        linkInertiasCOM=exu.Matrix3DList(inertias), linkCOMs=exu.Vector3DList(coms), linkMasses=masses,
-        gravity=[0.0, -p["g"], 0.0], jointForceVector=forces))
-    for i, (k, c) in enumerate(((p["k_fx"], p["c_fx"]), (p["k_fy"], p["c_fy"]))):
-        mbs.AddObject(CoordinateSpringDamper(markerNumbers=[ground_coord, _marker_coordinate(mbs, node, i)],
-                                             stiffness=k, damping=c))
-    return Frame(node, tree, 1, pendulum)
-
-
-def _interaction(mbs, p, programs, nodes, full):
-    """The forces that couple block, rotor, pulley (and frame), as symbolic ObjectGenericODE2s:
-    one on the rigid frame; on the compliant frame two, the contact (block, pulley, frame) and
-    the motors (block, rotor, pulley), since Exudyn's symbolic vectors hold at most 7
-    coordinates (8 abort: docs/engine_notes.md). Returns the objects and their nodes."""
-    if "frame" not in nodes:
-        order = ["block", "rotor"] + (["pulley"] if full else [])
-        objects = [(order, interaction_force(p, programs, full))]
-    else:
-        n_frame = len(np.atleast_1d(mbs.GetNode(nodes["frame"])["referenceCoordinates"]))
-        objects = [(["block"] + (["pulley"] if full else []) + ["frame"], framed_contact_force(p, programs, full,
-                                                                                            n_frame)),
-                   (["block", "rotor"] + (["pulley"] if full else []), motor_force(p, programs, full))]
-    made = []
-    for order, force in objects:
-        obj = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[nodes[k] for k in order]))
-        n = sum(len(np.atleast_1d(mbs.GetNode(nodes[k])["referenceCoordinates"])) for k in order)
-        install_symbolic_generic_ode2_force(mbs, obj, force, n)
-        made.append((obj, order))
-    return made
-
-
-def _contact_law(p, programs, full, xp):
-    """``law(t, y, y_t, v_x, w_p) -> (N, F)``: the soft base's normal force N and the friction
-    force F of eq. (9) (``models.lab_stand.BaseContact``) for the block at height ``y`` and
-    vertical velocity ``y_t`` over the base, moving at ``v_x`` over the belt's frame, the
-    belt at its program speed or (full model) at the pulley speed ``w_p``."""
-    contact, r_bp, belt = ls.BaseContact.of(p), p["r_bp"], programs.belt
-
-    def law(t, y, y_t, v_x, w_p):
-        normal = contact.normal_force(y, y_t, xp)
-        v_b = r_bp * w_p if full else belt(t, xp)
-        return normal, contact.friction_force(v_x - v_b, normal, xp)
-
-    return law
-
-
-def interaction_force(p, programs, full: bool, xp=ESYM):
-    """The coupling forces on the rigid frame, ``f(t, q, q_t) -> list`` on q = (block x, y,
-    angle, rotor angle [, pulley angle]), evaluated with ``xp`` (symbolic by default):
-
-    * the soft base's normal force N and the friction force mu(V_rel) N of eq. (9)
-      (:func:`_contact_law`), with its reaction on the pulley (full model);
-    * the imbalance force on the block and the two motors' torques, eqs. (1), (3), (6)
-      (``models.lab_stand.Motors``).
-    """
-    law, motors, r_bp = _contact_law(p, programs, full, xp), ls.Motors.of(p), p["r_bp"]
-    belt, rotor = programs.belt, programs.rotor
-
-    def force(t, q, q_t):
-        normal, friction = law(t, q[1], q_t[1], q_t[0], q_t[4] if full else None)
-        f_x, f_y = motors.imbalance_force(q[3], q_t[3], xp)
-        out = [f_x - friction, normal + f_y, 0.0 * t, motors.exciter_torque(rotor(t, xp), q_t[3])]
-        if full:
-            out.append(motors.drive_torque(belt(t, xp) / r_bp, q_t[4]) + r_bp * friction)
-        return out
-
-    return force
-
-
-def framed_contact_force(p, programs, full: bool, n_frame: int, xp=ESYM):
-    """The contact on the compliant frame, ``f(t, q, q_t) -> list`` on q = (block x, y, angle
-    [, pulley angle], frame x, frame y [, pendulum angle]) (``n_frame`` frame coordinates):
-    the base and the belt sit on the frame, so N and V_rel are taken relative to it, and the
-    frame takes the contact's reaction (the belt's drive is on it too)."""
-    law, r_bp = _contact_law(p, programs, full, xp), p["r_bp"]
-    f = 4 if full else 3                                   # the frame's x among the coordinates
-
-    def force(t, q, q_t):
-        normal, friction = law(t, q[1] - q[f + 1], q_t[1] - q_t[f + 1], q_t[0] - q_t[f], q_t[3] if full else None)
-        return ([-friction, normal, 0.0 * t] + ([r_bp * friction] if full else [])
-                + [friction, -normal] + [0.0 * t] * (n_frame - 2))
-
-    return force
-
-
-def motor_force(p, programs, full: bool, xp=ESYM):
-    """The motors on the compliant frame, ``f(t, q, q_t) -> list`` on q = (block x, y, angle,
-    rotor angle [, pulley angle]): the imbalance force on the block, the exciter's torque on
-    the rotor, the drive's on the pulley (eqs. 1, 3, 6; ``models.lab_stand.Motors``)."""
-    motors, r_bp, belt, rotor = ls.Motors.of(p), p["r_bp"], programs.belt, programs.rotor
-
-    def force(t, q, q_t):
-        f_x, f_y = motors.imbalance_force(q[3], q_t[3], xp)
-        out = [f_x, f_y, 0.0 * t, motors.exciter_torque(rotor(t, xp), q_t[3])]
-        if full:
-            out.append(motors.drive_torque(belt(t, xp) / r_bp, q_t[4]))
-        return out
-
-    return force
 
 
 # --- the rig contract (rig.simulate) ----------------------------------------------------------
 
 def simulate(params: ParameterSet, options: Options | None = None, duration: float = DEFAULT_DURATION, *,
              programs: ls.Programs | None = None, state0=None, seed: int = 0, progress=None,
-             parts=None, stream=None) -> Run:
+             parts=None, stream=None, friction=None, friction_mode: str = "auto") -> Run:
     """Build and run the stand for ``duration`` s (:func:`rig.simulate.simulate`); return the
     sensor signals as a :class:`Run`.
 
@@ -411,8 +284,14 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     drive sits on it). ``progress(fraction)`` is called as the solve advances; ``stream`` (a
     viewer's live hook, :class:`rig.viewer.LiveStream`) sends the sensors as they are written.
 
+    The friction law is the option ``friction`` (default eq. (9)) with its parameters from
+    ``params``, or ``friction``: a law of one's own (a function ``(v_rel, N, xp) -> F``, a
+    state class, a law object, or ``"FILE.py:NAME"``, ``"FILE.csv"``, a ``rig fit`` result;
+    :mod:`rig.friction`), probed before the run; ``friction_mode`` (``auto``, ``compiled``,
+    ``callback``) says how it runs. A law with a state adds ``bristle_z_m``.
+
     The step h is checked against the stiff parts (:func:`stiff_rates`); a run that leaves
-    its physical range (:func:`bounds`) stops with :class:`rig.engine.RunDiverged`.
+    its physical range (:func:`bounds`) stops with :class:`rig.run.RunDiverged`.
 
     >>> from models.lab_stand import machine_driven_chain_table1
     >>> run = simulate(machine_driven_chain_table1(), duration=0.5)
@@ -420,44 +299,117 @@ def simulate(params: ParameterSet, options: Options | None = None, duration: flo
     ('lab-stand', 1001, 0.5)
     """
     return skeleton.simulate(sys.modules[__name__], params, options, duration, progress=progress, stream=stream,
-                             programs=programs, state0=state0, seed=seed, parts=parts)
+                             programs=programs, state0=state0, seed=seed, parts=parts, friction=friction,
+                             friction_mode=friction_mode)
 
 
-def prepare(params: ParameterSet, options: Options, duration: float, programs=None, **_) -> tuple:
-    """The stand's own input checks: the speed programs over the run (``models.lab_stand.check_programs``)."""
+def prepare(params: ParameterSet, options: Options, duration: float, programs=None, friction=None,
+            friction_mode: str = "auto", **extra) -> tuple:
+    """The stand's own input checks: the pendulum and its geometry (``models.lab_stand.check_pendulum``),
+    the speed programs over the run (``models.lab_stand.check_programs``) and the friction law
+    (:func:`contact_of`: fits, probed), resolved once for the run."""
+    ls.check_pendulum(params)
     if programs is not None:
         ls.check_programs(programs, duration)
-    return params, []
+    if (options["drive"] == "stepper" and options["model"] == "simplified" and programs is not None
+            and not hasattr(programs.belt, "distance")):
+        raise ParameterError("option drive = stepper times the drive's jolts by the belt's travel: the belt program "
+                             "needs a method distance(t, xp) (models.drive_programs.Constant, LinearSweep), or use "
+                             "model = full (the pulley's turn)")
+    contact = contact_of(params, options, friction, friction_mode, programs)
+    notes = [] if _is_own_law(params, contact.law) else [f"friction law {contact.law.name!r} ({contact.law.kind}, "
+                                                          f"{'compiled' if contact.compiled else 'python callback'})"]
+    return params, notes, {**extra, "programs": programs, "friction": contact, "friction_mode": friction_mode}
+
+
+#: The kinds of law the stand cannot run, and why (models.lab_stand_friction).
+REFUSE = fr.kind_refusals(stick="it needs the holding force on the block (the springs' and the pendulum's forces), "
+                                "which the stand's connectors do not hand to its contact; it runs on the stern bearing")
+
+
+#: The slip speed (in belt speeds) a state law's step check resolves: case 3's slips reach 5.7.
+SLIP_SCALE = 6.0
+
+
+def _speed(p) -> float:
+    """The belt's largest program speed (m/s)."""
+    return ls.pulley_speed_deg_s(p) * math.pi / 180.0 * p["r_bp"]
+
+
+def contact_of(params: ParameterSet, options: Options, friction=None, friction_mode: str = "auto",
+               programs=None) -> fr.Contact:
+    """The friction law of a run (:func:`rig.friction.resolve`), probed at the block's largest
+    normal force (weight and imbalance, N) and the belt's speed; a resolved ``friction`` is
+    returned as it is."""
+    if isinstance(friction, fr.Contact):
+        return friction
+    law, source = fr.chosen_law(NAME, "eq9", params, options, friction)
+    n_max = force_scale(params)[0]
+    size = contact_size(params, options, law.has_state)
+    return fr.resolve(NAME, law, source, n_max, max(_speed(params), 1e-3), mode=friction_mode, refuse=REFUSE,
+                      coordinates=size)
+
+
+def _is_own_law(p, law) -> bool:
+    """The stand's own eq. (9) with the values of ``p``."""
+    return isinstance(law, Eq9) and law == Eq9.of(p)
 
 
 #: What each rate of :func:`stiff_rates` belongs to, for the step check's message.
 PARTS = {"k_by": "soft base", "c_by": "soft base's damping", "alpha": "creep branch of eq. (9)",
+         "v_eps": "friction law's regularized sign", "sigma0": "bristles (stiffness and relaxation)",
+         "sigma1": "bristle damping", "table": "tabulated law's steepest slope",
          "k1": "block springs", "d_un": "exciter motor", "k2": "pendulum springs",
          "c1": "pendulum damping", "d_m": "drive motor", "J_m": "friction feedback on the drive",
          "k_fx": "frame's mount along the belt", "k_fy": "frame's mount normal to the belt (with the base)",
-         "c_fx": "frame's mount damping along the belt", "c_fy": "frame's mount damping normal to the belt"}
+         "c_fx": "frame's mount damping along the belt", "c_fy": "frame's mount damping normal to the belt",
+         "k_px": "post on the bed along the belt", "k_py": "post on the bed normal to the belt",
+         "c_px": "post's damping along the belt", "c_py": "post's damping normal to the belt",
+         "microstep_deg": "stepper drive's jolt (an eighth of a micro-step long)"}
 
 
-def stiff_rates(params: ParameterSet, options: Options, **_) -> dict[str, float]:
-    """The fastest rate (1/s) of each stiff part (:func:`models.lab_stand.stiff_rates`)."""
-    return ls.stiff_rates(params, options)
+def stiff_rates(params: ParameterSet, options: Options, friction=None, **_) -> dict[str, float]:
+    """The fastest rate (1/s) of each stiff part (:func:`models.lab_stand.stiff_rates`); with a
+    law other than eq. (9) its own rates (its ``stiff_rates`` at the largest normal force and
+    six times the belt's speed: case 3's slips reach 5.7 times it, and RK4 stays stable to 2.8 times the
+    rate a step resolves) on the block's inertia
+    (with the frame's, compliant) and, full model, on the pulley's, in place of eq. (9)'s."""
+    p = params
+    rates = ls.stiff_rates(p, options)
+    law = friction.law if isinstance(friction, fr.Contact) else fr.chosen_law(NAME, "eq9", p, options, friction)[0]
+    if _is_own_law(p, law):
+        return rates
+    for key in ("alpha", "J_m"):
+        rates.pop(key, None)
+    M = p["m"] + p["m_s"]
+    inertias = [1.0 / (1.0 / M + 1.0 / p["m_f"]) if options["frame"] == "compliant" else M]
+    if options["model"] == "full":
+        inertias.append(p["J_m"] / p["r_bp"] ** 2)
+    n_max, v_scale = force_scale(p)[0], SLIP_SCALE * max(_speed(p), 1e-3)
+    for inertia in inertias:
+        for key, rate in law.stiff_rates(n_max, v_scale, inertia).items():
+            rates[key] = max(rates.get(key, 0.0), rate)
+    return rates
 
 
 def title(model: Model, duration: float) -> str:
     """One line: model, belt program, frame, duration."""
     o = model.options
     frame = ", compliant frame" if o["frame"] == "compliant" else ""
-    return f"lab stand, {o['model']} model, belt {o['belt']}{frame}, {duration:g} s"
+    law = model.handles["contact"].law
+    friction = "" if _is_own_law(model.params, law) else f", friction {law.name}"
+    return f"lab stand, {o['model']} model, belt {o['belt']}{frame}{friction}, {duration:g} s"
 
 
-def force_scale(p) -> tuple[float, float]:
+def force_scale(p, mu: float | None = None) -> tuple[float, float]:
     """``(N_max, F)`` (N): the largest normal force on the block (its weight and the imbalance
-    force) and the largest force on it along the belt (eq. 9's peak coefficient on N_max, the
-    imbalance, the pendulum's torque Q / r and weight m_a g through its springs)."""
+    force) and the largest force on it along the belt (the friction law's peak coefficient
+    ``mu``, default eq. (9)'s, on N_max, the imbalance, the pendulum's torque Q / r and
+    weight m_a g through its springs)."""
     M = p["m"] + p["m_s"]
     f_imb = p["m_u"] * p["r_un"] * p["omega_un"] ** 2
     n_max = M * p["g"] + f_imb
-    mu = mu_eq9_peak(p["mu0"], p["alpha"], p["beta"], p["gamma"])[1]
+    mu = mu_eq9_peak(p["mu0"], p["alpha"], p["beta"], p["gamma"])[1] if mu is None else mu
     return n_max, mu * n_max + f_imb + abs(p["Q"]) / p["r"] + p["m_a"] * p["g"]
 
 
@@ -470,10 +422,13 @@ def bounds(model: Model, duration: float) -> list[Bound]:
     * block y: 100 times the deepest press into the base, (N_max + F) / k_by, plus 10 times the
       forced motion of the free block under the imbalance, plus a lift of its own height;
     * pendulum angle: a quarter turn (its arms would turn past the springs' lines);
-    * frame x, y (compliant frame): 100 times the weight on the mount and twice F, over the mount.
+    * frame x, y (compliant frame): 100 times the weight on the mount and twice F, over the mount
+      (without a mount, 10 times the frame's travel under that load).
     """
     p, mbs, nodes = model.params, model.mbs, model.nodes
-    n_max, force = force_scale(p)
+    contact = model.handles["contact"]
+    own = _is_own_law(p, contact.law)
+    n_max, force = force_scale(p, None if own else contact.report.max_ratio)
     M, T = p["m"] + p["m_s"], duration
     v_belt = ls.pulley_speed_deg_s(p) * math.pi / 180.0 * p["r_bp"]
     hold = p["k1"] + p["k2"]
@@ -496,14 +451,23 @@ def bounds(model: Model, duration: float) -> list[Bound]:
                          lambda: mbs.GetNodeOutput(nodes["pendulum"], OVT.Coordinates), pendulum, "a quarter turn"))
     if "frame" in nodes:
         def frame(i):
-            return lambda: mbs.GetNodeOutput(nodes["frame"], OVT.Coordinates)[i]
+            return lambda: lsf.frame_motion(model.handles["frame"],
+                                           mbs.GetNodeOutput(nodes["frame"], OVT.Coordinates))[i]
         load = (p["m_f"] + p["m_a"] + M) * p["g"] + 2.0 * force
         mount = ("m_f", "k_fx", "k_fy", "c_fx", "c_fy")
-        why = "100 x the weight on the mount and twice the largest force on the block, over the mount"
-        out += [Bound("frame x", "m", 100.0 * load / p["k_fx"], frame(0), mount + body, why),
-                Bound("frame y", "m", 100.0 * load / p["k_fy"], frame(1), mount + ("m", "m_s", "m_a", "k_by"), why)]
+        why = ("100 x the weight on the mount and twice the largest force on the block, over the mount (a free "
+               "frame: 10 x its travel under that load)")
+
+        def reach(k):   # a mount that holds the frame, or none (a free frame)
+            return 100.0 * load / k if k > 0 else 10.0 * load * T * T / (2.0 * (p["m_f"] + p["m_a"]))
+        out += [Bound("frame x", "m", reach(p["k_fx"]), frame(0), mount + body, why),
+                Bound("frame y", "m", reach(p["k_fy"]), frame(1), mount + ("m", "m_s", "m_a", "k_by"), why)]
         if p["m_a"] > 0.0:
-            out.append(Bound("pendulum angle", "rad", math.pi / 2, frame(2), pendulum, "a quarter turn"))
+            out.append(Bound("pendulum angle", "rad", math.pi / 2,
+                             lambda: mbs.GetNodeOutput(nodes["frame"], OVT.Coordinates)[2], pendulum, "a quarter turn"))
+    if "bristles" in nodes:
+        out.append(Bound("bristle deflection z", "m", fr.bristle_limit(contact), lambda: mbs.GetNodeOutput(
+            nodes["bristles"], OVT.Coordinates_t), ("sigma0", "Fc", "Fs", "Fn"), "10 x the bristles' bound"))
     return out
 
 
@@ -514,27 +478,34 @@ def signals(model: Model, t, data: dict) -> dict:
     th, wu = data["rotor"][:, 0], data["rotor_t"][:, 0]
     programs = model.handles["programs"]
     v_b = p["r_bp"] * data["pulley_t"][:, 0] if model.handles["full"] else programs.belt(t, NUMPY) + 0 * t
-    contact = ls.BaseContact.of(p)
+    base, law = ls.BaseContact.of(p), model.handles["contact"].law
     framed = "frame" in model.nodes
     if framed:   # the base and the belt sit on the frame
-        (xf, yf), (xft, yft) = data["frame"][:, :2].T, data["frame_t"][:, :2].T
-        v_rel, normal = xt - xft - v_b, contact.normal_force(y - yf, yt - yft)
+        moves = lsf.frame_signals(model.handles["frame"], data, model.handles["geometry"])
+        xf, yf, xft, yft = (moves[k] for k in ("frame_x_m", "frame_y_m", "frame_vx_m_s", "frame_vy_m_s"))
+        v_rel, normal = xt - xft - v_b, base.normal_force(y - yf, yt - yft)
     else:
-        v_rel, normal = xt - v_b, contact.normal_force(y, yt)
-    friction = contact.friction_force(v_rel, normal)
+        v_rel, normal = xt - v_b, base.normal_force(y, yt)
+    if law.has_state:
+        z = data["bristles_t"][:, 0]
+        friction = on_arrays(law.force, z, v_rel, normal)
+    else:
+        friction = on_arrays(law.force, v_rel, normal)
     sig = {"block_x_m": x, "block_y_m": y, "block_vx_m_s": xt, "block_vy_m_s": yt,
            "belt_speed_m_s": v_b, "v_rel_m_s": v_rel, "normal_force_N": normal,
            "friction_force_N": friction, "rotor_angle_rad": th, "rotor_speed_rad_s": wu}
+    if law.has_state:
+        sig["bristle_z_m"] = z
     if framed:
         sig.update(frame_x_m=xf, frame_y_m=yf, frame_vx_m_s=xft, frame_vy_m_s=yft)
+        sig.update({k: moves[k] for k in ("post_x_m", "post_y_m", "post_vx_m_s", "post_vy_m_s") if k in moves})
     if p["m_a"] > 0.0:
         r = p["r"]
-        angle, rate = ((data["frame"][:, 2], data["frame_t"][:, 2]) if framed else
-                       (data["pendulum"][:, 0], data["pendulum_t"][:, 0]))
+        angle, rate = ((moves["psi"], moves["psi_t"]) if framed else (data["pendulum"][:, 0], data["pendulum_t"][:, 0]))
         sig["pendulum_y1_m"] = -r * angle
         sig["pendulum_y1_t_m_s"] = -r * rate
         geo = model.handles["geometry"]
-        sig["arm_x_m"] = data["arm"][:, 0] - (geo.pivot[0] + geo.arm_T1[0])
+        sig["arm_x_m"] = moves["arm_x_m"] if framed else data["arm"][:, 0] - (geo.pivot[0] + geo.arm_T1[0])
     noisy = model.options["noise"] == "laser"
     seed = model.handles["seed"]
     sig["laser_block_m"] = _laser(x, noisy, seed)

@@ -41,6 +41,7 @@ def figure(run, overlays=()):
     top.plot(t, run["x_m"], lw=0.6, label="x")
     top.plot(t, run["y_m"], lw=0.6, label="y")
     top.set_ylabel("displacement [m]")
+    top.set_xlabel("t [s]")
     top.set_title("whole run: from the perturbed equilibrium to the limit cycle", fontsize=9)
     mid.plot(t, run["normal_force_N"], lw=0.6, label="N")
     mid.plot(t, run["friction_force_N"], lw=0.6, label="friction")
@@ -120,7 +121,8 @@ def spectrum(run):
     """The magnitude spectrum of y over the steady part (for a comparison):
     ``(freqs_hz, level_db, unit, what)``."""
     w = run.window(steady_from(run))
-    spec = magnitude_spectrum_db(w.time_s, w["y_m"] - w["y_m"].mean(), f_max=3.0)
+    nyquist = 0.5 * run.params["sample_rate"] if "sample_rate" in run.params else 3.0
+    spec = magnitude_spectrum_db(w.time_s, w["y_m"] - w["y_m"].mean(), f_max=min(3.0, nyquist))
     return spec.freqs_hz, spec.level_db, "m", "y, steady part"
 
 
@@ -130,16 +132,18 @@ def blueprint(run=None) -> rrb.Blueprint:
     and the notes and events right."""
     mech = mechanism_view(run) if run is not None else rrb.Spatial2DView(origin="/mechanism",
                                                                           name="slider on the belt")
+    span = (float(run.time_s[0]), float(run.time_s[-1])) if run is not None else None
     return rrb.Blueprint(rrb.Horizontal(
-        rrb.Vertical(rec_.series_view("/displacement", "x, y [m]"),
-                     rec_.series_view("/velocity", "x', y' [m/s]; red band: stuck"),
-                     rec_.series_view("/force", "N, friction [N]")),
+        rrb.Vertical(rec_.series_view("/displacement", "x, y [m]", span),
+                     rec_.series_view("/velocity", "x', y' [m/s]; red band: stuck", span),
+                     rec_.series_view("/force", "N, friction [N]", span)),
         rrb.Vertical(mech,
                      rec_.Chart((0, 1), (0, 1), "", "", **CHARTS["phase"]).view(
                          "/phase", "phase portrait: red steady orbit, grey belt speed, white state at the cursor"),
                      rrb.Horizontal(
                          rec_.spectrum_chart(3.0, **CHARTS["spectrum"]).view("/spectrum", "spectrum of y (steady)"),
-                         rrb.Tabs(rrb.TextDocumentView(origin="/notes", name="parameters"),
+                         rrb.Tabs(rrb.TextDocumentView(origin="/notes", name="summary"),
+                                  rrb.TextDocumentView(origin="/parameters", name="parameters"),
                                   rrb.TextLogView(origin="/events", name="events (click: go there)")))),
         column_shares=[3, 2]), collapse_panels=True)
 
@@ -162,9 +166,11 @@ def record(run, rec) -> None:
                       chart=rec_.spectrum_chart(3.0, rec_.spectrum_range_db(level, span_db=100.0), unit,
                                                 **CHARTS["spectrum"]))
     mechanism(run, rec)
-    measured = "\n".join(f"- {k}: {_short(v)}" for k, v in run.measured.items())
-    rec_.log_markdown(rec, "/notes", f"# {run.title}\n\ncritical mu (linear) = {_critical_mu(run):.4f}\n\n"
-                      + (f"{measured}\n\n" if measured else "") + run.params.to_markdown())
+    from rig.readout import markdown_table
+    from rig.stern_bearing.measures import MEASURES
+    rec_.log_markdown(rec, "/notes", f"**{run.title}**\n\ncritical mu (linear) = {_critical_mu(run):.4f}\n\n"
+                      + markdown_table(run.measured, MEASURES["shaft-run"]))
+    rec_.log_markdown(rec, "/parameters", run.params.to_markdown())
 
 
 def _short(v) -> str:
@@ -306,7 +312,7 @@ def stability_map_figure(mu, F, lam, k_nl, c1):
         ax = fig.add_subplot(1, 3, col + 1, projection="3d")
         for z, color in surfaces:
             ax.plot_surface(MU[sl], FF[sl], z[sl], color=color, alpha=0.55, lw=0)
-        ax.set_xlabel("mu")
+        ax.set_xlabel("mu [-]")
         ax.set_ylabel("F [N]")
         ax.set_zlabel(zlabel)
         ax.set_title(title)
@@ -317,7 +323,7 @@ def stability_map_figure(mu, F, lam, k_nl, c1):
     pc = ax.pcolormesh(mu, F, mr, cmap="RdBu_r", norm=norm, shading="auto")
     ax.contour(mu, F, mr, levels=[0.0], colors="k", linewidths=1.5)
     fig.colorbar(pc, ax=ax, label="largest Re lambda [1/s]")
-    ax.set_xlabel("mu")
+    ax.set_xlabel("mu [-]")
     ax.set_ylabel("F [N]")
     ax.set_title("(c) largest real part; black: Re = 0 (critical curve)")
     fig.suptitle(f"Eigenvalues over the (mu, F) plane, k_nl = {k_nl:g} N/m^3, c1 = {c1:g} N s/m", fontsize=10)
@@ -384,7 +390,7 @@ def critical_curves_figure(families: dict, c1: float):
         for label, mc in curves.items():
             ax.plot(x, mc, lw=1.6, label=label)
         ax.set_xlabel("F [N]" if axis == "F" else "c1 [N s/m]")
-        ax.set_ylabel("critical mu")
+        ax.set_ylabel("critical mu [-]")
         ax.set_title(CURVE_TITLES[name].format(c1=c1) + " (above: unstable)", fontsize=9)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
@@ -477,7 +483,7 @@ def fig12_figure(F, mu, unstable_num, conflict, F_fine, mc_lin, mc_num, dot, p):
     ax.plot(F, mc_num, "x--", color="tab:red", lw=1.2, label="numerical boundary (bisected)")
     ax.plot([p["F"]], [p["mu"]], "o", color="red", ms=9, mec="k", label=f"red dot F={p['F']:g}, mu={p['mu']:g}")
     ax.set_xlabel("F [N]")
-    ax.set_ylabel("mu")
+    ax.set_ylabel("mu [-]")
     ax.set_title(f"(a) stability in the mu-F plane, k_nl = {p['k_nl']:g} N/m^3", fontsize=9)
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3)
     t = dot.time_s
