@@ -204,6 +204,8 @@ def orbits_study(req: RunRequest) -> StudyResult:
         t1 = time.perf_counter()
         out = continue_model(p, m)
         out["bifurcations"] = bifurcations(out)
+        for kind, key in (("period doubling", "period_doublings_n_m"), ("fold", "folds_n_m")):
+            out[key] = [e["k1_n_m"] for e in out["bifurcations"] if e["kind"] == kind]
         out["stable_k1_n_m"] = stable_intervals(out)
         out["paper_chaos_end_n_m"] = fig4.PAPER_CHAOS_END_N_M[m]
         measured["models"][m] = out
@@ -212,6 +214,7 @@ def orbits_study(req: RunRequest) -> StudyResult:
     return StudyResult(NAME, EXPERIMENT.title, p, req.options, measured,
                        tables={"branches": branch_table(measured), "bifurcations": event_table(measured)},
                        figures={"orbits": lambda: plot(res, diagram, measured)},
+                       record=lambda rec: record(res, measured, rec), blueprint=lambda: blueprint(models),
                        notes=["bifurcations on the discrete flow of the rig's RK4 step; the brute-force diagram is "
                               "fig4-bifurcation on the batched engine (exact equations)", fig4.TRANSIENT_CHAOS])
 
@@ -272,6 +275,62 @@ def plot(res, diagram: dict, measured: dict):
     axs[0, 0].set_title("Fig. 4: periodic orbits continued in k1 over the brute-force diagram (exact equations)",
                         fontsize=10)
     return fig
+
+
+def blueprint(models):
+    """The recording's layout: per model the branches over its diagram, the set-up."""
+    import rerun.blueprint as rrb
+
+    d = fig4_views._chart((0, 1), (0, 1), "", fig4_views.DIAGRAM)
+    views = [d.view(f"/orbits/{m}", f"{m} model: x1 [mm] at slip onset over k1 [N/m]; lines: orbits "
+                    "(dark: stable, light: unstable), dots: runs") for m in models]
+    return rrb.Blueprint(rrb.Horizontal(rrb.Vertical(*views), rrb.TextDocumentView(origin="/setup", name="findings"),
+                                        column_shares=[3, 1]), collapse_panels=True)
+
+
+def _light(color) -> tuple:
+    return tuple(int(c + 0.6 * (255 - c)) for c in color)
+
+
+def record(res, measured: dict, rec) -> None:
+    """Log the branches into the recording stream ``rec``: per model the runs' slip onsets
+    (grey), each orbit's slip onsets over k1 (N/m across, x1 in mm up; dark where stable,
+    light where unstable), the bifurcations as black markers, the paper's chaos end; the
+    located bifurcations as markdown."""
+    from rig import recording as rec_
+
+    k1 = np.array([pt["k1"] for pt in res.points])
+    k1_range = rec_.padded(k1.min(), k1.max(), 0.02)
+    rows = []
+    for m, mm in measured["models"].items():
+        k, x, _ = fig4_views._points(res, m)
+        xs = [1e3 * v for b in mm["branches"] for row in b["slip_x_m"] for v in row] + list(1e3 * x)
+        c = fig4_views._chart(k1_range, rec_.padded(min(xs), max(xs)) if xs else (0.0, 1.0), "x1 [mm]",
+                              fig4_views.DIAGRAM)
+        c.log_axes(rec, f"/orbits/{m}")
+        c.log_points(rec, f"/orbits/{m}/runs", k, 1e3 * x, (170, 170, 170), 1.0)
+        dark = fig4_views.MODEL_COLORS[m]
+        for j, b in enumerate(mm["branches"]):
+            n = max(len(v) for v in b["slip_x_m"])
+            pts = np.array([np.pad(np.sort(v), (0, n - len(v)), constant_values=np.nan) for v in b["slip_x_m"]])
+            st, kk = np.array(b["stable"]), np.array(b["k1_n_m"])
+            for i in range(n):
+                y = 1e3 * pts[:, i]
+                c.log_line(rec, f"/orbits/{m}/branch{j}/stable{i}", kk, np.where(st, y, np.nan), dark, 1.5)
+                c.log_line(rec, f"/orbits/{m}/branch{j}/unstable{i}", kk, np.where(~st, y, np.nan), _light(dark), 1.0)
+        ev = mm["bifurcations"]
+        c.log_points(rec, f"/orbits/{m}/bifurcations", [e["k1_n_m"] for e in ev], [1e3 * e["x1_m"] for e in ev],
+                     (0, 0, 0), 3.0)
+        end = mm["paper_chaos_end_n_m"]
+        c.log_line(rec, f"/orbits/{m}/paper_end", [end, end], c.y_range, dark, 1.0)
+        legend = [(f"{m}: orbits, stable", dark), ("unstable", _light(dark)), ("runs (brute force)", (170, 170, 170)),
+                  ("bifurcations", (0, 0, 0)), (f"paper: chaos ends {end:g} N/m", dark)]
+        c.log_legend(rec, f"/orbits/{m}/legend", legend)
+        rows += [f"| {m} | {e['kind']} | {e['period']} | {e['k1_n_m']:.4f} | {'yes' if e['located'] else 'no'} |"
+                 for e in ev]
+    rec_.log_markdown(rec, "/setup", "# Fig. 4: periodic orbits continued in k1\n\nExact equations, the rig's RK4 "
+                      "step; bifurcations located on the discrete flow.\n\n| model | kind | period | k1 (N/m) | "
+                      "located |\n| --- | --- | --- | --- | --- |\n" + ("\n".join(rows) or "| none | | | | |"))
 
 
 EXPERIMENT = Experiment(NAME, "Fig. 4: periodic orbits continued in k1, folds and period doublings, over the diagram",

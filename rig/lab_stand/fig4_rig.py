@@ -29,8 +29,8 @@ from models import lab_stand_chaos as lc
 from models.lyapunov import MIN_FLOW, start_shadow
 from models.motion_classes import Motion
 from models.numerics import NUMPY
-from rig.engine import RunFailed
 from rig.lab_stand.fig4_points import point_result, settings, stand_parameters, start_state
+from rig.run import RunFailed
 
 
 def _states(run, r_bp: float, full: bool) -> np.ndarray:

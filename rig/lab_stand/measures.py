@@ -281,21 +281,58 @@ CASE_MEASURES = [
 ]
 
 _FIG4 = [
-    M("models.*.poincare.irregular_k1_max_n_m", "N/m", "largest k1 whose Poincare section is irregular",
-      "chaos ends at 85.7 (simplified), 84.55 N/m (full)", True),
-    M("models.*.poincare.irregular_fraction", "-", "fraction of the k1 grid with an irregular section", "", True),
+    M("models.*.chaos_k1_max_n_m", "N/m", "largest k1 classified chaotic (a clearly positive exponent on a stationary "
+      "record)", "chaos ends at 85.7 (simplified), 84.55 N/m (full)", True),
+    M("models.*.chaotic_fraction", "-", "fraction of the k1 grid classified chaotic", "", True),
+    M("models.*.count_by_class.*", "", "k1 per class: period p, chaotic, quasi-periodic, steady, transient, failed",
+      "", True),
     M("models.*.paper_chaos_end_n_m", "N/m", "the paper's end of the chaotic range, by model"),
-    M("models.*.poincare.*", "", "the paper's section (x1 where the block's acceleration crosses 0) per k1: "
-      "points, distinct values, repeat lag, map multiplier, period counts, regime changes"),
-    M("models.*.slip.*", "", "the stick-to-slip section per k1, as the Poincare section"),
-    M("models.*.failed_points", "", "k1 points that failed"),
-    M("setup.*", "", "the set-up: k1 range (N/m), duration and transient (s), belt speed (m/s), exciter (rad/s)"),
+    M("models.*.chaos_k1_min_n_m", "N/m", "smallest k1 classified chaotic"),
+    M("models.*.k1_n_m", "N/m", "the k1 grid"),
+    M("models.*.class", "", "each k1's class"),
+    M("models.*.kind", "", "each k1's kind of motion (period, chaotic, quasi-periodic, steady, transient, failed)"),
+    M("models.*.period", "", "each k1's period in slip onsets (0: none)"),
+    M("models.*.exponent_1_s", "1/s", "each k1's largest transverse Lyapunov exponent"),
+    M("models.*.exponent_se_1_s", "1/s", "its standard error over the windows"),
+    M("models.*.exponent_spread_1_s", "1/s", "the spread of the windows' exponents"),
+    M("models.*.settle_s", "s", "when each k1's motion became stationary (None: not seen)"),
+    M("models.*.decided_s", "s", "when each k1's class was decided (its run stopped)"),
+    M("models.*.n_slips", "", "slip onsets recorded per k1"),
+    M("models.*.mean_belt_m_s", "m/s", "each k1's mean belt speed"),
+    M("models.*.chaotic_bands_n_m", "N/m", "the unbroken runs of chaotic k1 (first, last)"),
+    M("models.*.longest_chaotic_band_n_m", "N/m", "the longest of them"),
+    M("models.*.chaos_ends", "", "where a chaotic band ends: last chaotic k1, the next k1 and its class"),
+    M("models.*.chaos_starts", "", "where a chaotic band starts, as chaos_ends"),
+    M("models.*.period_doublings_along_k1", "", "neighbouring k1 whose periods double"),
+    M("models.*.failed_points", "", "k1 points whose run failed, with why"),
+    M("setup.*", "", "the set-up: k1 range (N/m), duration (s), equations, start, belt speed (m/s), exciter (rad/s)"),
     M("resolution.*", "", "k1 points per model and step (N/m) against the paper's 5001 points of 0.001 N/m"),
-    M("cost.*", "", "sweep wall time (s), points, points per s"),
-    M("sections.*", "", "what each section is"),
-    M("period_measure", "", "how the period is counted"),
+    M("classifier.*", "", "the classifier's settings: windows, renormalisation, tolerances, least chaotic record (s)"),
+    M("cost.*", "", "sweep wall time (s), points computed and resumed, points per s, mean simulated s per point"),
     M("engine", "", "exudyn or batched"),
-    M("engine_check.*", "", "batched engine: its deviation from the Exudyn rig at sampled k1"),
+    M("engine_check.max_x1_um", "µm", "batched engine against the Exudyn rig: largest x1 deviation over the first "
+      "compare_s from the same start", "", True),
+    M("engine_check.same_class", "", "check points where both engines give the same class", "", True),
+    M("engine_check.*", "", "batched engine: its check against the Exudyn rig at sampled k1 (pointwise, class, "
+      "exponent)"),
+]
+
+_ORBITS = [
+    M("models.*.period_doublings_n_m", "N/m", "located period doublings of the continued orbits",
+      "period doubling, then chaos ending at 85.7 (simplified), 84.55 N/m (full)", True),
+    M("models.*.folds_n_m", "N/m", "located folds (saddle-node) of the continued orbits", "", True),
+    M("models.*.stable_k1_n_m.*", "N/m", "per period, the k1 intervals with a stable orbit", "", True),
+    M("models.*.paper_chaos_end_n_m", "N/m", "the paper's end of the chaotic range, by model"),
+    M("models.*.seed_k1_n_m", "N/m", "the k1 whose settled runs start the branches"),
+    M("models.*.branches.*", "", "each branch: period, seed, direction, k1 (N/m), period (s), stability, "
+      "multipliers, slip onsets (m), why it stopped"),
+    M("models.*.bifurcations.*", "", "each located bifurcation: kind, branch period, k1 (N/m), bracket, located"),
+    M("models.*.failed_starts.*", "", "doubled branches that could not be started, with why"),
+    M("models.*.failed_starts", "", "doubled branches that could not be started"),
+    M("models.*.bifurcations", "", "the located bifurcations (none)"),
+    M("diagram.*", "", "the brute-force diagram beneath (fig4-bifurcation, batched engine): k1, class, exponent"),
+    M("diagram_setup.*", "", "its set-up, as fig4-bifurcation's"),
+    M("cost.*", "s", "wall time of the diagram and of each model's continuation"),
 ]
 
 _FRAME = [
@@ -342,5 +379,5 @@ _READINGS = [
 ]
 
 #: Every experiment's measures (rig.readout): the eight cases, Fig. 4, the frame studies.
-MEASURES = {**{f"case{n}": CASE_MEASURES for n in range(1, 9)}, "fig4-bifurcation": _FIG4,
+MEASURES = {**{f"case{n}": CASE_MEASURES for n in range(1, 9)}, "fig4-bifurcation": _FIG4, "fig4-orbits": _ORBITS,
             "frame-mode-sweep": _FRAME, "line-100hz": _LINE100, "reference-readings": _READINGS}
