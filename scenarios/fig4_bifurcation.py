@@ -16,7 +16,8 @@ from _run import main
 # both models (option model = simplified and full). The paper ran 40 s per value and dropped
 # the first 15 s; here each value runs until its class is decided (at most 240 s, chaos only on
 # a stationary record of at least 120 s: docs/chaos_and_periodic_orbits.md). Table 1 for the
-# rest. Not given by the paper for this study: the belt speed (Table 2's pulley, 7.2 deg/s = 12.6 mm/s) and the exciter (off).
+# rest. Not given by the paper for this study: the belt speed (Table 2's pulley, 7.2 deg/s =
+# 12.6 mm/s) and the exciter (off).
 # The experiment fig4-bifurcation is this set-up: the script changes nothing in it.
 
 
