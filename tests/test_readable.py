@@ -56,7 +56,7 @@ def test_an_unknown_measure_is_refused_before_anything_runs(tmp_path, capsys):
     assert "unknown measure 'block_dominat_hz'" in err and "Did you mean block_dominant_hz" in err
     assert len(err.splitlines()) == 1 and not any(tmp_path.iterdir())   # nothing ran, nothing written
     check_measures(["block_dominant_hz", "measured.stick_fraction", "solve.wall_s"], experiments.get("case4"))
-    check_measures(["models.full.poincare.irregular_fraction"], experiments.get("fig4-bifurcation"))
+    check_measures(["models.full.chaos_k1_max_n_m"], experiments.get("fig4-bifurcation"))
 
 
 # --- a run's table, several runs' lines --------------------------------------------------------
