@@ -228,7 +228,7 @@ def fold_text(study, F: float) -> str:
     """The fold at ``F`` as ``0.4939 (±0.0003)`` in units of mu_c, or why there is none."""
     f = fold_of(study, F)
     if f["kind"] != "fold":
-        return f"none ({f['kind']})"
+        return "no fold found" if f["kind"] == "none" else f"none ({f['kind']})"
     change = f["eps_change_mu"] / f["linear_mu_c"]
     return f"{f['fold_fraction_of_mu_c']:.4f}" + (f" (±{change:.4f})" if math.isfinite(change) else "")
 
@@ -239,13 +239,25 @@ def fold_in_bracket(study) -> str:
     return f"{sum(f['fold_in_bracket'] for f in fs)} of {len(fs)}"
 
 
+def fold_below_cycles(study) -> str:
+    """``n of m``: preloads with a fold whose fold lies below the lowest mu any release found in
+    stick-slip (as the exact boundary of the subcritical region must)."""
+    fs = [f for f in study["fold_of_cycles"]["by_F"] if f.get("fold_below_lowest_cycle") is not None]
+    return f"{sum(f['fold_below_lowest_cycle'] for f in fs)} of {len(fs)}"
+
+
+def folds_missing(study) -> str:
+    """The preloads (N) where the continuation found no fold, ``11, 14``."""
+    return ", ".join(f"{f['F']:g}" for f in study["fold_of_cycles"]["by_F"] if f["kind"] != "fold") or "none"
+
+
 def fold_eps(study) -> str:
     """The regularizations (m/s) of the fold, ``1e-2, 3e-3, 1e-3``."""
     return ", ".join(f"{e:g}" for e, _h in study["fold_of_cycles"]["eps_steps"])
 
 
 FUNCTIONS = {f.__name__: f for f in (
-    fold_of, fold_text, fold_in_bracket, fold_eps,
+    fold_of, fold_text, fold_in_bracket, fold_below_cycles, folds_missing, fold_eps,
     span, map_curve, map_min, min_mu_span, at_c1_span, F_span_unstable, kbm_err, undamped_mu_c, facts,
     knl_for_minimum_at, c1_step, mu_c_span_over_c1, error_range, hb, hb_last, kbm_low_span, hb_converged_from,
     regimes, change_pct, peak, grid_bracket_span, bracket, lowest_fraction, mu_c_at, release_map,
