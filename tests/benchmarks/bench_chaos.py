@@ -19,6 +19,7 @@ Timings on a shared machine are guides: the load average is printed beside them.
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import os
 import sys
 import time
@@ -95,22 +96,24 @@ def _baseline_chunk(args):
 
 def fig4(every: int, workers: int = 2) -> None:
     k1 = np.round(np.linspace(83.0, 88.0, 5001), 6)[::every]
-    chunks = [(m, k1[j::workers * 4].tolist()) for m in ("simplified", "full") for j in range(workers * 4)]
-    chunks = [c for c in chunks if c[1]]
     _classify_chunk(("full", [85.0]))         # compile or load the caches outside the timing
     _baseline_chunk(("full", [85.0]))
     load0 = os.getloadavg()[0]
-    with ProcessPoolExecutor(workers) as pool:
-        t0 = time.perf_counter()
-        results = list(pool.map(_classify_chunk, chunks))
-        wall = time.perf_counter() - t0
+    # the classifier spreads a chunk's points over the cores itself (numba prange, OpenMP: no fork
+    # after it); the old kernel is serial, so its baseline runs on `workers` spawned processes
+    t0 = time.perf_counter()
+    results = [_classify_chunk((m, k1.tolist())) for m in ("simplified", "full")]
+    wall = time.perf_counter() - t0
+    chunks = [(m, k1[j::workers * 4].tolist()) for m in ("simplified", "full") for j in range(workers * 4)]
+    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        list(pool.map(_baseline_chunk, chunks[:workers]))   # the workers' imports and caches, untimed
         t1 = time.perf_counter()
-        list(pool.map(_baseline_chunk, chunks))
+        list(pool.map(_baseline_chunk, [c for c in chunks if c[1]]))
         base = time.perf_counter() - t1
     rows = [r for rs, _ in results for r in rs]
     n = len(rows)
     simulated = np.array([r[5] for r in rows])
-    print(f"Fig. 4 classifier on every {every}-th k1 of 2 x 5001 ({n} points, {workers} workers): {wall:.1f} s wall; "
+    print(f"Fig. 4 classifier on every {every}-th k1 of 2 x 5001 ({n} points, all cores): {wall:.1f} s wall; "
           f"simulated {simulated.mean():.0f} s per point on average (min {simulated.min():.0f}, max "
           f"{simulated.max():.0f}); load average {load0:.1f} -> {os.getloadavg()[0]:.1f}")
     print(f"  extrapolated to the paper's 10002 points: {wall * 10002 / n:.0f} s (target 600 s)")
