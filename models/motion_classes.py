@@ -38,7 +38,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models.lyapunov import summarise
+
+def summarise(windows):
+    """``models.lyapunov.summarise``, imported on first use (that module compiles with numba;
+    ``rig list`` and ``rig show`` read this one's settings only)."""
+    from models.lyapunov import summarise as mean_and_spread
+    return mean_and_spread(windows)
+
 
 KINDS = ("period", "steady", "quasi-periodic", "chaotic", "transient", "failed")
 

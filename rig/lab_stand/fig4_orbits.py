@@ -26,8 +26,9 @@ from models.options import Options
 from models.parameters import Parameter, ParameterError, ParameterSet
 from rig.lab_stand import bifurcation as fig4
 from rig.lab_stand import fig4_views
+from rig.lab_stand.experiments import ORBITS_TITLE
 from rig.lab_stand.fig4_points import stand_parameters
-from rig.study import Experiment, RunRequest, StudyResult
+from rig.study import RunRequest, StudyResult
 from rig.sweep_store import study_store
 
 NAME = "fig4-orbits"
@@ -211,7 +212,7 @@ def orbits_study(req: RunRequest) -> StudyResult:
         measured["models"][m] = out
         measured["cost"][f"{m}_continuation_wall_s"] = time.perf_counter() - t1
     req.progress(1.0, "fig4-orbits: done")
-    return StudyResult(NAME, EXPERIMENT.title, p, req.options, measured,
+    return StudyResult(NAME, ORBITS_TITLE, p, req.options, measured,
                        tables={"branches": branch_table(measured), "bifurcations": event_table(measured)},
                        figures={"orbits": lambda: plot(res, diagram, measured)},
                        record=lambda rec: record(res, measured, rec), blueprint=lambda: blueprint(models),
@@ -331,7 +332,3 @@ def record(res, measured: dict, rec) -> None:
     rec_.log_markdown(rec, "/setup", "# Fig. 4: periodic orbits continued in k1\n\nExact equations, the rig's RK4 "
                       "step; bifurcations located on the discrete flow.\n\n| model | kind | period | k1 (N/m) | "
                       "located |\n| --- | --- | --- | --- | --- |\n" + ("\n".join(rows) or "| none | | | | |"))
-
-
-EXPERIMENT = Experiment(NAME, "Fig. 4: periodic orbits continued in k1, folds and period doublings, over the diagram",
-                        "lab-stand", orbits_study, orbit_parameters, orbit_options, wall_s=600.0)

@@ -16,7 +16,6 @@ import math
 import numpy as np
 
 from models import lab_stand as ls
-from models import lab_stand_chaos as lc
 from models.motion_classes import ClassifySettings, Motion
 from models.parameters import ParameterError, ParameterSet
 
@@ -50,10 +49,12 @@ def start_state(fixed: dict, p, options, programs) -> np.ndarray:
     return ls.static_state(p, options, programs, reading="exact" if fixed.get("start") == "rest" else "project")
 
 
-def settings(fixed: dict) -> lc.Settings:
+def settings(fixed: dict):
     """The classifier's settings of the study: its run length ``duration_s`` (the time limit),
     ``chaos_record`` (s), ``section_tol`` (m) and ``v_slip`` (m/s); the rest as stated in
     ``models.lab_stand_chaos.Settings``."""
+    from models import lab_stand_chaos as lc  # numba: imported where a study runs, not by `rig show`
+
     cs = ClassifySettings(tol_m=fixed["section_tol"], chaos_record_s=fixed["chaos_record"],
                           t_max_s=fixed["duration_s"])
     return lc.Settings(v_slip=fixed["v_slip"], classify=cs)
