@@ -49,7 +49,7 @@ class LinearSweep:
     def distance(self, t, xp=NUMPY):
         """The travel from t = 0 to ``t`` (t >= 0): the integral of the program.
 
-        >>> LinearSweep(2.0, 0.0, 1.0).distance(3.0)
+        >>> float(LinearSweep(2.0, 0.0, 1.0).distance(3.0))
         1.0
         """
         s = xp.minimum(xp.maximum((t - self.t0) / self.duration, 0.0), 1.0)

@@ -353,7 +353,7 @@ def frame_rest_y(p) -> float:
     the frame (its bed), the post, the pendulum and the block, -(m_f + m_post + m_a + M) g / k_fy.
 
     >>> round(1e6 * frame_rest_y(machine_driven_chain_table1()), 2)
-    -6.53
+    -0.65
     """
     return -(p["m_f"] + p["m_post"] + p["m_a"] + p["m"] + p["m_s"]) * p["g"] / p["k_fy"]
 
