@@ -282,11 +282,17 @@ def blueprint(models):
     """The recording's layout: per model the branches over its diagram, the set-up."""
     import rerun.blueprint as rrb
 
-    d = fig4_views._chart((0, 1), (0, 1), "", fig4_views.DIAGRAM)
+    d = fig4_views._chart((0, 1), (0, 1), "", ORBIT_CHART)
     views = [d.view(f"/orbits/{m}", f"{m} model: x1 [mm] at slip onset over k1 [N/m]; lines: orbits "
                     "(dark: stable, light: unstable), dots: runs") for m in models]
     return rrb.Blueprint(rrb.Horizontal(rrb.Vertical(*views), rrb.TextDocumentView(origin="/setup", name="findings"),
                                         column_shares=[3, 1]), collapse_panels=True)
+
+
+#: The bifurcations' markers in the recording (the viewer's background is dark).
+MARK = (255, 200, 0)
+#: The recording's chart per model: taller than the study's diagram, the branches lie close.
+ORBIT_CHART = dict(width=1000.0, height=380.0)
 
 
 def _light(color) -> tuple:
@@ -307,7 +313,7 @@ def record(res, measured: dict, rec) -> None:
         k, x, _ = fig4_views._points(res, m)
         xs = [1e3 * v for b in mm["branches"] for row in b["slip_x_m"] for v in row] + list(1e3 * x)
         c = fig4_views._chart(k1_range, rec_.padded(min(xs), max(xs)) if xs else (0.0, 1.0), "x1 [mm]",
-                              fig4_views.DIAGRAM)
+                              ORBIT_CHART)
         c.log_axes(rec, f"/orbits/{m}")
         c.log_points(rec, f"/orbits/{m}/runs", k, 1e3 * x, (170, 170, 170), 1.0)
         dark = fig4_views.MODEL_COLORS[m]
@@ -321,11 +327,11 @@ def record(res, measured: dict, rec) -> None:
                 c.log_line(rec, f"/orbits/{m}/branch{j}/unstable{i}", kk, np.where(~st, y, np.nan), _light(dark), 1.0)
         ev = mm["bifurcations"]
         c.log_points(rec, f"/orbits/{m}/bifurcations", [e["k1_n_m"] for e in ev], [1e3 * e["x1_m"] for e in ev],
-                     (0, 0, 0), 3.0)
+                     MARK, 4.0)
         end = mm["paper_chaos_end_n_m"]
         c.log_line(rec, f"/orbits/{m}/paper_end", [end, end], c.y_range, dark, 1.0)
         legend = [(f"{m}: orbits, stable", dark), ("unstable", _light(dark)), ("runs (brute force)", (170, 170, 170)),
-                  ("bifurcations", (0, 0, 0)), (f"paper: chaos ends {end:g} N/m", dark)]
+                  ("bifurcations (folds, period doublings)", MARK), (f"paper: chaos ends {end:g} N/m", dark)]
         c.log_legend(rec, f"/orbits/{m}/legend", legend)
         rows += [f"| {m} | {e['kind']} | {e['period']} | {e['k1_n_m']:.4f} | {'yes' if e['located'] else 'no'} |"
                  for e in ev]
