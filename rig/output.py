@@ -34,6 +34,18 @@ class OutputError(ParameterError):
     disk): nothing was written, nothing was replaced."""
 
 
+def _writable(folder: Path) -> bool:
+    """Whether ``folder`` can be written into. A folder that another process's commit is
+    replacing at this moment (renamed away, its successor renamed in) is asked again; one that
+    is gone is not refused here (its parent, checked beside it, decides)."""
+    for _ in range(3):
+        if os.access(folder, os.W_OK | os.X_OK):
+            return True
+        if not os.path.lexists(folder):
+            return True
+    return False
+
+
 def check_target(target: str | os.PathLike, inputs: Iterable[str | os.PathLike] = ()) -> Path:
     """Refuse, before any work, an output folder that could not be written or would destroy
     something: a file on its way, one of ``inputs`` at or under it, a name too long, a parent
@@ -51,7 +63,7 @@ def check_target(target: str | os.PathLike, inputs: Iterable[str | os.PathLike] 
         raise OutputError(f"output {target}: {existing} is a file, not a folder (nothing replaced; "
                           "give another --out)")
     for folder in {existing, existing.parent if existing == target else existing}:
-        if not os.access(folder, os.W_OK | os.X_OK):
+        if not _writable(folder):
             raise OutputError(f"output {target}: {folder} is not writable")
     _probe(existing.parent if existing == target else existing, target)   # where the stage goes
     return target
@@ -154,11 +166,19 @@ def check_replaceable(target: str | os.PathLike, replaces: Iterable[str] | None 
 
 
 def _replaceable(target: Path, replaces: set) -> None:
-    if not target.exists() and not target.is_symlink():
+    # one lstat and one listing: a target another commit replaces at this moment is read whole
+    # or found gone (the commit checks again under the lock), never seen half-way
+    try:
+        mode = os.lstat(target).st_mode
+    except FileNotFoundError:
         return
-    if not target.is_dir() or target.is_symlink():
+    if not stat.S_ISDIR(mode):
         raise OutputError(f"output {target} is a file, not a folder (nothing replaced; give another --out)")
-    other = sorted(p.name for p in target.iterdir() if p.name not in replaces)
+    try:
+        names = os.listdir(target)
+    except FileNotFoundError:
+        return
+    other = sorted(n for n in names if n not in replaces)
     if other:
         raise OutputError(f"output {target} is a folder that holds other files ({', '.join(other[:3])}"
                           f"{', ...' if len(other) > 3 else ''}); only an earlier output is replaced: "
