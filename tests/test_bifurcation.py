@@ -126,3 +126,21 @@ def test_the_study_reads_a_period_3_and_a_transient(tmp_path, k1, start, kind, p
     assert math.isfinite(full["settle_s"][0]) and (start == "rest" or full["settle_s"][0] > 15.0)
     assert m["models"]["full"]["chaotic_bands_n_m"] == [] and m["engine_check"]["compared"] == 0
 
+
+
+def test_a_step_every_point_would_fail_with_is_refused_before_the_sweep_and_a_diagram_of_failures_stops():
+    from rig.lab_stand import bifurcation as fig4
+    from rig.run import RunFailed
+    from rig.sweep import SweepResult
+
+    p = fig4.fig4_parameters().updated(h=1e-3)
+    with pytest.raises(ParameterError, match="must divide the sample period"):
+        fig4.study_setup(p, quick=True)
+    with pytest.raises(ParameterError, match="too coarse"):
+        fig4.study_setup(fig4.fig4_parameters().updated(h=5e-4), quick=True)
+    points = [{"model": "full", "k1": 84.0}, {"model": "full", "k1": 85.0}]
+    every = SweepResult(points, [None, {"kind": "failed", "note": "RunDiverged at t = 3 s"}], ["ValueError: x", None],
+                        [0.1, 0.1])
+    with pytest.raises(RunFailed, match="all 2 points failed.*ValueError: x"):
+        fig4.refuse_all_failed(every)
+    fig4.refuse_all_failed(SweepResult(points, [None, {"kind": "period"}], ["ValueError: x", None], [0.1, 0.1]))

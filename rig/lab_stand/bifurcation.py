@@ -42,6 +42,7 @@ from models.parameters import Parameter, ParameterError, ParameterSet
 from rig.lab_stand import fig4_views as views
 from rig.lab_stand.cases import MIN_SAMPLE_RATE, MIN_SAMPLE_RATE_WHY
 from rig.lab_stand.fig4_points import MODELS, k1_values, stand_parameters
+from rig.run import RunFailed
 from rig.signals import longest_run
 from rig.study import Experiment, RunRequest, StudyResult, check_duration
 from rig.sweep import SweepResult, grid, run_sweep
@@ -148,6 +149,7 @@ def study_setup(p: ParameterSet, quick: bool = False, duration: float | None = N
                       source=f"--quick: a smoke run of {QUICK_SETTINGS['k1_count']} k1 values")
     k1_values(p)  # a whole count and an ordered range
     ls.check_pendulum(stand_parameters(p.as_dict(), p["k1_min"]))
+    check_step(p)
     d = duration or (QUICK_DURATION_S if quick else FIG4_DURATION_S)
     check_duration(d)
     if not p["chaos_record"] < d:
@@ -155,6 +157,27 @@ def study_setup(p: ParameterSet, quick: bool = False, duration: float | None = N
                              "(the longest a point runs)")
     return p, {**p.as_dict(), "duration_s": float(d), "equations": options["equations"],
                "start": options["start"], "stand_options": {n: options[n] for n in STAND_OPTIONS}}
+
+
+def refuse_all_failed(res: SweepResult) -> None:
+    """Stop with the first point's error where every point failed: a diagram of nothing is not
+    a result (the checkpoint keeps them; a failed point among others is listed, as it is)."""
+    failed = [r is None or r.get("kind") == "failed" for r in res.results]
+    if res.points and all(failed):
+        first = next((e for e in res.errors if e), None) or next(
+            (r.get("note") or r.get("error") for r in res.results if r), "no point was reached")
+        raise RunFailed(f"fig4: all {len(res.points)} points failed; the first ({res.points[0]}): {first}")
+
+
+def check_step(p: ParameterSet) -> None:
+    """Refuse, before any point runs, a step ``h`` the rig's step check refuses at either end
+    of the k1 range in either model (a step that fails there would fail every point)."""
+    from rig.lab_stand import rig as stand
+    from rig.simulate import checked_step
+
+    for model in MODELS:
+        for k1 in (p["k1_min"], p["k1_max"]):
+            checked_step(stand, stand_parameters(p.as_dict(), k1), ls.lab_stand_options(model=model))
 
 
 def run_study(p: ParameterSet, fixed: dict, store: Path, models, progress="stderr", workers=None) -> SweepResult:
@@ -291,6 +314,7 @@ def bifurcation_study(req: RunRequest) -> StudyResult:
         else:
             res = run_study(p, fixed, ck, models, progress=_RequestProgress(req.progress))
         wall = time.perf_counter() - t0
+    refuse_all_failed(res)
     measured = study_summary(p, fixed, res, wall, req.quick, models)
     measured["engine"] = engine
     if engine == "batched":

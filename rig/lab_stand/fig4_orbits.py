@@ -194,6 +194,7 @@ def orbits_study(req: RunRequest) -> StudyResult:
     with study_store(req.cache, "fig4-orbits-diagram", {**fixed, "models": models}, batched.STORE_VERSION) as ck:
         req.progress(0.0, f"fig4-orbits: the brute-force diagram ({len(models)} x {int(bp['k1_count'])} k1)")
         res = batched.run_study(bp, fixed, ck, models, progress=None)
+    fig4.refuse_all_failed(res)
     diagram_wall = time.perf_counter() - t0
     diagram = fig4.study_summary(bp, fixed, res, diagram_wall, req.quick, models)
     diagram["engine"] = "batched"
