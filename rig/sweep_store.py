@@ -81,8 +81,16 @@ def study_store(cache: str | os.PathLike | None, name: str, context: Mapping, ve
             yield store_path(folder, name, context, version)
         return
     path = store_path(cache, name, context, version)
+    made = [d for d in (path.parent, *path.parent.parents) if not d.exists()]   # deepest first
     path.parent.mkdir(parents=True, exist_ok=True)
-    yield path
+    try:
+        yield path
+    except BaseException:
+        if not path.exists():   # refused before anything was stored: leave no empty folders behind
+            for d in made:
+                with suppress(OSError):
+                    d.rmdir()
+        raise
     if not keep:
         shutil.rmtree(path, ignore_errors=True)
         with suppress(OSError):  # the cache folder goes too once no other store is in it

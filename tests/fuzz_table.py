@@ -92,6 +92,10 @@ def cli_cases() -> list[Case]:
         for opt in options:
             cases.append(Case(f"{name} {opt}=bogus", ["run", name, "--set", f"{opt}=bogus", "--out", "out"],
                               names=(opt,)))
+        if "h" in params and "sample_rate" in params and exp.rig != "lugre":   # in range, but no whole number
+            # of steps per sample: every point of a study would fail alike, so it is refused before the
+            # first (the LuGre rig's fixed step is made to divide the sample period, with a note)
+            cases.append(Case(f"{name} h=9e-4", ["run", name, "--set", "h=9e-4", "--out", "out"], names=("h",)))
         durations = ("0", "-1", "nan", "inf", "1e9", "abc") if exp.default_duration else ("1",)
         for d in durations:
             cases.append(Case(f"{name} --duration {d}", ["run", name, "--duration", d, "--out", "out"],

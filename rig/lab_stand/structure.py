@@ -26,7 +26,7 @@ from models.parameters import Parameter, ParameterError, ParameterSet
 from rig import signals as an
 from rig.lab_stand.cases import CASES
 from rig.lab_stand.measures import LINE_SAMPLE_RATE, LINE_SAMPLE_RATE_WHY, measure, settle_time
-from rig.run import Run
+from rig.run import Run, RunFailed
 from rig.study import Experiment, RunRequest, StudyResult, check_duration
 from rig.sweep import grid, run_sweep
 from rig.sweep_store import study_store
@@ -97,15 +97,22 @@ def modes_hz(p) -> np.ndarray:
     return np.round(np.linspace(p["mode_min_hz"], p["mode_max_hz"], int(n)), 6)
 
 
-def mode_point(fixed: dict, point: dict) -> dict:
-    """One point of the sweep (a sweep function): case 2 (``exciter = on``) or case 1 on a frame
-    of mass ``m_f`` whose mount (x and y) has the mode ``mode_hz`` and the damping ratio of
-    the study; returns :func:`_measured` and the solve's wall time."""
+def mode_setup(fixed: dict, point: dict) -> tuple[ParameterSet, object, dict]:
+    """The parameters, options and context of one point: case 2 (``exciter = on``) or case 1
+    on a frame of mass ``m_f`` whose mount (x and y) has the mode ``mode_hz`` and the damping
+    ratio of the study."""
     number = 2 if point["exciter"] == "on" else 1
     base, options, context = _case(number)
     k, c = ls.mount(fixed["m_f"], point["mode_hz"], fixed["mode_damping_ratio"])
     names = set(base) - {"omega_un"}
     p = base.updated({n: v for n, v in fixed.items() if n in names}, k_fx=k, k_fy=k, c_fx=c, c_fy=c)
+    return p, options, context
+
+
+def mode_point(fixed: dict, point: dict) -> dict:
+    """One point of the sweep (a sweep function, :func:`mode_setup`): :func:`_measured` and the
+    solve's wall time."""
+    p, options, context = mode_setup(fixed, point)
     from rig.lab_stand.rig import simulate
     run = simulate(p, options, fixed["duration_s"])
     return {**_measured(run, context), "solve_wall_s": run.stats.wall_s}
@@ -129,13 +136,17 @@ def run_sweep_study(req: RunRequest) -> StudyResult:
     check_duration(duration)
     fixed = {**p.as_dict(), "duration_s": duration}
     points = grid(mode_hz=[float(f) for f in modes], exciter=["on", "off"])
+    from rig.lab_stand import rig as stand
+    from rig.simulate import checked_step
+    checked_step(stand, *mode_setup(fixed, points[-1])[:2])   # the stiffest mount: a bad step fails before any run
     with study_store(req.cache, "frame-mode-sweep", fixed, STORE_VERSION) as ck:
         req.progress(0.0, f"frame modes: {len(points)} runs of {duration:g} s")
         res = run_sweep(partial(mode_point, fixed), points, ck, workers=1 if req.quick else None,
                         progress=lambda s: req.progress(0.95 * s.fraction, f"frame modes: {s}"), context=fixed)
     failed = [f"{r['mode_hz']:g} Hz, exciter {r['exciter']}: {r['error']}" for r in res.rows() if r["error"]]
     if failed:
-        raise RuntimeError("frame-mode-sweep: points failed: " + "; ".join(failed))
+        raise RunFailed(f"frame-mode-sweep: {len(failed)} of {len(points)} points failed (the others are kept in "
+                        f"the checkpoint {ck}): " + "; ".join(failed[:3]) + ("; ..." if len(failed) > 3 else ""))
     measured = sweep_summary(p, modes, res.rows(), duration)
     req.progress(1.0, "frame modes: done")
     return StudyResult("frame-mode-sweep", SWEEP.title, p, req.options, measured, tables={"sweep": res.to_arrow()},

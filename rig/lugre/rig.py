@@ -187,8 +187,11 @@ def prepare(params: ParameterSet, options: Options, duration: float, models=None
     period = 1.0 / params["sample_rate"]
     source = params.parameter("h").source
     h = period if options["solver"] == "RK44" and source == RUN_SET.parameter("h").source else params["h"]
-    h = min(h, period)
-    return params.updated(h=period / math.ceil(period / h - 1e-9), source=source), notes, extra
+    h_run = period / math.ceil(period / min(h, period) - 1e-9)
+    if params.parameter("h").source != RUN_SET.parameter("h").source and not math.isclose(h_run, params["h"]):
+        notes.append(f"h = {params['h']:g} s set to {h_run:g} s: the fixed step divides the sample period "
+                     f"1/sample_rate = {period:g} s")
+    return params.updated(h=h_run, source=source), notes, extra
 
 
 def stiff_rates(params: ParameterSet, options: Options, models=None, friction=None, **_) -> dict[str, float]:

@@ -31,12 +31,13 @@ import numpy as np
 from models import stern_bearing as sb
 from models.hopf import hopf_point, supercritical_ranges
 from models.parameters import ParameterSet
-from rig.run import RunDiverged
+from rig.run import RunDiverged, RunFailed
 from rig.signals import envelope_slope
 from rig.stern_bearing import fold, onset_plots
 from rig.stern_bearing.experiments import TITLES
 from rig.stern_bearing.measures import steady_amplitudes
 from rig.stern_bearing.rig import simulate
+from rig.stern_bearing.studies import check_step
 from rig.study import RunRequest, StudyResult
 from rig.sweep import run_sweep
 from rig.sweep_store import study_store
@@ -149,6 +150,7 @@ class _Sweeper:
         def report(state):
             self.req.progress(state.fraction, f"{label}: {state}")
 
+        check_step(self.base, points)
         res = run_sweep(partial(basin_point, base=self.base, duration=self.duration), points,
                         self.checkpoint, workers=self.workers, progress=report,
                         context={"params": self.base.as_dict(), "duration": self.duration})
@@ -220,6 +222,10 @@ def basin_study(req: RunRequest) -> StudyResult:
         search(lines, cfg["fractions"], rounds, sweep)
         dot = dict(zip(cfg["releases"], sweep([{"F": F0, "k_nl": k0, "dx0": d, "mu": p["mu"]}
                                                 for d in cfg["releases"]], "red dot")))
+    if sweep.failed and not sweep.rows:   # a basin of nothing: no figure can be drawn, none is a result
+        first = sweep.failed[0]
+        raise RunFailed(f"{NAME}: all {len(sweep.failed)} runs failed; the first ({first}) - the checkpoint "
+                        f"{checkpoint} keeps nothing to redo")
     onset = onset_types(p, sorted({ln.F for ln in lines if ln.k_nl == k0}), k0)
     onset_knl = {f"{k:g}": onset_types(p, [F0], k)[f"{F0:g}"] for k in sorted({ln.k_nl for ln in lines})}
     measured = {"duration_s": t_end, "fractions_of_mu_c": list(cfg["fractions"]), "bisection_rounds": rounds,

@@ -92,12 +92,23 @@ def sweep_point_for(base: ParameterSet, duration: float, kbm_duration: float | N
     return partial(sweep_point, base=base, duration=duration, kbm_duration=kbm_duration)
 
 
+def check_step(base: ParameterSet, points: list) -> None:
+    """Refuse, before any run, a step the rig's step check refuses at the sweep's first point
+    (one that does not divide the sample period fails every point alike)."""
+    from rig.simulate import checked_step
+    from rig.stern_bearing import rig as bearing
+
+    first = {k: v for k, v in points[0].items() if k in base} if points else {}
+    checked_step(bearing, base.updated(first, source="sweep point"), bearing.default_options())
+
+
 def _sweep(points: list, base: ParameterSet, duration: float, checkpoint: Path, req: RunRequest,
            label: str, kbm_duration: float | None = None):
     """Run :func:`sweep_point` over ``points``; raise :class:`SweepFailed` if any failed."""
     def report(state):
         req.progress(state.fraction, f"{label}: {state}")
 
+    check_step(base, points)
     context = {"params": base.as_dict(), "duration": duration, "kbm_duration": kbm_duration}
     res = run_sweep(sweep_point_for(base, duration, kbm_duration), points, checkpoint, workers=WORKERS,
                     progress=report, context=context)
