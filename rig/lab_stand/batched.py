@@ -154,15 +154,22 @@ def pointwise(fixed: dict, model: str, k1: float) -> dict:
             "x1_range_mm": 1e3 * float(np.ptp(rig[:, 0])), "within": bool(np.all(dev <= POINTWISE_TOL_M))}
 
 
+def check_point(fixed: dict, point: dict) -> dict:
+    """A sweep function of the engine check: the rig's own class of the point
+    (``rig.lab_stand.fig4_rig.section_point``) and :func:`pointwise`."""
+    from rig.lab_stand.fig4_rig import section_point
+
+    return {**section_point(fixed, point), "pointwise": pointwise(fixed, point["model"], point["k1"])}
+
+
 def engine_check(p, fixed: dict, res: SweepResult, store: Path, models, per_model: int) -> dict:
     """Re-run ``per_model`` sampled k1 of each model on the rig (resumable from the sweep store
     ``store``) and set them beside the batched rows of ``res``: per point the pointwise
     deviation over the first :data:`COMPARE_S` (:func:`pointwise`) and both engines' class,
     period, exponent and its standard error (1/s), settle and decision times (s)."""
-    from rig.lab_stand import fig4_rig
 
     points = [{"model": m, "k1": k} for m in models for k in check_k1(p, per_model)]
-    rig = run_sweep(partial(fig4_rig.check_point, fixed), points, store, workers=None, progress=None, context=fixed)
+    rig = run_sweep(partial(check_point, fixed), points, store, workers=None, progress=None, context=fixed)
     batched = {(pt["model"], pt["k1"]): r for pt, r in zip(res.points, res.results)}
     rows = []
     for pt, r, err in zip(rig.points, rig.results, rig.errors):

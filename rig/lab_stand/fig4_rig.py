@@ -122,11 +122,3 @@ def section_point(fixed: dict, point: dict) -> dict:
     t0 = time.perf_counter()
     motion, sections, belt = classify_on_rig(fixed, point["model"], point["k1"])
     return point_result(motion, sections, belt, time.perf_counter() - t0)
-
-
-def check_point(fixed: dict, point: dict) -> dict:
-    """A sweep function of the batched engine's check: :func:`section_point` and the pointwise
-    comparison of the first seconds (``rig.lab_stand.batched.pointwise``)."""
-    from rig.lab_stand.batched import pointwise
-
-    return {**section_point(fixed, point), "pointwise": pointwise(fixed, point["model"], point["k1"])}
