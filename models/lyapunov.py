@@ -27,6 +27,8 @@ import numba
 import numpy as np
 from numba.extending import register_jitable
 
+from models.rk4 import rk4_step
+
 #: A flow slower than this (norm units per time unit) is taken as an equilibrium: there is no
 #: flow direction to remove.
 MIN_FLOW = 1e-3
@@ -64,34 +66,18 @@ def start_shadow(s, sh, w, d0):
 
 
 @numba.njit
-def _rk4(rates, c, s, h, k1, k2, k3, k4, tmp):
-    rates(c, s, k1)
-    for j in range(s.size):
-        tmp[j] = s[j] + 0.5 * h * k1[j]
-    rates(c, tmp, k2)
-    for j in range(s.size):
-        tmp[j] = s[j] + 0.5 * h * k2[j]
-    rates(c, tmp, k3)
-    for j in range(s.size):
-        tmp[j] = s[j] + h * k3[j]
-    rates(c, tmp, k4)
-    for j in range(s.size):
-        s[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
-
-
-@numba.njit
 def _windows(rates, c, s0, h, n_transient, n_windows, n_per_window, n_ren, w, d0, transverse, out):
     n = s0.size
     s, sh = s0.copy(), np.empty(n)
     k1, k2, k3, k4, tmp, f = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     for _ in range(n_transient):
-        _rk4(rates, c, s, h, k1, k2, k3, k4, tmp)
+        rk4_step(rates, c, s, h, k1, k2, k3, k4, tmp)
     start_shadow(s, sh, w, d0)
     for i in range(n_windows):
         acc = 0.0
         for k in range(n_per_window):
-            _rk4(rates, c, s, h, k1, k2, k3, k4, tmp)
-            _rk4(rates, c, sh, h, k1, k2, k3, k4, tmp)
+            rk4_step(rates, c, s, h, k1, k2, k3, k4, tmp)
+            rk4_step(rates, c, sh, h, k1, k2, k3, k4, tmp)
             if (k + 1) % n_ren == 0:
                 rates(c, s, f)
                 acc += renormalise(s, sh, f, w, d0, transverse, tmp)

@@ -21,6 +21,7 @@ import numba
 import numpy as np
 
 from models.continuation import ContinuationError, Evaluation, Problem
+from models.rk4 import rk4_step
 
 
 @numba.njit
@@ -31,18 +32,7 @@ def _rk4_flow(rates, C, X, T, n_steps, out):
     for i in range(X.shape[0]):
         s, c = X[i].copy(), C[i]
         for _ in range(n_steps):
-            rates(c, s, k1)
-            for j in range(n):
-                tmp[j] = s[j] + 0.5 * h * k1[j]
-            rates(c, tmp, k2)
-            for j in range(n):
-                tmp[j] = s[j] + 0.5 * h * k2[j]
-            rates(c, tmp, k3)
-            for j in range(n):
-                tmp[j] = s[j] + h * k3[j]
-            rates(c, tmp, k4)
-            for j in range(n):
-                s[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+            rk4_step(rates, c, s, h, k1, k2, k3, k4, tmp)
         out[i] = s
 
 
