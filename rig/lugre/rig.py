@@ -186,9 +186,10 @@ def prepare(params: ParameterSet, options: Options, duration: float, models=None
         return params, notes, extra
     period = 1.0 / params["sample_rate"]
     source = params.parameter("h").source
-    h = period if options["solver"] == "RK44" and source == RUN_SET.parameter("h").source else params["h"]
+    user_set = source != RUN_SET.parameter("h").source
+    h = params["h"] if user_set or options["solver"] != "RK44" else period
     h_run = period / math.ceil(period / min(h, period) - 1e-9)
-    if params.parameter("h").source != RUN_SET.parameter("h").source and not math.isclose(h_run, params["h"]):
+    if user_set and not math.isclose(h_run, params["h"]):
         notes.append(f"h = {params['h']:g} s set to {h_run:g} s: the fixed step divides the sample period "
                      f"1/sample_rate = {period:g} s")
     return params.updated(h=h_run, source=source), notes, extra
