@@ -28,11 +28,6 @@ def allow_large(yes: bool = True) -> None:
     _STATE["large"] = bool(yes)
 
 
-def large_allowed() -> bool:
-    """Whether :func:`allow_large` was called (a sweep passes it on to its workers)."""
-    return _STATE["large"]
-
-
 def aka(name: str) -> str:
     """The aliases a user may have typed for ``name`` (:data:`models.parameters.ALIASES`), as
     `` (alias a, b)`` for a message, or ""."""

@@ -95,15 +95,6 @@ def plot_curves(rec, entity: str, curves, names, x_label: str, y_label: str, row
     return c
 
 
-def log_curves(rec, notes: list, entity, curves, names, x_scale, y_scale, text):
-    """Curves (x, y) on a chart whose axes are the scaled values ``x * x_scale`` and
-    ``y * y_scale``; the scaling ``text`` goes into ``notes`` (prefer :func:`plot_curves`,
-    which keeps the units)."""
-    scaled = [(np.asarray(x) * x_scale, np.asarray(y) * y_scale) for x, y in curves]
-    plot_curves(rec, f"/{entity}", scaled, names, "x (scaled, see notes)", "y (scaled, see notes)")
-    notes.append(f"- **/{entity}**: {text}")
-
-
 def log_notes(rec, notes: list) -> None:
     """The notes document of a recording."""
     recording.log_markdown(rec, "notes", "\n".join(notes))
