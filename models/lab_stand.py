@@ -67,7 +67,7 @@ from models.lab_stand_frame import (  # noqa: F401 (re-exported: the frame's par
 from models.lab_stand_friction import LAWS as FRICTION_LAWS
 from models.lab_stand_friction import UNFIT as FRICTION_UNFIT
 from models.lab_stand_friction import entries as friction_entries
-from models.numerics import NUMPY, SCALAR
+from models.numerics import NUMPY, SCALAR, newton_root
 from models.options import Option, Options
 from models.parameters import Parameter, ParameterError, ParameterSet, check_instance
 
@@ -413,8 +413,9 @@ def linearized_modes(p) -> LinearModes:
     def grav(y):
         return p["m_a"] * p["g"] * lambda_r(y, l, r)
     # static y1: (k2 + k3) y1 + m_a g lambda_r(y1) = -Q/r  (x1 = 0)
-    from scipy.optimize import brentq
-    y_s = brentq(lambda y: (k2 + k3) * y + grav(y) + p["Q"] / r, -0.5 * r, 0.5 * r)
+    y_s = float(newton_root(lambda y: (k2 + k3) * y + grav(y[0]) + p["Q"] / r, [0.0], [r])[0])
+    if not abs(y_s) < 0.5 * r:
+        raise ValueError(f"the pendulum's static y1 = {y_s:.4g} m lies beyond half its arm r = {r:g} m")
     dg = (grav(y_s + 1e-7) - grav(y_s - 1e-7)) / 2e-7
     s3 = y_s  # k3 stretch at x1 = 0, rigid base
     K = np.array([[p["k1"] + k2 + k3 * s3 / r, k2], [k2, k2 + k3 + dg]])
@@ -535,7 +536,6 @@ def static_state(p, options: Options | None = None, programs: Programs | None = 
     """A start on the static equilibrium (x1 = 0 moving with nothing, block resting on the
     base, pendulum balanced, rotor and pulley at their program speeds), in :data:`STATE`
     order (SI units), for the equations of ``reading`` (:func:`reference_rhs`)."""
-    from scipy.optimize import fsolve
     programs = default_programs(p, options) if programs is None else programs
     literal = READING.check(reading, "the reference") == "literal"
     M = p["m"] + p["m_s"]
@@ -555,7 +555,7 @@ def static_state(p, options: Options | None = None, programs: Programs | None = 
         return [q[i] if i in fixed else a[i] for i in range(3)]
 
     q0 = [0.0, 0.0, 0.0 if literal else -M * p["g"] / p["k_by"]]
-    s[idx] = fsolve(res, q0, xtol=1e-13)
+    s[idx] = newton_root(res, q0, [p["r"], p["r"], M * p["g"] / p["k_by"]])
     return s
 
 

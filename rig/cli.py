@@ -135,7 +135,8 @@ def _cmd_run(args) -> int:
     try:
         for i, setup in enumerate(setups, 1):
             report.started(i, setup.experiment)
-            outcome = experiments.run_experiment(setup, args.out, args.quick, report.progress, session)
+            outcome = experiments.run_experiment(setup, args.out, args.quick, report.progress, session,
+                                                 draw_aside=True)
             report.finished(setup.experiment, outcome)
         report.close()
         if session:

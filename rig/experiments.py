@@ -57,7 +57,7 @@ def title_with_changes(title: str, changes: Mapping, quick: bool, forced: str = 
 
 
 def run_experiment(setup: Setup, out: str | Path = "runs", quick: bool = False,
-                   progress=progress_to_stderr, viewer=None) -> Outcome:
+                   progress=progress_to_stderr, viewer=None, draw_aside: bool = False) -> Outcome:
     """Run an experiment's set-up (:meth:`rig.study.Experiment.setup`) into a new folder
     ``out/<name>/<time>[-quick][-changes]/``.
 
@@ -65,8 +65,13 @@ def run_experiment(setup: Setup, out: str | Path = "runs", quick: bool = False,
     ``out/<name>/latest`` points to the new one. Returns where it went and the summary
     (also in its ``summary.json``). ``viewer``: a :class:`rig.viewer.Session` (or a mode,
     ``"live"``, ``"serve"``) that watches the run and then shows its recording.
+    ``draw_aside``: a single run's figure and recording are drawn by a helper process that
+    loads its libraries during the solve (:mod:`rig.drawer`; ``rig run`` does, where
+    :func:`rig.drawer.worth_it`): the same files, sooner.
     """
+    from rig import drawer as drawers
     from rig import viewer as viewers
+    from rig.run import Run
 
     exp, changes = setup.experiment, setup.changes()
     parent = check_target(Path(out) / exp.name)  # before any work
@@ -75,22 +80,32 @@ def run_experiment(setup: Setup, out: str | Path = "runs", quick: bool = False,
     req = RunRequest(setup.params, setup.options, setup.duration, quick, progress, parent / ".cache", stream,
                      setup.friction)
     t0 = time.perf_counter()
-    with run_folder(parent, run_folder_name(changes, quick)) as folder:
-        result = exp.run(req)
-        result.title = title_with_changes(exp.title, changes, quick, setup.forced)
-        summary = dict(result.save(folder.stage))
-        summary.update(experiment=exp.name, title=result.title, quick=quick, changed=changes,
-                       wall_time_s=time.perf_counter() - t0, code=code_fingerprint()[:12])
-        if setup.forced:
-            summary["forced"] = setup.forced
-        if setup.friction is not None:   # which law `friction = user` was, to rerun the run
-            summary["friction_law"] = (str(setup.friction) if isinstance(setup.friction, (str, Path))
-                                       else type(setup.friction).__name__)
-        write_json(folder.stage / "summary.json", summary)
+    drawer = drawers.Drawer(exp.rig) if draw_aside and session is None and drawers.worth_it() else None
+    try:
+        with run_folder(parent, run_folder_name(changes, quick)) as folder:
+            result = exp.run(req)
+            result.title = title_with_changes(exp.title, changes, quick, setup.forced)
+            summary = dict(result.save(folder.stage, drawer) if isinstance(result, Run) else result.save(folder.stage))
+            _finish_summary(summary, setup, result.title, quick, t0)
+            write_json(folder.stage / "summary.json", summary)
+    finally:
+        if drawer:
+            drawer.close()
     summary["folder"] = str(folder.path)
     if session:
         session.show(folder.path / "run.rrd", stream)
     return Outcome(folder.path, summary, result)
+
+
+def _finish_summary(summary: dict, setup: Setup, title: str, quick: bool, t0: float) -> None:
+    """What the runner adds to a result's summary: the experiment, what was changed, the time."""
+    summary.update(experiment=setup.experiment.name, title=title, quick=quick, changed=setup.changes(),
+                   wall_time_s=time.perf_counter() - t0, code=code_fingerprint()[:12])
+    if setup.forced:
+        summary["forced"] = setup.forced
+    if setup.friction is not None:   # which law `friction = user` was, to rerun the run
+        summary["friction_law"] = (str(setup.friction) if isinstance(setup.friction, (str, Path))
+                                   else type(setup.friction).__name__)
 
 
 def run(experiment: str | Experiment, settings: Mapping[str, object] | None = None, *,

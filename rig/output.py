@@ -404,15 +404,18 @@ def write_signals_parquet(path: str | os.PathLike, time_s: np.ndarray,
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    cols = {"time_s": np.asarray(time_s, dtype=float)}
+    cols = {"time_s": np.ascontiguousarray(time_s, dtype=float)}
     for name, y in signals.items():
-        y = np.asarray(y, dtype=float)
+        y = np.ascontiguousarray(y, dtype=float)
         if y.shape != cols["time_s"].shape:
             raise ValueError(f"signal {name!r} has shape {y.shape}, time has {cols['time_s'].shape}")
         cols[name] = y
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp")
-    pq.write_table(pa.table(cols), tmp)
+    # columns from their buffers: pa.table(dict of ndarray) would import pandas (0.25 s of CPU)
+    table = pa.Table.from_arrays([pa.Array.from_buffers(pa.float64(), len(y), [None, pa.py_buffer(y)])
+                                  for y in cols.values()], names=list(cols))
+    pq.write_table(table, tmp, use_dictionary=False)   # floats: a dictionary only costs (60 -> 14 ms, 20 % smaller)
     os.replace(tmp, path)
 
 

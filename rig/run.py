@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -174,18 +175,26 @@ class Run:
                 "solve": {"wall_s": s.wall_s, "steps": s.steps, "simulated_s": s.simulated_s,
                           "real_time_factor": s.real_time_factor},
                 "parameter_set": self.params.name, "options": self.options.records(),
-                "parameters": self.params.records()}
+                "parameters": self.params.records(), **({"parameter_note": self.params.note} if self.params.note else {})}
 
-    def save(self, folder: str | os.PathLike) -> dict:
-        """Write ``signals.parquet``, ``figure.png``, ``run.rrd`` and ``summary.json`` into
-        ``folder`` (which must exist); return the summary."""
+    def save(self, folder: str | os.PathLike, drawer=None) -> dict:
+        """Write ``signals.parquet``, ``summary.json``, ``figure.png`` and ``run.rrd`` into
+        ``folder`` (which must exist); return the summary. ``drawer``: a
+        :class:`rig.drawer.Drawer` that draws the last two from the first two (where it cannot,
+        they are drawn here)."""
         from rig.output import save_figure, write_json, write_signals_parquet
         folder = Path(folder)
         write_signals_parquet(folder / "signals.parquet", self.time_s, self.signals)
-        save_figure(self.plot(), folder / "figure.png")
-        self.to_rerun(folder / "run.rrd")
         summary = self.summary()
         write_json(folder / "summary.json", summary)
+        left = ["figure", "recording"] if drawer is None else drawer.draw(folder)
+        for part in left:
+            if drawer is not None:
+                print(f"the {part} helper failed ({drawer.failures[part]}); drawing it here", file=sys.stderr)
+            if part == "figure":
+                save_figure(self.plot(), folder / "figure.png")
+            else:
+                self.to_rerun(folder / "run.rrd")
         return summary
 
     @classmethod
@@ -237,7 +246,8 @@ def _setup_of(s: dict) -> tuple[ParameterSet, Options, SolveStats]:
 
     if not isinstance(s, dict) or not isinstance(s["rig"], str):
         raise TypeError("no rig named")
-    params = ParameterSet(str(s.get("parameter_set", "loaded")), [_parameter(r) for r in s["parameters"]])
+    params = ParameterSet(str(s.get("parameter_set", "loaded")), [_parameter(r) for r in s["parameters"]],
+                          str(s.get("parameter_note", "")))
     records = s.get("options") or []
     options = Options(params.name, [Option(r["name"], tuple(r["choices"]), r["default"], r.get("description", ""))
                                     for r in records], {r["name"]: r["value"] for r in records})
