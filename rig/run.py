@@ -175,7 +175,8 @@ class Run:
                 "solve": {"wall_s": s.wall_s, "steps": s.steps, "simulated_s": s.simulated_s,
                           "real_time_factor": s.real_time_factor},
                 "parameter_set": self.params.name, "options": self.options.records(),
-                "parameters": self.params.records(), **({"parameter_note": self.params.note} if self.params.note else {})}
+                "parameters": self.params.records(),
+                **({"parameter_note": self.params.note} if self.params.note else {})}
 
     def save(self, folder: str | os.PathLike, drawer=None) -> dict:
         """Write ``signals.parquet``, ``summary.json``, ``figure.png`` and ``run.rrd`` into
