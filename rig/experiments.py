@@ -65,8 +65,9 @@ def run_experiment(setup: Setup, out: str | Path = "runs", quick: bool = False,
     ``out/<name>/latest`` points to the new one. Returns where it went and the summary
     (also in its ``summary.json``). ``viewer``: a :class:`rig.viewer.Session` (or a mode,
     ``"live"``, ``"serve"``) that watches the run and then shows its recording.
-    ``draw_aside``: a single run's figure and recording are drawn by a helper process that
-    loads its libraries during the solve (:mod:`rig.drawer`; ``rig run`` does, where
+    ``draw_aside``: the figure and recording of an experiment of one run
+    (:attr:`rig.study.Experiment.single_run`) are drawn by a helper process that loads its
+    libraries during the solve (:mod:`rig.drawer`; ``rig run`` does, where
     :func:`rig.drawer.worth_it`): the same files, sooner.
     """
     from rig import drawer as drawers
@@ -80,7 +81,8 @@ def run_experiment(setup: Setup, out: str | Path = "runs", quick: bool = False,
     req = RunRequest(setup.params, setup.options, setup.duration, quick, progress, parent / ".cache", stream,
                      setup.friction)
     t0 = time.perf_counter()
-    drawer = drawers.Drawer(exp.rig) if draw_aside and session is None and drawers.worth_it() else None
+    aside = draw_aside and exp.single_run and session is None and drawers.worth_it()
+    drawer = drawers.Drawer(exp.rig) if aside else None
     try:
         with run_folder(parent, run_folder_name(changes, quick)) as folder:
             result = exp.run(req)

@@ -14,6 +14,7 @@ import re
 from collections.abc import Sequence
 
 import numpy as np
+from matplotlib import rc_context
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
@@ -115,10 +116,14 @@ def _paper_axes(fig: Figure) -> tuple:
     y0 = h - _TOP - h0
     y1 = y0 - _GAP_TIME - h1
     y2 = y1 - _GAP_ROW - h2
-    box = lambda x, y, bw, bh: fig.add_axes((x / w, y / h, bw / w, bh / h))  # noqa: E731
-    time = box(_LEFT, y0, w1, h0)
-    info = (x_mag / w, (y0 + h0) / h)   # the info text's corner: no axes of its own
-    bands = [(box(_LEFT, y, w1, hh), box(x_mag, y, w2, hh), box(x_bar, y, _BAR, hh)) for y, hh in ((y1, h1), (y2, h2))]
+    # titles at a fixed height over their axes (no tick labels on top here): placed freely,
+    # matplotlib lays out every axis's ticks once more per title when it draws
+    with rc_context({"axes.titley": 1.0}):
+        box = lambda x, y, bw, bh: fig.add_axes((x / w, y / h, bw / w, bh / h))  # noqa: E731
+        time = box(_LEFT, y0, w1, h0)
+        info = (x_mag / w, (y0 + h0) / h)   # the info text's corner: no axes of its own
+        bands = [(box(_LEFT, y, w1, hh), box(x_mag, y, w2, hh), box(x_bar, y, _BAR, hh))
+                 for y, hh in ((y1, h1), (y2, h2))]
     for ax in [time] + [a for band in bands for a in band[:2]]:   # few ticks: each costs ~3 ms to lay out
         ax.xaxis.set_major_locator(MaxNLocator(6 if ax.get_position().width > 0.3 else 3))
         ax.yaxis.set_major_locator(MaxNLocator(4 if ax is time else 2))

@@ -144,6 +144,9 @@ class Experiment:
     takes_friction : bool
         It passes a friction law of one's own (``--friction``, :attr:`RunRequest.friction`) to
         its runs; the others refuse one.
+    single_run : bool
+        Its result is one :class:`rig.run.Run` (not a study): ``rig run`` has its figure and
+        recording drawn by a helper that loads its libraries during the solve (:mod:`rig.drawer`).
     """
 
     name: str
@@ -160,6 +163,7 @@ class Experiment:
     min_sample_rate_why: str = ""
     fixed: Callable[[ParameterSet, Options], dict] | None = None
     takes_friction: bool = False
+    single_run: bool = False
 
     @property
     def long(self) -> bool:

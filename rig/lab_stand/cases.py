@@ -127,7 +127,7 @@ def experiment(case: Table2Case) -> Experiment:
                       case.default_duration, wall_s=2.0 * case.default_duration / 10.0,
                       min_duration=MIN_DURATION, min_duration_why=MIN_DURATION_WHY,
                       min_sample_rate=MIN_SAMPLE_RATE, min_sample_rate_why=MIN_SAMPLE_RATE_WHY, fixed=case.fixed,
-                      takes_friction=True)
+                      takes_friction=True, single_run=True)
 
 
 

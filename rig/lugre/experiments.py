@@ -30,7 +30,7 @@ def _experiment(name, study, params, default_duration=None, wall_s=1.0, options=
                 why="", takes_friction=False):
     run = study if isinstance(study, Lazy) else Lazy(f"rig.lugre.studies:{study}")
     return Experiment(name, TITLES[name], "lugre", run, lambda: params, options, default_duration, wall_s,
-                      min_duration, why, takes_friction=takes_friction)
+                      min_duration, why, takes_friction=takes_friction, single_run=name == "lugre-run")
 
 
 def _sec5(name, study, params, default_duration=None, wall_s=1.0):

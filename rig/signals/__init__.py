@@ -1,7 +1,7 @@
 """Signal analysis shared by all rigs, one topic per module (as in ``scipy.signal``).
 
-Pure functions of sampled signals (numpy; ``scipy.signal`` only for the band-pass and the PSD,
-imported there); results are small frozen dataclasses.
+Pure functions of sampled signals (numpy; ``scipy.signal`` only for the PSD, imported there:
+the band-pass is written in numpy, as exact); results are small frozen dataclasses.
 Sensor signals are normally sampled at 2000 Hz (Nyquist 1000 Hz), but every function takes
 any uniform time grid ``t`` in seconds. Every public name is re-exported here:
 ``from rig import signals; signals.dominant_frequency(t, y, 0.5, 50.0)``.

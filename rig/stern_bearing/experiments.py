@@ -28,7 +28,8 @@ def _exp(name, study, parameters, default_duration, wall_s, min_duration=0.0, wh
     options = "default_options" if one_run else "study_options"
     return Experiment(name, TITLES[name], GROUP, Lazy(f"{module}:{study}"),
                       Lazy(f"rig.stern_bearing.study_sets:{parameters}"), Lazy(f"rig.stern_bearing.rig:{options}"),
-                      default_duration, wall_s, min_duration, why, min_rate, rate_why, takes_friction=one_run)
+                      default_duration, wall_s, min_duration, why, min_rate, rate_why, takes_friction=one_run,
+                      single_run=one_run)
 
 
 EXPERIMENTS = [

@@ -84,4 +84,4 @@ def _run(req):
 
 
 EXPERIMENTS = [Experiment("belt-block-run", "A block on a belt, Coulomb friction (a rig in one file)", NAME, _run,
-                          parameters, options, DEFAULT_DURATION)]
+                          parameters, options, DEFAULT_DURATION, single_run=True)]
