@@ -151,6 +151,21 @@ print(time.process_time() - t0)
 """
 
 
+HELPER_PROBE = """
+import time
+t0 = time.process_time()
+from rig import drawer
+drawer._prepare("lab-stand")
+print(time.process_time() - t0)
+"""
+
+
+def helper_imports() -> float:
+    """CPU s of the drawing helper's preparation (rig.drawer) in a fresh interpreter of this tree."""
+    tree = Tree("this tree", TOP)
+    return float(child_run([sys.executable, "-c", HELPER_PROBE], tree.root, tree.env())[2].stdout.split()[-1])
+
+
 def run_imports(tree: Tree, out: Path, repeat: int) -> float:
     """CPU s to import, in a fresh interpreter, every module ``rig run case4`` ends with."""
     probe = "import sys\nSTART = set(sys.modules)\n" + MODULES_PROBE
@@ -184,8 +199,12 @@ def whole_run(trees, repeat: int, work: Path) -> Path:
     folders = {}
 
     def measure(t: Tree, extra=()):
-        out = work / f"{t.name.split()[0]}-{'-'.join(extra) or 'compliant'}"
-        wall, cpu, _ = child_run(t.rig("run", "case4", "--duration", 20, "--out", out, *extra), t.root, t.env())
+        out = work / f"{t.name.split()[0]}-{'-'.join(extra).strip('-') or 'compliant'}"
+        args = t.rig("run", "case4", "--duration", 20, "--out", out, *extra)
+        if "--in-process" in extra:   # matplotlib loaded first: rig.drawer.worth_it() says no
+            code = "import sys, matplotlib; from rig import cli; sys.exit(cli.main(sys.argv[1:]))"
+            args = [sys.executable, "-c", code, *map(str, args[3:-1])]
+        wall, cpu, _ = child_run(args, t.root, t.env())
         folder = out / "case4" / "latest"
         folders[t.name] = folder
         summary = json.loads((folder / "summary.json").read_text())
@@ -198,6 +217,9 @@ def whole_run(trees, repeat: int, work: Path) -> Path:
              f"target wall <= {TARGETS['whole_s']} s (aim {TARGETS['whole_aim_s']}): {ok}")
     rigid = paired(trees[-1:], lambda t: measure(t, ("--set", "frame=rigid")), repeat)[trees[-1].name]
     line(f"{trees[-1].name}: rigid frame", f"{rigid[0]:.2f} / {rigid[1]:.2f}", f"solve {rigid[2]:.2f} s")
+    here = paired(trees[-1:], lambda t: measure(t, ("--in-process",)), repeat)[trees[-1].name]
+    line(f"{trees[-1].name}: drawn in the run's process", f"{here[0]:.2f} / {here[1]:.2f}",
+         f"solve {here[2]:.2f} s; no helper (matplotlib loaded first)")
     now = res[trees[-1].name]
     print(f"  {trees[-1].name}: of the compliant run's {now[0]:.2f} s wall, {now[2]:.2f} s solve, "
           f"{now[0] - now[2]:.2f} s the rest (imports, build, measures, figure, recording, files)")
@@ -300,10 +322,13 @@ def main(argv=None) -> int:
         if "commands" not in args.skip:
             command_figures(trees, args.repeat)
         if "imports" not in args.skip:
-            print("the imports of a run (every module `rig run case4` ends with, in a fresh interpreter; CPU s):")
+            print("the imports of a run (every module `rig run case4`'s own process ends with, in a fresh "
+                  "interpreter; CPU s):")
             res = paired(trees, lambda t: (run_imports(t, work / "imports", 1),), args.repeat)
             for name, (cpu,) in res.items():
                 line(name, f"{cpu:.2f}", f"filed: {FILED['imports_cpu_s']} CPU s")
+            helper = statistics.median(helper_imports() for _ in range(args.repeat))
+            line("this tree: the drawing helper's (during the solve)", f"{helper:.2f}", "on the other core")
         if "whole" not in args.skip:
             folder = whole_run(trees, args.repeat, work)
             drawing(trees, folder, args.repeat)
