@@ -555,7 +555,14 @@ def static_state(p, options: Options | None = None, programs: Programs | None = 
         return [q[i] if i in fixed else a[i] for i in range(3)]
 
     q0 = [0.0, 0.0, 0.0 if literal else -M * p["g"] / p["k_by"]]
-    s[idx] = newton_root(res, q0, [p["r"], p["r"], M * p["g"] / p["k_by"]])
+    # the base's press sets the scale of y_b (kept within a pm and the arm r for a set-up far out of
+    # range), differenced downwards: above its rest the block leaves the base and feels no stiffness
+    press = min(max(M * p["g"] / p["k_by"], 1e-12), p["r"])
+    try:
+        s[idx] = newton_root(res, q0, [p["r"], p["r"], -press])
+    except ArithmeticError as e:
+        raise ParameterError(f"no static start found for this set-up ({e}): a parameter far outside its "
+                             "physical range (k_by, g, Q, the springs)") from None
     return s
 
 

@@ -25,23 +25,34 @@ NUMPY = SimpleNamespace(abs=np.abs, sin=np.sin, cos=np.cos, exp=np.exp, tanh=np.
 def newton_root(f, x0, scale, xtol: float = 1e-13, max_iter: int = 50) -> np.ndarray:
     """A root of ``f`` (a vector function of a vector) by Newton's method from ``x0``.
 
-    The Jacobian is taken by forward differences of ``1e-6 scale`` (``scale``: the size of
-    each unknown, in its unit); iterations stop once a step is below ``xtol`` of
-    ``max(|x|, scale)`` in every unknown (Newton's error after such a step is far below
+    The Jacobian is taken by differences of ``1e-6 scale`` (``scale``: the size of each
+    unknown, in its unit; a negative one differences downwards, into a one-sided contact);
+    iterations stop once a step is below ``xtol`` of ``max(|x|, |scale|)`` in every unknown (Newton's error after such a step is far below
     round-off). Written here so that a run's start does not import ``scipy.optimize``
     (0.4 s of CPU); it finds the root ``scipy.optimize.fsolve`` finds, to round-off.
     Raises ``ArithmeticError`` after ``max_iter`` steps without convergence.
     """
-    x, scale = np.array(x0, dtype=float), np.asarray(scale, dtype=float)
+    x, steps = np.array(x0, dtype=float), 1e-6 * np.asarray(scale, dtype=float)
+    scale = np.abs(np.asarray(scale, dtype=float))
     for _ in range(max_iter):
         r = np.asarray(f(x), dtype=float)
         jac = np.empty((len(r), len(x)))
-        for j, d in enumerate(1e-6 * scale):
+        for j, d in enumerate(steps):
             xd = x.copy()
             xd[j] += d
             jac[:, j] = (np.asarray(f(xd), dtype=float) - r) / d
-        step = np.linalg.solve(jac, r)
+        try:
+            step = np.linalg.solve(jac, r)
+        except np.linalg.LinAlgError:
+            step = np.full(len(x), np.nan)
+        if not np.all(np.isfinite(step)):
+            raise ArithmeticError(f"Newton's method met a singular or non-finite Jacobian at ({_g(x)})")
         x = x - step
         if np.all(np.abs(step) <= xtol * np.maximum(np.abs(x), scale)):
             return x
-    raise ArithmeticError(f"Newton's method did not converge in {max_iter} steps from {list(x0)} (last step {step})")
+    raise ArithmeticError(f"Newton's method did not converge in {max_iter} steps from ({_g(x0)}) (last step "
+                          f"({_g(step)}))")
+
+
+def _g(values) -> str:
+    return ", ".join(f"{float(v):.4g}" for v in values)

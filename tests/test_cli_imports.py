@@ -42,8 +42,12 @@ def test_a_command_that_answers_at_once_imports_nothing_heavy(args, allowed, tmp
 
 
 def test_a_run_imports_only_what_it_uses(tmp_path):
-    """A case without the exciter: the engine, the figure, the recording and the table, and of
-    scipy only the optimizer of its start state; no sweep, no numba, no scipy.signal."""
+    """A case: its own process loads the engine and the table writer only (no scipy: the start
+    state and the band-pass are numpy; no sweep, no numba); the drawing helper (rig.drawer) loads
+    matplotlib and Rerun, during the solve, and the files are all there."""
     scipy_parts = ("scipy.signal", "scipy.integrate", "scipy.stats", "scipy.optimize")
-    got = loaded(["run", "case3", "--duration", "0.3", "--out", str(tmp_path)], tmp_path, HEAVY + scipy_parts)
-    assert got == {"exudyn", "matplotlib", "rerun", "pyarrow", "scipy", "scipy.optimize"}
+    for case in ("case3", "case4"):   # without and with the exciter (its band-pass)
+        got = loaded(["run", case, "--duration", "0.3", "--out", str(tmp_path)], tmp_path, HEAVY + scipy_parts)
+        assert got == {"exudyn", "pyarrow"}
+        assert {f.name for f in (tmp_path / case / "latest").iterdir()} == {"figure.png", "run.rrd", "signals.parquet",
+                                                                          "summary.json"}
