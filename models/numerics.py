@@ -27,9 +27,10 @@ def newton_root(f, x0, scale, xtol: float = 1e-13, max_iter: int = 50) -> np.nda
 
     The Jacobian is taken by differences of ``1e-6 scale`` (``scale``: the size of each
     unknown, in its unit; a negative one differences downwards, into a one-sided contact);
-    iterations stop once a step is below ``xtol`` of ``max(|x|, |scale|)`` in every unknown (Newton's error after such a step is far below
-    round-off). Written here so that a run's start does not import ``scipy.optimize``
-    (0.4 s of CPU); it finds the root ``scipy.optimize.fsolve`` finds, to round-off.
+    iterations stop once a step is below ``xtol`` of ``max(|x|, |scale|)`` in every unknown
+    (Newton's error after such a step is far below round-off). Written here so that a run's
+    start does not import ``scipy.optimize`` (0.4 s of CPU); it finds the root
+    ``scipy.optimize.fsolve`` finds, to a few ulps (``tests/test_static_state.py``).
     Raises ``ArithmeticError`` after ``max_iter`` steps without convergence.
     """
     x, steps = np.array(x0, dtype=float), 1e-6 * np.asarray(scale, dtype=float)

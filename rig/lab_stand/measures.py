@@ -369,6 +369,8 @@ _LINE100 = [
 _READINGS = [
     M("paper.*", "", "the paper's values"),
     M("*_vs_project_percent.*", "%", "literal reading and rig against the project's reading"),
+    M("sensitivity_percent.*", "%", "how much the figures move with the numerics alone: the project reference "
+      "from a start one ulp away or at rtol 1e-10, the rig at half its step"),
     M("*.block_dominant_hz", "Hz", "stick-slip fundamental: project reading, printed (literal) reading, rig",
       "near 4 Hz (Figs. 7, 9)", True),
     M("*.block_mean_cycle_amplitude_mm", "mm", "mean cycle amplitude by reading", "1.223 mm (Fig. 5)", True),

@@ -46,6 +46,31 @@ def _normal_force(p, s, reading: str) -> np.ndarray:
             - p["c2"] * y1t + f_uy)                                   # eq. (8) as printed
 
 
+#: What :func:`_sensitivity` changes, in the order it reports them.
+SENSITIVITY = {"project_start_one_ulp": "the project reference from its static start moved by one ulp",
+               "project_rtol_1e-10": "the project reference at rtol 1e-10, atol 1e-12 (DOP853; default RK45 1e-8)",
+               "rig_half_step": "the rig at half its step h"}
+
+
+def _sensitivity(p, options, duration: float, v_b: float, proj: dict, rig: dict) -> dict:
+    """How much the figures move (% of each) when only the numerics change: the project
+    reference from a start one ulp away, at a tighter tolerance, and the rig at half its step.
+    A difference between readings below these is not resolved by the figures."""
+    from rig.lab_stand.rig import simulate
+    s0 = ls.static_state(p, options)
+    runs = {"project_start_one_ulp": ls.solve_reference(p, options, duration, state0=np.where(
+                s0 != 0.0, np.nextafter(s0, np.inf), s0)),
+            "project_rtol_1e-10": ls.solve_reference(p, options, duration, rtol=1e-10, atol=1e-12, method="DOP853")}
+    out = {}
+    for name, (t, s) in runs.items():
+        f = _figures(t, s[:, _STATE["x1"]], s[:, _STATE["x1_t"]] - v_b, p)
+        out[name] = {k: 100.0 * (f[k] - proj[k]) / proj[k] for k in f}
+    half = simulate(p.updated(h=p["h"] / 2), options, duration)
+    f = _figures(half.time_s, half["block_x_m"], half["v_rel_m_s"], p)
+    out["rig_half_step"] = {k: 100.0 * (f[k] - rig[k]) / rig[k] for k in f}
+    return out
+
+
 def reference_readings_study(req: RunRequest) -> StudyResult:
     """The ``reference-readings`` experiment."""
     from rig.lab_stand.rig import simulate
@@ -73,6 +98,8 @@ def reference_readings_study(req: RunRequest) -> StudyResult:
                   "mean_normal_force_N": float(np.mean(rig_run["normal_force_N"][settled]))}
     traces["rig"] = (rig_run.time_s, rig_run["block_x_m"])
     proj, lit = out["project"], out["literal"]
+    req.progress(0.8, "readings: how much the figures move with round-off, tolerance and step")
+    measured_spread = _sensitivity(p, options, duration, v_b, proj, out["rig"])
     measured = {
         "setup": {"case": 3, "duration_s": duration, "analysed_from_s": settle_time(duration),
                   "readings": {c: d for c, d in zip(ls.READING.choices, ls.READING.description.split("; "))}},
@@ -82,6 +109,7 @@ def reference_readings_study(req: RunRequest) -> StudyResult:
         "rig_vs_project_percent": {k: 100.0 * (out["rig"][k] - proj[k]) / proj[k]
                                    for k in ("block_dominant_hz", "block_mean_cycle_amplitude_mm")},
         "paper": {"block_dominant_hz": "near 4 Hz (Figs. 7, 9)", "block_mean_cycle_amplitude_mm": "1.223 (Fig. 5)"},
+        "sensitivity_percent": measured_spread,
     }
     req.progress(1.0, "readings: done")
     table = {"source": list(out), **{k: [out[r][k] for r in out] for k in proj}}
