@@ -48,7 +48,7 @@ def _normal_force(p, s, reading: str) -> np.ndarray:
 
 #: What :func:`_sensitivity` changes, in the order it reports them.
 SENSITIVITY = {"project_start_one_ulp": "the project reference from its static start moved by one ulp",
-               "project_rtol_1e-10": "the project reference at rtol 1e-10, atol 1e-12 (DOP853; default RK45 1e-8)",
+               "project_tight_tolerance": "the project reference at rtol 1e-10, atol 1e-12 (DOP853; default RK45 1e-8)",
                "rig_half_step": "the rig at half its step h"}
 
 
@@ -60,7 +60,7 @@ def _sensitivity(p, options, duration: float, v_b: float, proj: dict, rig: dict)
     s0 = ls.static_state(p, options)
     runs = {"project_start_one_ulp": ls.solve_reference(p, options, duration, state0=np.where(
                 s0 != 0.0, np.nextafter(s0, np.inf), s0)),
-            "project_rtol_1e-10": ls.solve_reference(p, options, duration, rtol=1e-10, atol=1e-12, method="DOP853")}
+            "project_tight_tolerance": ls.solve_reference(p, options, duration, rtol=1e-10, atol=1e-12, method="DOP853")}
     out = {}
     for name, (t, s) in runs.items():
         f = _figures(t, s[:, _STATE["x1"]], s[:, _STATE["x1_t"]] - v_b, p)
