@@ -113,11 +113,12 @@ def _finish_summary(summary: dict, setup: Setup, title: str, quick: bool, t0: fl
 def run(experiment: str | Experiment, settings: Mapping[str, object] | None = None, *,
         params_file: str | Path | None = None, duration: float | None = None,
         out: str | Path = "runs", quick: bool = False, progress=progress_to_stderr,
-        viewer=None, force: bool = False, friction=None) -> Outcome:
+        viewer=None, force: bool = False, friction=None, draw_aside: bool = False) -> Outcome:
     """Prepare and run an experiment by name (as ``rig run``); see :func:`run_experiment`
     (``viewer``: ``"live"``, ``"serve"`` or a :class:`rig.viewer.Session`; ``force``: apply a
     parameter file of another experiment, :meth:`rig.study.Experiment.setup`; ``friction``: a
-    law of one's own, as ``--friction``).
+    law of one's own, as ``--friction``; ``draw_aside``: the drawing helper, as ``rig run``
+    and the scenario scripts use it).
 
     >>> import tempfile
     >>> outcome = run("case3", {"k1": 400}, duration=0.5, out=tempfile.mkdtemp(), progress=None)
@@ -126,4 +127,4 @@ def run(experiment: str | Experiment, settings: Mapping[str, object] | None = No
     """
     exp = get(experiment) if isinstance(experiment, str) else experiment
     return run_experiment(exp.setup(settings, params_file, duration, force, friction), out, quick,
-                          progress or (lambda f, m: None), viewer)
+                          progress or (lambda f, m: None), viewer, draw_aside)

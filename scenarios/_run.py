@@ -22,7 +22,7 @@ def main(experiment, settings: dict, report) -> dict:
     ap.add_argument("--duration", type=float, metavar="S", help="simulated time in s (time simulations only)")
     args = ap.parse_args()
     outcome = run(exp, {**settings, **parse_assignments(args.set)}, duration=args.duration, out=Path(args.out),
-                  quick=args.quick)
+                  quick=args.quick, draw_aside=True)
     print(report(outcome.summary))
     print(f"wrote {outcome.folder}/ in {outcome.summary['wall_time_s']:.1f} s")
     return outcome.summary
