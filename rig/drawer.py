@@ -105,9 +105,12 @@ def _prepare(rig_name: str) -> None:
     fig.savefig(io.BytesIO(), format="png", dpi=40)
 
 
-def _draw(run, folder: Path, part: str) -> None:
-    """Write ``part`` of ``run`` into ``folder`` and say so on standard output."""
+def _draw(folder: Path, part: str) -> None:
+    """Write ``part`` of the run saved in ``folder`` and say so on standard output."""
+    from rig.run import Run
+
     try:
+        run = Run.load(folder)
         if part == "figure":
             from rig.output import save_figure
             save_figure(run.plot(), folder / PARTS[part])
@@ -119,26 +122,23 @@ def _draw(run, folder: Path, part: str) -> None:
 
 
 def _serve(rig_name: str) -> int:
-    from rig.run import Run
-
     _prepare(rig_name)
     line = sys.stdin.readline()
     if not line.strip():
         return 0   # the run needed no drawing
     folder = Path(json.loads(line)["folder"])
-    run = Run.load(folder)
-    if sys.platform == "linux":   # the figure in a fork that uses matplotlib and numpy only
+    if sys.platform == "linux":   # the figure in a fork, made before the run is read (fewer threads)
         pid = os.fork()
         if pid == 0:
             try:
-                _draw(run, folder, "figure")
+                _draw(folder, "figure")
             finally:
                 os._exit(0)
-        _draw(run, folder, "recording")
+        _draw(folder, "recording")
         os.waitpid(pid, 0)
     else:
         for part in PARTS:
-            _draw(run, folder, part)
+            _draw(folder, part)
     return 0
 
 
