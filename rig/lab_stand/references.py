@@ -58,9 +58,10 @@ def _sensitivity(p, options, duration: float, v_b: float, proj: dict, rig: dict)
     A difference between readings below these is not resolved by the figures."""
     from rig.lab_stand.rig import simulate
     s0 = ls.static_state(p, options)
-    runs = {"project_start_one_ulp": ls.solve_reference(p, options, duration, state0=np.where(
-                s0 != 0.0, np.nextafter(s0, np.inf), s0)),
-            "project_tight_tolerance": ls.solve_reference(p, options, duration, rtol=1e-10, atol=1e-12, method="DOP853")}
+    nudged = np.where(s0 != 0.0, np.nextafter(s0, np.inf), s0)
+    runs = {"project_start_one_ulp": ls.solve_reference(p, options, duration, state0=nudged),
+            "project_tight_tolerance": ls.solve_reference(p, options, duration, rtol=1e-10, atol=1e-12,
+                                                          method="DOP853")}
     out = {}
     for name, (t, s) in runs.items():
         f = _figures(t, s[:, _STATE["x1"]], s[:, _STATE["x1_t"]] - v_b, p)
