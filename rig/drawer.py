@@ -2,7 +2,7 @@
 run solves.
 
 A run's ``figure.png`` and ``run.rrd`` need matplotlib, Rerun and pandas (which pyarrow loads
-to read and hand over arrays): about 1.3 s of CPU to import and to load the fonts, which a
+to read and hand over arrays): 1.3-1.7 s of CPU to import and to load the fonts, which a
 fresh ``rig run`` would otherwise pay after its solve. ``rig run`` therefore starts a
 :class:`Drawer` before it solves: a helper process imports those libraries on another core
 while Exudyn integrates (Exudyn holds Python's lock during a solve, so a thread could not),

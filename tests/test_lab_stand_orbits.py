@@ -20,15 +20,20 @@ def test_period_1_orbit_its_multiplier_and_its_period_doubling():
     c = np.array(ls.rate_constants(p, SIMPLIFIED, "exact"))
     s0 = ls.static_state(p, SIMPLIFIED, reading="exact")
     orbits = StandOrbits(c, 0.0126, p["h"])
-    guess = orbits.guess(s0, k1, 1, 130.0)
+    # at 86.6 N/m the run from the rig's start passes a chaotic transient whose length is set by
+    # the start's round-off (measured: a start a few ulps away was still chaotic at 130 s and
+    # settled by 160 s): 260 s lets it settle
+    guess = orbits.guess(s0, k1, 1, 260.0)
     cont = orbits.continuation()
     first = cont.start(guess, k1, direction=-1.0)
     assert np.max(np.abs(first.u[:-1] - guess[:-1]) / orbits.scale) < 1e-2        # the run had settled on it
     assert first.unstable == 0
     rho = first.multipliers[np.argmax(np.abs(first.multipliers))]
     assert rho.real < -0.5 and abs(rho.imag) < 1e-9
-    # the batched kernel's transverse exponent on the settled orbit: log|rho| / T
-    (motion,), _ = lc.run_points(c[None], s0[None], 0.0126, 0.0, p["h"])
+    # the batched kernel's transverse exponent on the settled orbit, from a point of it: log|rho| / T
+    on = s0.copy()
+    on[orbits.idx] = first.u[:-1]
+    (motion,), _ = lc.run_points(c[None], on[None], 0.0126, 0.0, p["h"])
     assert (motion.kind, motion.period) == ("period", 1)
     assert motion.exponent == pytest.approx(math.log(abs(rho)) / first.u[-1], abs=3 * motion.spread / math.sqrt(
         motion.n_windows) + 0.01)
