@@ -15,7 +15,9 @@ could not write, for any reason, the run draws itself: the files are the same, o
 is longer (``tests/test_drawer.py`` compares them).
 
 The helper pays off only on a machine with a second core, in a process that has not loaded
-matplotlib yet (:func:`worth_it`); it listens on nothing but its standard input.
+matplotlib yet (:func:`worth_it`), for a run whose signals fit twice in memory (above
+:data:`rig.run.DRAW_ASIDE_MAX_BYTES` the run draws itself); it listens on nothing but its
+standard input.
 """
 from __future__ import annotations
 

@@ -188,6 +188,9 @@ class Run:
         write_signals_parquet(folder / "signals.parquet", self.time_s, self.signals)
         summary = self.summary()
         write_json(folder / "summary.json", summary)
+        if drawer is not None and sum(np.asarray(y).nbytes for y in self.signals.values()) > DRAW_ASIDE_MAX_BYTES:
+            drawer.close()   # the helper would hold a second copy of a long run's signals
+            drawer = None
         left = ["figure", "recording"] if drawer is None else drawer.draw(folder)
         for part in left:
             if drawer is not None:
@@ -227,6 +230,10 @@ class Run:
         return cls(s["rig"], time_s, cols, params, options, stats, str(s.get("title", "")),
                    dict(s.get("measured") or {}), dict(s.get("context") or {}), list(s.get("notes") or []))
 
+
+#: The signals (bytes in memory) above which :meth:`Run.save` draws a run itself instead of in
+#: the helper (rig.drawer), which would read a second copy of them (an hour at 2000 Hz: 1.4 GB).
+DRAW_ASIDE_MAX_BYTES = 256 << 20
 
 #: The largest summary.json and signals.parquet :meth:`Run.load` reads (bytes).
 MAX_SUMMARY_BYTES = 64 << 20

@@ -65,3 +65,13 @@ def test_a_helper_given_no_work_ends_and_close_ends_one_still_running(tmp_path):
     busy = Drawer("lab-stand")
     busy.close()                        # killed while it prepares (an interrupted run)
     assert busy.proc.returncode is not None
+
+
+def test_a_long_run_is_drawn_in_its_own_process(tmp_path, monkeypatch):
+    import rig.run as run_module
+    run = experiments.run("case3", duration=0.5, out=tmp_path / "own", progress=None).result
+    monkeypatch.setattr(run_module, "DRAW_ASIDE_MAX_BYTES", 1000)   # this short run counts as long
+    drawer = Drawer("lab-stand")
+    run.save(tmp_path, drawer)
+    assert drawer.proc.returncode is not None and drawer.failures == {}   # ended unused
+    assert (tmp_path / "figure.png").exists() and (tmp_path / "run.rrd").exists()
