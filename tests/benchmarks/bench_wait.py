@@ -226,7 +226,10 @@ def whole_run(trees, repeat: int, work: Path) -> Path:
     for t in trees:
         if t.name != trees[-1].name:
             before = res[t.name]
-            print(f"  {trees[-1].name} / {t.name}: wall {now[0] / before[0]:.2f}x, CPU {now[1] / before[1]:.2f}x")
+            third = before[0] / 3.0
+            print(f"  {trees[-1].name} / {t.name}: wall {now[0] / before[0]:.2f}x, CPU {now[1] / before[1]:.2f}x; "
+                  f"a third of it, {third:.2f} s (the issue's target read on this machine): "
+                  f"{'met' if now[0] <= third else 'NOT met'}")
     return folders[trees[-1].name]
 
 
