@@ -49,7 +49,9 @@ class Drawer:
         env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, [_ROOT, os.environ.get("PYTHONPATH")])),
                "OPENBLAS_NUM_THREADS": "1"}   # no idle BLAS threads when the helper forks
         # a session of its own: Ctrl-C goes to the run, which ends the helper and its fork
-        self.proc = subprocess.Popen([sys.executable, "-m", "rig.drawer", rig_name], stdin=subprocess.PIPE,
+        # "--for PID" names the run it serves (in `ps`; the tests look for leftovers by it)
+        self.proc = subprocess.Popen([sys.executable, "-m", "rig.drawer", rig_name, f"--for={os.getpid()}"],
+                                     stdin=subprocess.PIPE,
                                      stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
                                      start_new_session=True)
         self.failures: dict[str, str] = {}

@@ -8,6 +8,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -150,3 +151,16 @@ def test_ctrl_c_during_a_solve_exits_130_and_writes_nothing(tmp_path):
     assert proc.wait(timeout=120) == 130, err
     assert "interrupted; nothing written" in err and "Traceback" not in err
     assert not (tmp_path / "case4").exists() or not any(p.name != ".cache" for p in (tmp_path / "case4").iterdir())
+    assert not _helpers_of(proc.pid)      # its drawing helper (rig.drawer) ended with it
+
+
+def _helpers_of(pid: int) -> list[str]:
+    """The drawing helpers still running for the run of process ``pid`` (Linux's /proc)."""
+    mark, found = f"--for={pid}".encode(), []
+    for cmdline in Path("/proc").glob("[0-9]*/cmdline"):
+        try:
+            if mark in cmdline.read_bytes().split(b"\0"):
+                found.append(cmdline.parent.name)
+        except OSError:   # a process that ended meanwhile
+            pass
+    return found
