@@ -65,10 +65,10 @@ def band_pass(t, y, f_low, f_high, order: int = 4) -> np.ndarray:
     edge = 3 * (2 * int(order) + 1)
     if len(y) <= edge:
         raise ValueError(f"the signal has {len(y)} samples; a band-pass of order {int(order)} needs more than {edge}")
-    system = _state_space(butter_band_pass_sections(int(order), f_low / (fs / 2), f_high / (fs / 2)))
+    blocks = _block_form(*_state_space(butter_band_pass_sections(int(order), f_low / (fs / 2), f_high / (fs / 2))))
     ext = np.concatenate([2 * y[0] - y[edge:0:-1], y, 2 * y[-1] - y[-2:-(edge + 2):-1]])
-    forward = _run(system, ext)
-    return _run(system, forward[::-1])[::-1][edge:-edge]
+    forward = _run(blocks, ext)
+    return _run(blocks, forward[::-1])[::-1][edge:-edge]
 
 
 def butter_band_pass_sections(order: int, w_low: float, w_high: float) -> np.ndarray:
@@ -104,25 +104,32 @@ def _state_space(sos: np.ndarray):
     return A, B, C, D
 
 
-def _run(system, u: np.ndarray) -> np.ndarray:
-    """The filter's output for the input ``u``, started from its steady state for ``u[0]``
-    (the state a constant ``u[0]`` holds it in)."""
-    A, B, C, D = system
+def _block_form(A, B, C, D):
+    """The filter ``(A, B, C, D)`` for runs of :data:`BLOCK` samples (both passes use it):
+    ``(x1, H, O, P, G)``, its steady state per unit input ``x1``, and per block
+    ``y = H u + O x`` and ``x_next = P x + G u``."""
     n, L = len(B), BLOCK
-    x = np.linalg.solve(np.eye(n) - A, B) * u[0]
     powers = [np.eye(n)]
     for _ in range(L):
         powers.append(A @ powers[-1])
     impulse = np.concatenate([[D], [C @ P @ B for P in powers[:L - 1]]])
     k = np.arange(L)
     lag = k[:, None] - k[None, :]
-    H = np.where(lag >= 0, impulse[np.clip(lag, 0, None)], 0.0)   # y_block = H u_block + O x
+    H = np.where(lag >= 0, impulse[np.clip(lag, 0, None)], 0.0)
     O = np.array([C @ P for P in powers[:L]])
-    G = np.array([P @ B for P in powers[L - 1::-1]]).T            # x_next = A^L x + G u_block
-    blocks = np.zeros((-(-len(u) // L), L))
+    G = np.array([P @ B for P in powers[L - 1::-1]]).T
+    return np.linalg.solve(np.eye(n) - A, B), H, O, powers[L], G
+
+
+def _run(block_form, u: np.ndarray) -> np.ndarray:
+    """The filter's output for the input ``u``, started from its steady state for ``u[0]``
+    (the state a constant ``u[0]`` holds it in); ``block_form`` from :func:`_block_form`."""
+    x1, H, O, P, G = block_form
+    x = x1 * u[0]
+    blocks = np.zeros((-(-len(u) // BLOCK), BLOCK))
     blocks.flat[:len(u)] = u
-    states = np.empty((len(blocks), n))
+    states = np.empty((len(blocks), len(x)))
     for i, ub in enumerate(blocks):
         states[i] = x
-        x = powers[L] @ x + G @ ub
+        x = P @ x + G @ ub
     return (blocks @ H.T + states @ O.T).ravel()[:len(u)]
