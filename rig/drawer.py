@@ -34,8 +34,9 @@ _ROOT = str(Path(__file__).resolve().parents[1])
 
 def worth_it() -> bool:
     """A helper pays off: two cores or more for this process, matplotlib not loaded in it."""
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
-    return cores >= 2 and "matplotlib" not in sys.modules
+    from rig.sweep import default_workers  # the cores this process may use (a run has it loaded)
+
+    return default_workers() >= 2 and "matplotlib" not in sys.modules
 
 
 #: The parts the helper draws, and the name of each one's file.

@@ -88,7 +88,7 @@ def run_experiment(setup: Setup, out: str | Path = "runs", quick: bool = False,
             result = exp.run(req)
             result.title = title_with_changes(exp.title, changes, quick, setup.forced)
             summary = dict(result.save(folder.stage, drawer) if isinstance(result, Run) else result.save(folder.stage))
-            _finish_summary(summary, setup, result.title, quick, t0)
+            _finish_summary(summary, setup, changes, result.title, quick, t0)
             write_json(folder.stage / "summary.json", summary)
     finally:
         if drawer:
@@ -99,9 +99,9 @@ def run_experiment(setup: Setup, out: str | Path = "runs", quick: bool = False,
     return Outcome(folder.path, summary, result)
 
 
-def _finish_summary(summary: dict, setup: Setup, title: str, quick: bool, t0: float) -> None:
+def _finish_summary(summary: dict, setup: Setup, changes: dict, title: str, quick: bool, t0: float) -> None:
     """What the runner adds to a result's summary: the experiment, what was changed, the time."""
-    summary.update(experiment=setup.experiment.name, title=title, quick=quick, changed=setup.changes(),
+    summary.update(experiment=setup.experiment.name, title=title, quick=quick, changed=changes,
                    wall_time_s=time.perf_counter() - t0, code=code_fingerprint()[:12])
     if setup.forced:
         summary["forced"] = setup.forced

@@ -439,7 +439,7 @@ def save_figure(fig, path: str | os.PathLike, dpi: int = 110) -> None:
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp{path.suffix}")
     # zlib level 3, not 6: a third of the encoding time for a file 7 % larger; text unhinted:
-    # FreeType's autohinter took 12 % of the case figure (0.34 -> 0.30 s), with no visible change
+    # FreeType's autohinter took 12 % of the case figure (0.39 -> 0.34 s), with no visible change
     with rc_context({"text.hinting": "no_hinting"}):
         fig.savefig(tmp, dpi=dpi, **({"pil_kwargs": {"compress_level": 3}} if path.suffix == ".png" else {}))
     if fig.canvas.manager is not None:  # a pyplot figure: free it
