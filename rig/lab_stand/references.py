@@ -46,12 +46,6 @@ def _normal_force(p, s, reading: str) -> np.ndarray:
             - p["c2"] * y1t + f_uy)                                   # eq. (8) as printed
 
 
-#: What :func:`_sensitivity` changes, in the order it reports them.
-SENSITIVITY = {"project_start_one_ulp": "the project reference from its static start moved by one ulp",
-               "project_tight_tolerance": "the project reference at rtol 1e-10, atol 1e-12 (DOP853; default RK45 1e-8)",
-               "rig_half_step": "the rig at half its step h"}
-
-
 def _sensitivity(p, options, duration: float, v_b: float, proj: dict, rig: dict) -> dict:
     """How much the figures move (% of each) when only the numerics change: the project
     reference from a start one ulp away, at a tighter tolerance, and the rig at half its step.
@@ -60,8 +54,8 @@ def _sensitivity(p, options, duration: float, v_b: float, proj: dict, rig: dict)
     s0 = ls.static_state(p, options)
     nudged = np.where(s0 != 0.0, np.nextafter(s0, np.inf), s0)
     runs = {"project_start_one_ulp": ls.solve_reference(p, options, duration, state0=nudged),
-            "project_tight_tolerance": ls.solve_reference(p, options, duration, rtol=1e-10, atol=1e-12,
-                                                          method="DOP853")}
+            "project_tight_tolerance": ls.solve_reference(p, options, duration, state0=s0, rtol=1e-10,
+                                                          atol=1e-12, method="DOP853")}
     out = {}
     for name, (t, s) in runs.items():
         f = _figures(t, s[:, _STATE["x1"]], s[:, _STATE["x1_t"]] - v_b, p)
