@@ -15,8 +15,8 @@ m_a)`` and ``l = |c0|``: the cross terms cancel and ``|R'(psi) c0| = l`` for eve
 mass matrix is the constant ``diag(m_f + m_a, m_f + m_a, J_cg + mu l^2)``. This is exact (no
 small-angle step); it holds because the body's mobility is the same in every direction (it
 translates in x and y with one mass). A force F on the body (at any point: it does not turn)
-and a force on the pendulum at ``s`` from O give the generalized forces of
-:meth:`HingedBody.on_body` and :meth:`HingedBody.on_pendulum` (virtual work).
+gives the generalized forces ``(F_x, F_y, F . R'(psi) a)`` (virtual work; a = ``-kappa c0``,
+:meth:`HingedBody.lever`).
 
 Every formula takes an array namespace ``xp`` (``models.numerics``): the rig evaluates them
 on Exudyn's symbolic engine, its signals on numpy arrays.
@@ -188,7 +188,7 @@ class HingedBody:
 
     def arm(self, s) -> tuple:
         """``s - kappa c0``: the pendulum's point at ``s`` (m, from the pivot) seen from the
-        common centre of mass's share of the pendulum (the lever of :meth:`on_pendulum`)."""
+        common centre of mass's share of the pendulum (``(0, 0)``: the pivot, :meth:`lever`)."""
         return (s[0] - self.kappa * self.c0[0], s[1] - self.kappa * self.c0[1])
 
     def coordinates(self, u, u_t, psi, psi_t) -> tuple:
@@ -199,13 +199,32 @@ class HingedBody:
         return ((float(u[0] + k * (rc[0] - self.c0[0])), float(u[1] + k * (rc[1] - self.c0[1]))),
                 (float(u_t[0] + k * psi_t * b[0]), float(u_t[1] + k * psi_t * b[1])))
 
-    def body(self, w, cs) -> tuple:
-        """The body's displacement (m) at ``w`` (m) and the turn ``cs``."""
-        return self.point((0.0, 0.0), w, cs)
+    def body(self, w, psi, xp=NUMPY) -> tuple:
+        """The body's displacement (m) at ``w`` (m) and the pendulum's angle ``psi`` (rad):
+        ``w + R a - a`` with ``a`` the pivot's :meth:`arm`, written as ``rho (cos(psi + phi0),
+        sin(psi + phi0))`` (:meth:`lever`): one cosine and one sine where ``R a`` needs two of
+        each (a symbolic expression evaluates every reference again)."""
+        rho, phi0 = self._pivot_polar
+        a = self.arm((0.0, 0.0))
+        return (w[0] + rho * xp.cos(psi + phi0) - a[0], w[1] + rho * xp.sin(psi + phi0) - a[1])
 
-    def body_velocity(self, w_t, cs, psi_t) -> tuple:
-        """The body's velocity (m/s) at ``w_t`` (m/s), the turn ``cs`` and ``psi_t`` (rad/s)."""
-        return self.point_velocity((0.0, 0.0), w_t, cs, psi_t)
+    def body_velocity(self, w_t, psi, psi_t, xp=NUMPY) -> tuple:
+        """The body's velocity (m/s) at ``w_t`` (m/s), ``psi`` (rad) and ``psi_t`` (rad/s):
+        ``w' + psi' R' a``."""
+        b = self.lever(psi, xp)
+        return (w_t[0] + psi_t * b[0], w_t[1] + psi_t * b[1])
+
+    def lever(self, psi, xp=NUMPY) -> tuple:
+        """``R'(psi) a`` (m), ``a`` the pivot's :meth:`arm`: a force ``f`` (N) on the body gives
+        the generalized forces ``(f_x, f_y, f . lever)`` on ``(w_x, w_y, psi)``."""
+        rho, phi0 = self._pivot_polar
+        return (-rho * xp.sin(psi + phi0), rho * xp.cos(psi + phi0))
+
+    @property
+    def _pivot_polar(self) -> tuple:
+        """``(rho, phi0)``: the pivot's :meth:`arm` as length (m) and angle (rad)."""
+        a = self.arm((0.0, 0.0))
+        return math.hypot(a[0], a[1]), math.atan2(a[1], a[0])
 
     def point(self, s, w, cs) -> tuple:
         """Displacement (m) of the pendulum's point at ``s`` (m) from the pivot (reference
@@ -214,21 +233,6 @@ class HingedBody:
         a = self.arm(s)
         ra = turned(a, cs)
         return (w[0] + ra[0] - a[0], w[1] + ra[1] - a[1])
-
-    def point_velocity(self, s, w_t, cs, psi_t) -> tuple:
-        """Velocity (m/s) of the pendulum's point at ``s`` from the pivot: ``w' + psi' R' a``."""
-        b = turned_rate(self.arm(s), cs)
-        return (w_t[0] + psi_t * b[0], w_t[1] + psi_t * b[1])
-
-    def on_body(self, f, cs) -> tuple:
-        """Generalized forces ``(Q_wx, Q_wy, Q_psi)`` of the force ``f`` (N) on the body."""
-        return self.on_pendulum(f, (0.0, 0.0), cs)
-
-    def on_pendulum(self, f, s, cs) -> tuple:
-        """Generalized forces ``(Q_wx, Q_wy, Q_psi)`` of the force ``f`` (N) on the pendulum at
-        ``s`` (m) from the pivot (``(0, 0)``: on the body): ``(f, f . R' a)``."""
-        b = turned_rate(self.arm(s), cs)
-        return (f[0], f[1], f[0] * b[0] + f[1] * b[1])
 
 
 def spring_damper(d, dv, k: float, c: float, length: float, xp=NUMPY):

@@ -32,7 +32,6 @@ from exudyn.itemInterface import (
 from models import lab_stand as ls
 from models.angle_bar import angle_bar_inertia
 from models.lab_stand_frame import HingedBody, rotation, spring_damper, stepper_jolt, turned
-from models.numerics import NUMPY
 from rig.engine import ESYM, esym, install_symbolic_generic_ode2_force
 from rig.lab_stand.interaction import contact_law
 
@@ -184,7 +183,7 @@ def stand_force(p, programs, full: bool, frame: Frame, contact, drive: bool = Fa
       ``rig.lab_stand.interaction.contact_law``; a law with a state: dz/dt on the bristles'
       coordinate, whose velocity is z), and k1 along
       the belt when its anchor is on the base (no post), each on the frame at the pivot
-      (:meth:`HingedBody.on_body`) or on the bed;
+      (:meth:`HingedBody.lever`) or on the bed;
     * on the base its mount (k_fx/c_fx, k_fy/c_fy to the room) and its weight (with the
       pendulum's and the torque Q on it when it carries the pendulum); on the block its weight
       and the imbalance force;
@@ -211,9 +210,9 @@ def stand_force(p, programs, full: bool, frame: Frame, contact, drive: bool = Fa
         if post:
             u, u_t, fx, fy = (q[2], q[3]), (q_t[2], q_t[3]), (1.0, 0.0), (0.0, 1.0)
         else:
-            cs = rotation(q[4], xp)
-            u, u_t = h.body((q[2], q[3]), cs), h.body_velocity((q_t[2], q_t[3]), cs, q_t[4])
-            fx, fy = h.on_body((1.0, 0.0), cs), h.on_body((0.0, 1.0), cs)   # per N along x, y on the frame
+            u, b = h.body((q[2], q[3]), q[4], xp), h.lever(q[4], xp)
+            u_t = h.body_velocity((q_t[2], q_t[3]), q[4], q_t[4], xp)
+            fx, fy = (1.0, 0.0, b[0]), (0.0, 1.0, b[1])   # per N along x, y on the frame
         normal, friction, rate = contact(t, q[1] - u[1], q_t[1] - u_t[1], q_t[0] - u_t[0], q_t[i_pul] if full else None,
                                          q_t[state] if bristles else None)
         along = friction if post else friction + p["k1"] * (q[0] - u[0])   # block -> base along the belt
@@ -250,9 +249,9 @@ def post_force(p, frame: Frame, xp=ESYM):
     torque = p["Q"] if p["m_a"] > 0.0 else 0.0             # Q on the pendulum, CCW = -y1
 
     def force(t, q, q_t):
-        cs = rotation(q[6], xp)
-        u, u_t = h.body((q[4], q[5]), cs), h.body_velocity((q_t[4], q_t[5]), cs, q_t[6])
-        fx, fy = h.on_body((1.0, 0.0), cs), h.on_body((0.0, 1.0), cs)
+        u, b = h.body((q[4], q[5]), q[6], xp), h.lever(q[6], xp)
+        u_t = h.body_velocity((q_t[4], q_t[5]), q[6], q_t[6], xp)
+        fx, fy = (1.0, 0.0, b[0]), (0.0, 1.0, b[1])   # per N along x, y on the post
         k1 = p["k1"] * (q[0] - u[0])
         link = (-p["k_px"] * (u[0] - q[2]) - p["c_px"] * (u_t[0] - q_t[2]),
                 -p["k_py"] * (u[1] - q[3]) - p["c_py"] * (u_t[1] - q_t[3]))   # on the post, from the bed
@@ -276,10 +275,9 @@ def frame_signals(frame: Frame, data: dict, geo) -> dict:
     the pendulum's angle and rate (``psi``, ``psi_t``, rad, rad/s) and the arm end T1's x in the
     room (``arm_x_m``), from the sampled nodes."""
     q, q_t, h = data["frame"], data["frame_t"], frame.hinged
-    cs = rotation(q[:, 2], NUMPY)
-    u, u_t = h.body((q[:, 0], q[:, 1]), cs), h.body_velocity((q_t[:, 0], q_t[:, 1]), cs, q_t[:, 2])
+    u, u_t = h.body((q[:, 0], q[:, 1]), q[:, 2]), h.body_velocity((q_t[:, 0], q_t[:, 1]), q[:, 2], q_t[:, 2])
     out = {"frame_x_m": u[0], "frame_y_m": u[1], "frame_vx_m_s": u_t[0], "frame_vy_m_s": u_t[1],
-           "psi": q[:, 2], "psi_t": q_t[:, 2], "arm_x_m": h.point(geo.arm_T1, (q[:, 0], q[:, 1]), cs)[0]}
+           "psi": q[:, 2], "psi_t": q_t[:, 2], "arm_x_m": h.point(geo.arm_T1, (q[:, 0], q[:, 1]), rotation(q[:, 2]))[0]}
     if frame.post:
         bed, bed_t = data["bed"], data["bed_t"]
         out.update(frame_x_m=bed[:, 0], frame_y_m=bed[:, 1], frame_vx_m_s=bed_t[:, 0], frame_vy_m_s=bed_t[:, 1],
@@ -289,4 +287,4 @@ def frame_signals(frame: Frame, data: dict, geo) -> dict:
 
 def frame_motion(frame: Frame, q) -> tuple:
     """The pivot's displacement (m, x and y) at the frame node's coordinates ``q``."""
-    return frame.hinged.body((q[0], q[1]), rotation(q[2], NUMPY))
+    return frame.hinged.body((q[0], q[1]), q[2])
