@@ -104,18 +104,65 @@ def _floor(n: int, p):
     return Model(sc, mbs, p, None, {})
 
 
+def _coordinates(model) -> int:
+    """The model's ODE2 coordinates."""
+    return len(model.mbs.systemData.GetODE2Coordinates())
+
+
 def step_costs(p, rigid, compliant, seconds: float, repeat: int) -> dict:
     """Median CPU us per RK4 step of each variant (interleaved, ``repeat`` rounds)."""
     import kinematic_tree_frame as tree
+    n_rigid, n_compliant = _coordinates(rl.build(p, rigid)), _coordinates(rl.build(p, compliant))
     makers = {"rigid frame": lambda: rl.build(p, rigid),
               "compliant frame, one rigid body (now)": lambda: rl.build(p, compliant),
               "compliant frame, kinematic tree (before)": lambda: tree.build(p, compliant),
-              "Exudyn floor, 5 coordinates (the rigid stand's)": lambda: _floor(5, p),
-              "Exudyn floor, 6 coordinates (the compliant stand's)": lambda: _floor(6, p)}
+              f"Exudyn floor, {n_rigid} coordinates (the rigid stand's)": lambda: _floor(n_rigid, p),
+              FLOOR_COMPLIANT.format(n_compliant): lambda: _floor(n_compliant, p)}
     times: dict = {k: [] for k in makers}
     for _ in range(repeat):
         for name, make in makers.items():
             times[name].append(_step_us(make(), seconds))
+    return {k: statistics.median(v) for k, v in times.items()}
+
+
+FLOOR_COMPLIANT = "Exudyn floor, {} coordinates (the compliant stand's)"
+
+
+def function_costs(p, compliant, seconds: float, repeat: int) -> dict:
+    """Median CPU us per RK4 step of each symbolic force function of the compliant stand, each
+    on a generic object of its own (a node of as many coordinates, held near rest by a large
+    mass), beside the same object without a function and with a constant one: what a function
+    costs to call, and what its expression costs to evaluate."""
+    from exudyn.itemInterface import NodeGenericODE2, ObjectGenericODE2
+
+    from rig.engine import ESYM, Model, esym, install_symbolic_generic_ode2_force, new_system
+    from rig.lab_stand import frame as lsf
+    from rig.lab_stand.interaction import contact_law
+
+    model = rl.build(p, compliant)
+    frame, programs, full, law = (model.handles[k] for k in ("frame", "programs", "full", "contact"))
+    stand = lsf.stand_force(p, programs, full, frame, contact_law(p, programs, full, ESYM, law.law), False, ESYM,
+                            law.has_state)
+    functions = {"no function (5 coordinates)": (None, 5),
+                 "a constant function (5 coordinates)": (lambda t, q, q_t: esym.Vector([0.0] * 5), 5),
+                 "the contact's (stand_force, 5 coordinates)": (stand, 5),
+                 "a constant function (7 coordinates)": (lambda t, q, q_t: esym.Vector([0.0] * 7), 7),
+                 "the post's (post_force, 7 coordinates)": (lsf.post_force(p, frame, ESYM), 7)}
+
+    def alone(function, n):
+        sc, mbs = new_system()
+        node = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0] * n, initialCoordinates=[0.0] * n,
+                                           initialCoordinates_t=[0.0] * n, numberOfODE2Coordinates=n))
+        obj = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[node], massMatrix=1e9 * np.eye(n)))
+        if function is not None:
+            install_symbolic_generic_ode2_force(mbs, obj, function, n)
+        mbs.Assemble()
+        return Model(sc, mbs, p, None, {})
+
+    times: dict = {k: [] for k in functions}
+    for _ in range(repeat):
+        for name, (function, n) in functions.items():
+            times[name].append(_step_us(alone(function, n), seconds))
     return {k: statistics.median(v) for k, v in times.items()}
 
 
@@ -204,9 +251,19 @@ def steps_table(p, rigid, compliant, seconds: float, repeat: int) -> None:
     for name, us in costs.items():
         print(f"{name:<52} {us:8.2f} {us / base:9.2f}")
     now, before = costs["compliant frame, one rigid body (now)"], costs["compliant frame, kinematic tree (before)"]
-    floor = costs["Exudyn floor, 6 coordinates (the compliant stand's)"]
+    n = _coordinates(rl.build(p, compliant))
+    floor = costs[FLOOR_COMPLIANT.format(n)]
     print(f"compliant/rigid: {before / base:.2f} before, {now / base:.2f} now (target <= 1.5); the compliant step "
-          f"is {now / floor:.1f}x Exudyn's floor for its 6 coordinates\n")
+          f"is {now / floor:.1f}x Exudyn's floor for its {n} coordinates\n")
+    costs = function_costs(p, compliant, seconds, repeat)
+    print("the compliant stand's symbolic force functions, each on a generic object of its own, CPU us per step")
+    for name, us in costs.items():
+        print(f"  {name:<50} {us:8.2f}")
+    call = costs["a constant function (5 coordinates)"] - costs["no function (5 coordinates)"]
+    contact = costs["the contact's (stand_force, 5 coordinates)"] - costs["a constant function (5 coordinates)"]
+    post = costs["the post's (post_force, 7 coordinates)"] - costs["a constant function (7 coordinates)"]
+    print(f"  calling a function {call:.2f} us per step; evaluating the contact's {contact:.2f}, "
+          f"the post's {post:.2f}\n")
 
 
 if __name__ == "__main__":
