@@ -323,3 +323,21 @@ def test_the_structure_lines_say_why_below_their_sample_rate():
     m = measure(run)
     assert m["laser_level_300hz_db"] is None and "1000 Hz" in m["not_available"]["laser_level_300hz_db"]
     assert m["laser_line_200hz_above_floor_db"] is not None   # the exciter's lines need only 600 Hz
+
+
+def test_the_pivot_in_polar_form_is_the_turned_arm():
+    """HingedBody writes the pivot's motion with one cosine and one sine of psi + phi0 (cheaper on
+    the symbolic engine); it is R(psi) a - a and R'(psi) a of the pivot's arm a, for any angle."""
+    from models.lab_stand_frame import HingedBody, rotation, turned, turned_rate
+    h = HingedBody(3.0, 0.4, (-0.021, -0.034), 2e-4)
+    a = h.arm((0.0, 0.0))
+    psi = np.linspace(-4.0, 4.0, 81)
+    cs = rotation(psi)
+    w, w_t, psi_t = (0.01 * psi, -0.02 * psi), (0.3 * psi, 0.1 * psi), 5.0 * np.cos(psi)
+    turned_a, lever = turned(a, cs), turned_rate(a, cs)
+    for got, want in zip(h.body(w, psi), (w[0] + turned_a[0] - a[0], w[1] + turned_a[1] - a[1])):
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-16)
+    for got, want in zip(h.lever(psi), lever):
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-16)
+    for got, want in zip(h.body_velocity(w_t, psi, psi_t), (w_t[0] + psi_t * lever[0], w_t[1] + psi_t * lever[1])):
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-15)
