@@ -210,9 +210,7 @@ def stand_force(p, programs, full: bool, frame: Frame, contact, drive: bool = Fa
         if post:
             u, u_t, fx, fy = (q[2], q[3]), (q_t[2], q_t[3]), (1.0, 0.0), (0.0, 1.0)
         else:
-            u, b = h.body((q[2], q[3]), q[4], xp), h.lever(q[4], xp)
-            u_t = h.body_velocity((q_t[2], q_t[3]), q[4], q_t[4], xp)
-            fx, fy = (1.0, 0.0, b[0]), (0.0, 1.0, b[1])   # per N along x, y on the frame
+            u, u_t, fx, fy = _pivot(h, q, q_t, 2, xp)
         normal, friction, rate = contact(t, q[1] - u[1], q_t[1] - u_t[1], q_t[0] - u_t[0], q_t[i_pul] if full else None,
                                          q_t[state] if bristles else None)
         along = friction if post else friction + p["k1"] * (q[0] - u[0])   # block -> base along the belt
@@ -249,9 +247,7 @@ def post_force(p, frame: Frame, xp=ESYM):
     torque = p["Q"] if p["m_a"] > 0.0 else 0.0             # Q on the pendulum, CCW = -y1
 
     def force(t, q, q_t):
-        u, b = h.body((q[4], q[5]), q[6], xp), h.lever(q[6], xp)
-        u_t = h.body_velocity((q_t[4], q_t[5]), q[6], q_t[6], xp)
-        fx, fy = (1.0, 0.0, b[0]), (0.0, 1.0, b[1])   # per N along x, y on the post
+        u, u_t, fx, fy = _pivot(h, q, q_t, 4, xp)
         k1 = p["k1"] * (q[0] - u[0])
         link = (-p["k_px"] * (u[0] - q[2]) - p["c_px"] * (u_t[0] - q_t[2]),
                 -p["k_py"] * (u[1] - q[3]) - p["c_py"] * (u_t[1] - q_t[3]))   # on the post, from the bed
@@ -261,6 +257,15 @@ def post_force(p, frame: Frame, xp=ESYM):
                 + _vector([0.0, 0.0, 0.0, 0.0, 0.0, -weight, torque], xp))
 
     return force
+
+
+def _pivot(h: HingedBody, q, q_t, i: int, xp) -> tuple:
+    """``(u, u_t, fx, fy)`` of the hinged body whose coordinates are ``q[i:i + 3]`` (w_x, w_y,
+    psi): the pivot's displacement (m) and velocity (m/s), and the generalized forces on those
+    coordinates of a newton at the pivot along x and along y (:meth:`HingedBody.lever`)."""
+    w, w_t, psi, psi_t = (q[i], q[i + 1]), (q_t[i], q_t[i + 1]), q[i + 2], q_t[i + 2]
+    b = h.lever(psi, xp)
+    return h.body(w, psi, xp), h.body_velocity(w_t, psi, psi_t, xp), (1.0, 0.0, b[0]), (0.0, 1.0, b[1])
 
 
 def _vector(items, xp):
