@@ -183,6 +183,7 @@ class Run:
         ``folder`` (which must exist); return the summary. ``drawer``: a
         :class:`rig.drawer.Drawer` that draws the last two from the first two (where it cannot,
         they are drawn here)."""
+        from rig.drawer import PARTS
         from rig.output import save_figure, write_json, write_signals_parquet
         folder = Path(folder)
         write_signals_parquet(folder / "signals.parquet", self.time_s, self.signals)
@@ -191,14 +192,14 @@ class Run:
         if drawer is not None and sum(np.asarray(y).nbytes for y in self.signals.values()) > DRAW_ASIDE_MAX_BYTES:
             drawer.close()   # the helper would hold a second copy of a long run's signals
             drawer = None
-        left = ["figure", "recording"] if drawer is None else drawer.draw(folder)
+        left = list(PARTS) if drawer is None else drawer.draw(folder)
         for part in left:
             if drawer is not None:
                 print(f"the {part} helper failed ({drawer.failures[part]}); drawing it here", file=sys.stderr)
             if part == "figure":
-                save_figure(self.plot(), folder / "figure.png")
+                save_figure(self.plot(), folder / PARTS[part])
             else:
-                self.to_rerun(folder / "run.rrd")
+                self.to_rerun(folder / PARTS[part])
         return summary
 
     @classmethod
